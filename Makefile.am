@@ -1,0 +1,90 @@
+# swinglab: one non-recursive Makefile. Each module keeps its sources, tests
+# and data in a fragment next to its code (core/*.am, io/*.am, tui/*.am),
+# included below, so that this file stays a table of contents.
+
+ACLOCAL_AMFLAGS = -I m4
+AM_CPPFLAGS = -I$(top_srcdir) -I$(top_builddir)
+AM_CFLAGS = -std=c11 $(WARN_CFLAGS) $(SAN_CFLAGS)
+AM_LDFLAGS = $(SAN_CFLAGS)
+
+EXTRA_DIST = bootstrap README.md .ci/run swingcore.pc.in
+CLEANFILES =
+DISTCLEANFILES =
+BUILT_SOURCES =
+noinst_PROGRAMS =
+noinst_LTLIBRARIES =
+check_PROGRAMS =
+check_SCRIPTS =
+TESTS =
+dist_noinst_DATA =
+dist_noinst_SCRIPTS =
+EXTRA_PROGRAMS =
+bench_bins =
+
+# ---- libswingcore: computes; no curses, no ports, no printing ------------
+lib_LTLIBRARIES = libswingcore.la
+libswingcore_la_SOURCES =
+libswingcore_la_LDFLAGS = -version-info $(SWINGCORE_LT_VERSION) $(AM_LDFLAGS)
+libswingcore_la_LIBADD = $(SUNDIALS_LIBS) -lm
+swingcoreincludedir = $(includedir)/swingcore
+swingcoreinclude_HEADERS =
+pkgconfigdir = $(libdir)/pkgconfig
+pkgconfig_DATA = swingcore.pc
+
+# ---- libswingio (not installed): the world into samples ------------------
+noinst_LTLIBRARIES += libswingio.la
+libswingio_la_SOURCES =
+libswingio_la_CFLAGS = $(AM_CFLAGS) $(SERIALPORT_CFLAGS)
+libswingio_la_LIBADD = libswingcore.la $(SERIALPORT_LIBS)
+
+# ---- the program -----------------------------------------------------------
+bin_PROGRAMS = swinglab
+swinglab_SOURCES =
+swinglab_CFLAGS = $(AM_CFLAGS) $(NCURSES_CFLAGS)
+swinglab_LDADD = libswingio.la libswingcore.la $(NCURSES_LIBS) $(SERIALPORT_LIBS) $(SUNDIALS_LIBS) -lm
+# Link the uninstalled libraries statically: ./swinglab in the build tree is
+# then the real binary, not a libtool wrapper script.
+swinglab_LDFLAGS = -static $(AM_LDFLAGS)
+
+# ---- tests: every program and script speaks TAP ---------------------------
+# Check writes TAP when CK_TAP_LOG_FILE_NAME is '-', so automake counts each
+# test case, not each program.
+TEST_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) -DSRCDIR='"$(abs_top_srcdir)"' -DBUILDDIR='"$(abs_top_builddir)"' -DSHARED_DATA='"$(SHARED_DATA)"'
+TEST_LIBS = libswingio.la libswingcore.la $(CHECK_LIBS) $(SERIALPORT_LIBS) $(SUNDIALS_LIBS) -lm
+TEST_EXTENSIONS = .sh
+LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+SH_LOG_DRIVER = $(LOG_DRIVER)
+SH_LOG_COMPILER = $(SHELL)
+AM_TESTS_ENVIRONMENT = \
+	CK_TAP_LOG_FILE_NAME=- CK_VERBOSITY=silent CK_DEFAULT_TIMEOUT=120 \
+	top_srcdir='$(abs_top_srcdir)' top_builddir='$(abs_top_builddir)' \
+	SHARED_DATA='$(SHARED_DATA)' SWINGLAB='$(abs_top_builddir)/swinglab$(EXEEXT)' \
+	TMUX_BIN='$(TMUX)' PYTHON3='$(PYTHON3)'; \
+	export CK_TAP_LOG_FILE_NAME CK_VERBOSITY CK_DEFAULT_TIMEOUT top_srcdir top_builddir SHARED_DATA SWINGLAB TMUX_BIN PYTHON3;
+EXTRA_DIST += tests/lib.sh
+
+if !HAVE_CHECK
+# Without Check the suite cannot run: fail loudly instead of passing with nothing.
+TESTS += tests/no-check.sh
+endif
+EXTRA_DIST += tests/no-check.sh
+
+AM_DISTCHECK_CONFIGURE_FLAGS = --with-shared-data='$(SHARED_DATA)'
+
+include $(srcdir)/core/base.am
+include $(srcdir)/io/recording.am
+include $(srcdir)/io/protocol.am
+include $(srcdir)/core/synth.am
+include $(srcdir)/core/fusion.am
+include $(srcdir)/core/analysis.am
+include $(srcdir)/core/pendulum.am
+include $(srcdir)/core/robot.am
+include $(srcdir)/core/smooth.am
+include $(srcdir)/tui/tui.am
+include $(srcdir)/tests/bench/bench.am
+include $(srcdir)/tests/fuzz/fuzz.am
+
+# `make bench`: every performance figure README quotes, medians of runs.
+bench: all $(bench_bins)
+	@$(SHELL) $(top_srcdir)/tests/bench/run
+.PHONY: bench

@@ -1,0 +1,103 @@
+# swinglab: wearable-sensor golf swing analysis (see README.md)
+AC_PREREQ([2.69])
+AC_INIT([swinglab], [0.1.0], [], [swinglab])
+AC_CONFIG_SRCDIR([core/sample.h])
+AC_CONFIG_AUX_DIR([build-aux])
+AC_CONFIG_MACRO_DIR([m4])
+AC_CONFIG_HEADERS([config.h])
+AC_REQUIRE_AUX_FILE([tap-driver.sh])
+AM_INIT_AUTOMAKE([-Wall -Werror foreign subdir-objects parallel-tests])
+AM_SILENT_RULES([yes])
+
+AC_PROG_CC
+AM_PROG_AR
+LT_INIT([pic-only])
+PKG_PROG_PKG_CONFIG
+
+# libswingcore's own interface version (libtool current:revision:age).
+AC_SUBST([SWINGCORE_LT_VERSION], [0:0:0])
+
+AC_DEFINE([_GNU_SOURCE], [1], [Use GNU and POSIX extensions (posix_openpt, strtod_l, pthreads).])
+
+# ---- required libraries -------------------------------------------------
+PKG_CHECK_MODULES([NCURSES], [ncursesw], [],
+  [AC_MSG_ERROR([ncursesw not found: install the Debian package libncurses-dev])])
+PKG_CHECK_MODULES([SERIALPORT], [libserialport >= 0.1.1], [],
+  [AC_MSG_ERROR([libserialport >= 0.1.1 not found: install the Debian package libserialport-dev])])
+
+# SUNDIALS 6.4 on Debian ships no .pc file: look for headers and libraries.
+AC_CHECK_HEADERS([cvode/cvode.h nvector/nvector_serial.h sunlinsol/sunlinsol_dense.h sunmatrix/sunmatrix_dense.h], [],
+  [AC_MSG_ERROR([SUNDIALS CVODE headers not found: install the Debian package libsundials-dev])])
+save_LIBS=$LIBS
+LIBS=
+AC_SEARCH_LIBS([N_VNew_Serial], [sundials_nvecserial], [],
+  [AC_MSG_ERROR([libsundials_nvecserial not found: install the Debian package libsundials-dev])])
+AC_SEARCH_LIBS([CVodeCreate], [sundials_cvode], [],
+  [AC_MSG_ERROR([libsundials_cvode not found: install the Debian package libsundials-dev])])
+SUNDIALS_LIBS=$LIBS
+LIBS=$save_LIBS
+AC_SUBST([SUNDIALS_LIBS])
+AC_SEARCH_LIBS([sqrt], [m])
+AC_SEARCH_LIBS([pthread_create], [pthread])
+AC_SEARCH_LIBS([posix_openpt], [util])
+
+# ---- test framework: missing Check makes `make check` fail loudly --------
+PKG_CHECK_MODULES([CHECK], [check >= 0.11], [have_check=yes],
+  [have_check=no
+   AC_MSG_WARN([Check not found: `make check` will fail. Install the Debian package check])])
+AM_CONDITIONAL([HAVE_CHECK], [test "x$have_check" = xyes])
+
+AC_PATH_PROG([TMUX], [tmux], [])
+
+# The project's shared data (BROAD trials, C3D samples) lives beside the
+# checkout in ../shared/data; tests that need it find it here.
+AC_ARG_WITH([shared-data],
+  [AS_HELP_STRING([--with-shared-data=DIR], [folder with the BROAD and C3D data @<:@SRCDIR/../shared/data@:>@])],
+  [SHARED_DATA=$withval],
+  [SHARED_DATA=`cd "$srcdir/.." && pwd`/shared/data
+   test -d "$SHARED_DATA" || SHARED_DATA=])
+AC_SUBST([SHARED_DATA])
+AC_PATH_PROG([PYTHON3], [python3], [])
+
+# ---- build switches ------------------------------------------------------
+AC_ARG_ENABLE([asan],
+  [AS_HELP_STRING([--enable-asan], [build with AddressSanitizer])],
+  [], [enable_asan=no])
+AC_ARG_ENABLE([ubsan],
+  [AS_HELP_STRING([--enable-ubsan], [build with UndefinedBehaviorSanitizer])],
+  [], [enable_ubsan=no])
+AC_ARG_ENABLE([fuzzing],
+  [AS_HELP_STRING([--enable-fuzzing], [build libFuzzer targets (needs clang)])],
+  [], [enable_fuzzing=no])
+AC_ARG_ENABLE([werror],
+  [AS_HELP_STRING([--enable-werror], [treat compiler warnings as errors])],
+  [], [enable_werror=no])
+
+SAN_CFLAGS=
+AS_IF([test "x$enable_asan" = xyes], [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=address -fno-omit-frame-pointer"])
+AS_IF([test "x$enable_ubsan" = xyes], [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=undefined -fno-sanitize-recover=undefined"])
+AC_SUBST([SAN_CFLAGS])
+AM_CONDITIONAL([ENABLE_FUZZING], [test "x$enable_fuzzing" = xyes])
+AM_CONDITIONAL([SANITIZED], [test "x$enable_asan" = xyes || test "x$enable_ubsan" = xyes])
+
+WARN_CFLAGS="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wpointer-arith -Wformat=2 -Wundef -Wcast-align -Wwrite-strings -Wnull-dereference"
+AS_IF([test "x$enable_werror" = xyes], [WARN_CFLAGS="$WARN_CFLAGS -Werror"])
+AC_SUBST([WARN_CFLAGS])
+
+AC_CONFIG_FILES([Makefile swingcore.pc])
+AC_OUTPUT
+
+AC_MSG_NOTICE([
+  swinglab $PACKAGE_VERSION configured
+    compiler ........... $CC
+    ncursesw ........... $NCURSES_LIBS
+    libserialport ...... $SERIALPORT_LIBS
+    SUNDIALS CVODE ..... $SUNDIALS_LIBS
+    Check (make check).. $have_check
+    tmux (e2e tests) ... ${TMUX:-not found}
+    python3 (bench) .... ${PYTHON3:-not found}
+    shared data ........ ${SHARED_DATA:-not found (tests on BROAD/C3D data are skipped)}
+    sanitizers ......... asan=$enable_asan ubsan=$enable_ubsan
+    fuzzing ............ $enable_fuzzing
+    werror ............. $enable_werror
+])

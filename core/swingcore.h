@@ -1,0 +1,17 @@
+/*
+ * libswingcore: the computing half of swinglab, usable by any front end.
+ *
+ * No curses, no ports, no printing: functions take samples and parameters
+ * and return results; messages go through swl_log_set_handler(). This is
+ * the one header a user of the library includes; it pulls in each module's
+ * header, each of which documents ownership and blocking per function.
+ */
+#ifndef SWINGCORE_H
+#define SWINGCORE_H
+
+#include "core/error.h"
+#include "core/sample.h"
+#include "core/quat.h"
+#include "core/numparse.h"
+
+#endif

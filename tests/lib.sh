@@ -1,0 +1,28 @@
+# swinglab shell tests: a few TAP helpers. Source it, call plan N, then
+# ok/fail/check per test case; the TAP driver counts each case.
+# Environment from `make check`: SWINGLAB, top_srcdir, top_builddir, SHARED_DATA.
+: "${SWINGLAB:=$top_builddir/swinglab}"
+tap_n=0
+plan() { echo "1..$1"; }
+ok() { tap_n=$((tap_n + 1)); echo "ok $tap_n - $*"; }
+fail() { tap_n=$((tap_n + 1)); echo "not ok $tap_n - $*"; }
+skip() { tap_n=$((tap_n + 1)); echo "ok $tap_n - # SKIP $*"; }
+diag() { echo "# $*"; }
+# check DESCRIPTION COMMAND...: one case, passing when COMMAND succeeds.
+check() {
+	local d=$1; shift
+	if "$@" >/dev/null 2>&1; then ok "$d"; else fail "$d"; fi
+}
+# A private scratch folder, removed at exit.
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/swinglab-test.XXXXXX")
+trap 'rm -rf "$scratch"' EXIT
+# wait_for SECONDS COMMAND...: poll until COMMAND succeeds (no fixed sleeps).
+wait_for() {
+	local limit=$1; shift
+	local end=$(( $(date +%s) + limit ))
+	while ! "$@" >/dev/null 2>&1; do
+		[ "$(date +%s)" -ge "$end" ] && return 1
+		sleep 0.05
+	done
+	return 0
+}

@@ -1,0 +1,267 @@
+/* Unit tests: quaternions, number parsing, placements and sessions. */
+#include <config.h>
+
+#include <locale.h>
+#include <math.h>
+#include <string.h>
+
+#include "core/swingcore.h"
+#include "tests/testutil.h"
+
+#define DEG (M_PI / 180.0)
+
+static void assert_quat_eq(swl_quat a, swl_quat b, double tol)
+{
+	/* q and -q are the same rotation. */
+	double d = fmin(fabs(a.w - b.w) + fabs(a.x - b.x) + fabs(a.y - b.y) + fabs(a.z - b.z),
+			fabs(a.w + b.w) + fabs(a.x + b.x) + fabs(a.y + b.y) + fabs(a.z + b.z));
+	ck_assert_double_le_tol(d, 0.0, tol);
+}
+
+START_TEST(rotate_about_z)
+{
+	swl_quat q = swl_quat_from_axis_angle(swl_vec3_make(0, 0, 1), 90 * DEG);
+	swl_vec3 v = swl_quat_rotate(q, swl_vec3_make(1, 0, 0));
+	ck_assert_double_eq_tol(v.x, 0.0, 1e-12);
+	ck_assert_double_eq_tol(v.y, 1.0, 1e-12);
+	ck_assert_double_eq_tol(v.z, 0.0, 1e-12);
+	swl_vec3 b = swl_quat_rotate_inv(q, v);
+	ck_assert_double_eq_tol(b.x, 1.0, 1e-12);
+}
+END_TEST
+
+START_TEST(product_composes_rotations)
+{
+	swl_quat a = swl_quat_from_axis_angle(swl_vec3_make(1, 0, 0), 0.7);
+	swl_quat b = swl_quat_from_axis_angle(swl_vec3_make(0, 1, 0), -1.1);
+	swl_vec3 v = swl_vec3_make(0.3, -0.5, 0.8);
+	swl_vec3 r1 = swl_quat_rotate(swl_quat_mul(a, b), v);
+	swl_vec3 r2 = swl_quat_rotate(a, swl_quat_rotate(b, v));
+	ck_assert_double_eq_tol(r1.x, r2.x, 1e-12);
+	ck_assert_double_eq_tol(r1.y, r2.y, 1e-12);
+	ck_assert_double_eq_tol(r1.z, r2.z, 1e-12);
+}
+END_TEST
+
+START_TEST(rotvec_round_trip)
+{
+	const double angles[] = {0.0, 1e-9, 1e-5, 0.3, 2.0, 3.1};
+	for (size_t i = 0; i < sizeof angles / sizeof angles[0]; i++) {
+		swl_vec3 rv = swl_vec3_scale(swl_vec3_normalize(swl_vec3_make(0.2, -0.9, 0.4)), angles[i]);
+		swl_quat q = swl_quat_from_rotvec(rv);
+		ck_assert_double_eq_tol(swl_quat_norm(q), 1.0, 1e-14);
+		swl_vec3 back = swl_quat_to_rotvec(q);
+		ck_assert_double_eq_tol(back.x, rv.x, 1e-12);
+		ck_assert_double_eq_tol(back.y, rv.y, 1e-12);
+		ck_assert_double_eq_tol(back.z, rv.z, 1e-12);
+		ck_assert_double_eq_tol(swl_quat_angle(q), angles[i], 1e-12);
+	}
+}
+END_TEST
+
+START_TEST(matrix_round_trip)
+{
+	swl_quat q = swl_quat_normalize((swl_quat){0.1, -0.7, 0.5, 0.3});
+	double m[9];
+	swl_quat_to_matrix(q, m);
+	/* Rows of a rotation matrix are orthonormal, determinant +1. */
+	double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+		     m[2] * (m[3] * m[7] - m[4] * m[6]);
+	ck_assert_double_eq_tol(det, 1.0, 1e-12);
+	assert_quat_eq(swl_quat_from_matrix(m), q, 1e-12);
+	/* Each branch of Shepperd's method. */
+	const swl_quat cases[] = {{0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}, {0.2, 0.9, 0.1, 0.3}};
+	for (int i = 0; i < 4; i++) {
+		swl_quat c = swl_quat_normalize(cases[i]);
+		swl_quat_to_matrix(c, m);
+		assert_quat_eq(swl_quat_from_matrix(m), c, 1e-12);
+	}
+}
+END_TEST
+
+START_TEST(euler_sequences)
+{
+	const int seqs[][3] = {{2, 1, 0}, {0, 1, 2}, {2, 0, 1}, {1, 0, 2}, {0, 2, 1}, {1, 2, 0}};
+	const double a[3] = {0.4, -0.3, 1.2};
+	for (int s = 0; s < 6; s++) {
+		swl_quat q = swl_quat_from_euler(seqs[s], a);
+		double b[3];
+		swl_quat_to_euler(q, seqs[s], b);
+		for (int k = 0; k < 3; k++)
+			ck_assert_double_eq_tol(b[k], a[k], 1e-10);
+	}
+	/* Z-Y-X of a pure yaw is (yaw, 0, 0). */
+	double c[3];
+	swl_quat_to_euler(swl_quat_from_yaw(0.8), seqs[0], c);
+	ck_assert_double_eq_tol(c[0], 0.8, 1e-12);
+	ck_assert_double_eq_tol(c[1], 0.0, 1e-12);
+	ck_assert_double_eq_tol(c[2], 0.0, 1e-12);
+}
+END_TEST
+
+START_TEST(twist_about_axis)
+{
+	swl_quat twist = swl_quat_from_axis_angle(swl_vec3_make(0, 0, 1), 1.0);
+	swl_quat swing = swl_quat_from_axis_angle(swl_vec3_make(1, 0, 0), 0.3);
+	ck_assert_double_eq_tol(swl_quat_twist_angle(swl_quat_mul(swing, twist), swl_vec3_make(0, 0, 1)), 1.0, 1e-12);
+	ck_assert_double_eq_tol(swl_quat_twist_angle(swl_quat_conj(twist), swl_vec3_make(0, 0, 1)), -1.0, 1e-12);
+}
+END_TEST
+
+START_TEST(slerp_and_two_vectors)
+{
+	swl_quat a = SWL_QUAT_IDENTITY;
+	swl_quat b = swl_quat_from_axis_angle(swl_vec3_make(0, 1, 0), 1.0);
+	ck_assert_double_eq_tol(swl_quat_angle(swl_quat_slerp(a, b, 0.25)), 0.25, 1e-12);
+	swl_quat q = swl_quat_from_two_vectors(swl_vec3_make(0, 0, 1), swl_vec3_make(1, 0, 0));
+	swl_vec3 v = swl_quat_rotate(q, swl_vec3_make(0, 0, 1));
+	ck_assert_double_eq_tol(v.x, 1.0, 1e-12);
+	q = swl_quat_from_two_vectors(swl_vec3_make(0, 0, 1), swl_vec3_make(0, 0, -1));
+	v = swl_quat_rotate(q, swl_vec3_make(0, 0, 1));
+	ck_assert_double_eq_tol(v.z, -1.0, 1e-12);
+	/* Constant-rate integration: 100 steps of 0.01 s at 1 rad/s = 1 rad. */
+	swl_quat r = SWL_QUAT_IDENTITY;
+	for (int i = 0; i < 100; i++)
+		r = swl_quat_integrate(r, swl_vec3_make(0, 0, 1), 0.01);
+	ck_assert_double_eq_tol(swl_quat_twist_angle(r, swl_vec3_make(0, 0, 1)), 1.0, 1e-12);
+}
+END_TEST
+
+static double parse(const char *s, int *rc)
+{
+	double v = -12345;
+	*rc = swl_parse_double_str(s, &v);
+	return v;
+}
+
+START_TEST(parse_numbers)
+{
+	int rc;
+	ck_assert_double_eq(parse("0.0100", &rc), 0.01); ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("-9.781", &rc), -9.781); ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("+.5", &rc), 0.5); ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("1e3", &rc), 1000.0); ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("2.5E-3", &rc), 0.0025); ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("12.", &rc), 12.0); ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("0.000000000000000000000000001234", &rc), 1.234e-27);
+	ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("123456789012345678901234567890", &rc), 1.2345678901234568e29);
+	ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("0.1", &rc), 0.1);
+	ck_assert_double_eq(parse("1.7976931348623157e308", &rc), 1.7976931348623157e308);
+	ck_assert(isnan(parse("nan", &rc))); ck_assert_int_eq(rc, 0);
+	ck_assert(isnan(parse("NaN", &rc))); ck_assert_int_eq(rc, 0);
+	ck_assert(isinf(parse("-inf", &rc))); ck_assert_int_eq(rc, 0);
+	ck_assert(isinf(parse("Infinity", &rc))); ck_assert_int_eq(rc, 0);
+	const char *bad[] = {"", "-", ".", "e5", "1e", "1e+", "1.2.3", "1,5", " 1", "1 ", "0x10", "abc", "--1", "nanx"};
+	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+		parse(bad[i], &rc);
+		ck_assert_msg(rc == SWL_ERR_DATA, "'%s' should not parse", bad[i]);
+	}
+	/* The span is respected: only "1.5" of "1.5,2" is read. */
+	const char *s = "1.5,2";
+	double v;
+	ck_assert_int_eq(swl_parse_double(s, s + 3, &v), 0);
+	ck_assert_double_eq(v, 1.5);
+}
+END_TEST
+
+START_TEST(parse_exact_like_strtod)
+{
+	/* The fast path must round exactly like strtod for typical fields. */
+	char buf[64];
+	unsigned seed = 12345;
+	for (int i = 0; i < 200000; i++) {
+		seed = seed * 1103515245u + 12345u;
+		int digits = (int)(seed >> 8) % 7;
+		seed = seed * 1103515245u + 12345u;
+		double x = ((double)(seed >> 4) / 268435456.0 - 0.5) * 200.0;
+		snprintf(buf, sizeof buf, "%.*f", digits, x);
+		double a, b = strtod(buf, NULL);
+		ck_assert_int_eq(swl_parse_double_str(buf, &a), 0);
+		ck_assert_msg(a == b, "%s: %.17g != %.17g", buf, a, b);
+	}
+}
+END_TEST
+
+START_TEST(parse_under_comma_locale)
+{
+	/* bootstrap generates de_DE.UTF-8, whose decimal point is ','. */
+	const char *loc = setlocale(LC_NUMERIC, "de_DE.UTF-8");
+	ck_assert_msg(loc != NULL, "locale de_DE.UTF-8 is missing (./bootstrap generates it)");
+	int rc;
+	ck_assert_double_eq(parse("3.25", &rc), 3.25);
+	ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq(parse("12345678901234567890.5", &rc), 12345678901234567890.5);
+	ck_assert_int_eq(rc, 0);
+	parse("3,25", &rc);
+	ck_assert_int_eq(rc, SWL_ERR_DATA);
+	setlocale(LC_NUMERIC, "C");
+}
+END_TEST
+
+START_TEST(parse_integers)
+{
+	long v;
+	const char *s = "-255";
+	ck_assert_int_eq(swl_parse_long(s, s + 4, &v), 0);
+	ck_assert_int_eq(v, -255);
+	s = "99999999999999999999";
+	ck_assert_int_eq(swl_parse_long(s, s + strlen(s), &v), SWL_ERR_DATA);
+	s = "12a";
+	ck_assert_int_eq(swl_parse_long(s, s + 3, &v), SWL_ERR_DATA);
+	ck_assert_int_eq(swl_parse_long(s, s, &v), SWL_ERR_DATA);
+}
+END_TEST
+
+START_TEST(placements_and_sessions)
+{
+	for (int p = 1; p < SWL_PLACE_COUNT; p++)
+		ck_assert_int_eq(swl_placement_from_name(swl_placement_name(p)), p);
+	ck_assert_int_eq(swl_placement_from_name("left_elbow"), SWL_PLACE_UNKNOWN);
+	ck_assert_str_eq(swl_placement_name(999), "unknown");
+
+	swl_session s;
+	swl_session_init(&s);
+	swl_node_info n;
+	swl_node_info_default(&n, 7);
+	ck_assert_double_eq(n.gyro_range_dps, 2000.0);
+	n.placement = SWL_PLACE_LEAD_WRIST;
+	ck_assert_int_eq(swl_session_set_node(&s, &n), 0);
+	n.acc_range_g = 8;
+	ck_assert_int_eq(swl_session_set_node(&s, &n), 0); /* replaced, not added */
+	ck_assert_int_eq(s.n_nodes, 1);
+	ck_assert_double_eq(swl_session_node(&s, 7)->acc_range_g, 8.0);
+	ck_assert_ptr_null(swl_session_node(&s, 8));
+	ck_assert_int_eq(swl_session_find_placement(&s, SWL_PLACE_LEAD_WRIST), 0);
+	n.id = 0;
+	ck_assert_int_eq(swl_session_set_node(&s, &n), SWL_ERR_ARG);
+	ck_assert_str_eq(swl_strerror(SWL_ERR_SOLVER), "ODE solver failure");
+}
+END_TEST
+
+static Suite *core_suite(void)
+{
+	Suite *s = suite_create("core");
+	TCase *tq = tcase_create("quat");
+	tcase_add_test(tq, rotate_about_z);
+	tcase_add_test(tq, product_composes_rotations);
+	tcase_add_test(tq, rotvec_round_trip);
+	tcase_add_test(tq, matrix_round_trip);
+	tcase_add_test(tq, euler_sequences);
+	tcase_add_test(tq, twist_about_axis);
+	tcase_add_test(tq, slerp_and_two_vectors);
+	suite_add_tcase(s, tq);
+	TCase *tn = tcase_create("numparse");
+	tcase_add_test(tn, parse_numbers);
+	tcase_add_test(tn, parse_exact_like_strtod);
+	tcase_add_test(tn, parse_under_comma_locale);
+	tcase_add_test(tn, parse_integers);
+	suite_add_tcase(s, tn);
+	TCase *ts = tcase_create("sample");
+	tcase_add_test(ts, placements_and_sessions);
+	suite_add_tcase(s, ts);
+	return s;
+}
+
+SWL_TEST_MAIN(core_suite)

@@ -1,0 +1,47 @@
+/* swinglab simulate MODEL ...: dispatch to the physics models of simulate.def. */
+#include <config.h>
+
+#include <stdio.h>
+#include <string.h>
+
+#include "tui/commands.h"
+#include "tui/simulate.h"
+
+struct model {
+	const char *name;
+	int (*run)(int argc, char **argv);
+	const char *summary;
+};
+
+static const struct model models[] = {
+#define SIM(n, f, s) {n, f, s},
+#include "tui/simulate.def"
+#undef SIM
+	{NULL, NULL, NULL}
+};
+
+static void usage(FILE *fp)
+{
+	fprintf(fp, "usage: swinglab simulate MODEL [OPTIONS] [--json]\n\nmodels:\n");
+	for (const struct model *m = models; m->name; m++)
+		fprintf(fp, "  %-10s %s\n", m->name, m->summary);
+	fprintf(fp, "\n'swinglab simulate MODEL --help' shows the model's options.\n");
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+	if (argc < 2) {
+		usage(stderr);
+		return 2;
+	}
+	if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+		usage(stdout);
+		return 0;
+	}
+	for (const struct model *m = models; m->name; m++)
+		if (strcmp(m->name, argv[1]) == 0)
+			return m->run(argc - 1, argv + 1);
+	fprintf(stderr, "swinglab simulate: unknown model '%s'\n\n", argv[1]);
+	usage(stderr);
+	return 2;
+}
