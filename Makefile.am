@@ -26,7 +26,8 @@ lib_LTLIBRARIES = libswingcore.la
 libswingcore_la_SOURCES =
 libswingcore_la_LDFLAGS = -version-info $(SWINGCORE_LT_VERSION) $(AM_LDFLAGS)
 libswingcore_la_LIBADD = $(SUNDIALS_LIBS) -lm
-swingcoreincludedir = $(includedir)/swingcore
+# Headers include each other as "core/x.h": install them under swingcore/core.
+swingcoreincludedir = $(includedir)/swingcore/core
 swingcoreinclude_HEADERS =
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = swingcore.pc

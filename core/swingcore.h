@@ -13,5 +13,7 @@
 #include "core/sample.h"
 #include "core/quat.h"
 #include "core/numparse.h"
+#include "core/rng.h"
+#include "core/ode.h"
 
 #endif

@@ -160,6 +160,19 @@ int recording_writer_node(recording_writer *w, const swl_node_info *info);
 /* Write out buffered lines now. */
 int recording_writer_flush(recording_writer *w);
 
+/* Create a truth file (TRUTH_MAGIC, the session's header lines). Add its
+ * "# event" and "# metric" lines with recording_writer_event() and
+ * recording_writer_metric() before the first row; the column line
+ * TRUTH_COLUMNS is written before the first row (or at close). */
+int recording_writer_open_truth(const char *path, const swl_session *s,
+				recording_writer **out, char *err, size_t errlen);
+
+/* Append "# metric NAME VALUE" (truth files, before the first row). */
+int recording_writer_metric(recording_writer *w, const char *name, double value);
+
+/* Append one truth row: time, node, quaternion w x y z (nan: unknown). */
+int recording_writer_add_truth(recording_writer *w, double t, int node, const double q[4]);
+
 /* Last error message of the writer ("" if none). */
 const char *recording_writer_error(const recording_writer *w);
 

@@ -240,6 +240,100 @@ START_TEST(placements_and_sessions)
 }
 END_TEST
 
+START_TEST(rng_deterministic_and_normal)
+{
+	swl_rng a, b;
+	swl_rng_seed(&a, 42);
+	swl_rng_seed(&b, 42);
+	for (int i = 0; i < 1000; i++)
+		ck_assert_uint_eq(swl_rng_next(&a), swl_rng_next(&b));
+	double sum = 0, sum2 = 0;
+	const int n = 200000;
+	for (int i = 0; i < n; i++) {
+		double x = swl_rng_normal(&a);
+		sum += x;
+		sum2 += x * x;
+	}
+	/* Mean within 5 standard errors of 0, variance within 2 % of 1. */
+	ck_assert_double_le(fabs(sum / n), 5.0 / sqrt(n));
+	ck_assert_double_le(fabs(sum2 / n - 1.0), 0.02);
+	double u = swl_rng_uniform(&a);
+	ck_assert(u >= 0.0 && u < 1.0);
+}
+END_TEST
+
+static int decay_rhs(double t, const double *y, double *ydot, void *user)
+{
+	(void)t;
+	(void)user;
+	ydot[0] = -y[0];
+	ydot[1] = y[0];
+	return 0;
+}
+
+static int half_root(double t, const double *y, double *g, void *user)
+{
+	(void)t;
+	(void)user;
+	g[0] = y[0] - 0.5;
+	return 0;
+}
+
+static void run_decay(int adams, int fixed_point)
+{
+	swl_ode_opts o;
+	swl_ode_opts_default(&o);
+	o.adams = adams;
+	o.fixed_point = fixed_point;
+	const double y0[2] = {1.0, 0.0};
+	swl_ode *ode = swl_ode_new(2, 1, decay_rhs, half_root, NULL, &o, 0.0, y0);
+	ck_assert_ptr_nonnull(ode);
+	double t, y[2];
+	int roots[1];
+	int rc = swl_ode_advance(ode, 5.0, 0, &t, y, roots);
+	ck_assert_int_eq(rc, 1);
+	ck_assert_int_eq(roots[0], -1);
+	/* The event is exact to the solver, not to an output grid. */
+	ck_assert_double_eq_tol(t, log(2.0), 1e-8);
+	ck_assert_double_eq_tol(y[0], 0.5, 1e-9);
+	rc = swl_ode_advance(ode, 5.0, 0, &t, y, roots);
+	ck_assert_int_eq(rc, 0);
+	ck_assert_double_eq_tol(y[0], exp(-5.0), 1e-9);
+	ck_assert_double_eq_tol(y[0] + y[1], 1.0, 1e-9);
+	/* Restart at a phase switch keeps working. */
+	ck_assert_int_eq(swl_ode_reinit(ode, 0.0, y0), 0);
+	rc = swl_ode_advance(ode, 1.0, 0, &t, y, roots);
+	ck_assert_int_eq(rc, 1);
+	ck_assert(swl_ode_num_steps(ode) > 0);
+	swl_ode_free(ode);
+}
+
+START_TEST(ode_root_bdf_newton) { run_decay(0, 0); }
+END_TEST
+START_TEST(ode_root_adams_fixed_point) { run_decay(1, 1); }
+END_TEST
+
+static int blowup_rhs(double t, const double *y, double *ydot, void *user)
+{
+	(void)t;
+	(void)user;
+	ydot[0] = y[0] * y[0]; /* y = 1/(1-t): singular at t = 1 */
+	return 0;
+}
+
+START_TEST(ode_failure_is_reported)
+{
+	const double y0[1] = {1.0};
+	swl_ode *ode = swl_ode_new(1, 0, blowup_rhs, NULL, NULL, NULL, 0.0, y0);
+	ck_assert_ptr_nonnull(ode);
+	double t, y[1];
+	int rc = swl_ode_advance(ode, 2.0, 0, &t, y, NULL);
+	ck_assert_int_eq(rc, SWL_ERR_SOLVER);
+	ck_assert_msg(strncmp(swl_ode_error(ode), "CV_", 3) == 0, "message: %s", swl_ode_error(ode));
+	swl_ode_free(ode);
+}
+END_TEST
+
 static Suite *core_suite(void)
 {
 	Suite *s = suite_create("core");
@@ -261,6 +355,12 @@ static Suite *core_suite(void)
 	TCase *ts = tcase_create("sample");
 	tcase_add_test(ts, placements_and_sessions);
 	suite_add_tcase(s, ts);
+	TCase *tr = tcase_create("rng_ode");
+	tcase_add_test(tr, rng_deterministic_and_normal);
+	tcase_add_test(tr, ode_root_bdf_newton);
+	tcase_add_test(tr, ode_root_adams_fixed_point);
+	tcase_add_test(tr, ode_failure_is_reported);
+	suite_add_tcase(s, tr);
 	return s;
 }
 
