@@ -367,11 +367,31 @@ int swl_chain_dof_type(const swl_chain *c, int j)
 }
 int swl_chain_dof_is_joint(const swl_chain *c, int j)
 {
-	return j >= 0 && j < c->ndof && c->segs[c->dofs[j].seg].parent >= 0;
+	if (j < 0 || j >= c->ndof)
+		return 0;
+	const struct seg *s = &c->segs[c->dofs[j].seg];
+	if (s->parent >= 0)
+		return 1;
+	for (int k = s->dof0; k < s->dof0 + s->ndof; k++)
+		if (c->dofs[k].type > SWL_DOF_RZ)
+			return 0; /* a floating base */
+	return 1;         /* a fixed hub, e.g. the shoulder */
 }
 const char *swl_chain_marker_name(const swl_chain *c, int m)
 {
 	return m >= 0 && m < c->nmark ? c->marks[m].name : NULL;
+}
+int swl_chain_dof_segment(const swl_chain *c, int j)
+{
+	return j >= 0 && j < c->ndof ? c->dofs[j].seg : SWL_ERR_ARG;
+}
+int swl_chain_segment_parent(const swl_chain *c, int s)
+{
+	return s >= 0 && s < c->nseg ? c->segs[s].parent : SWL_ERR_ARG;
+}
+const char *swl_chain_segment_name(const swl_chain *c, int s)
+{
+	return s >= 0 && s < c->nseg ? c->segs[s].name : NULL;
 }
 int swl_chain_find_segment(const swl_chain *c, const char *name) { return find_seg(c, name); }
 int swl_chain_find_marker(const swl_chain *c, const char *name)

@@ -60,10 +60,15 @@ int swl_chain_nmarkers(const swl_chain *c);
 int swl_chain_nsegments(const swl_chain *c);
 const char *swl_chain_dof_name(const swl_chain *c, int j);
 int swl_chain_dof_type(const swl_chain *c, int j);
-/* 1 if DOF j is a joint between two segments (has a joint moment), 0 if
- * it places a segment hanging from the ground (a floating base). */
+/* 1 if DOF j is a joint with a joint moment: between two segments, or of
+ * a segment hinged to the ground without translations (a fixed hub); 0
+ * for the DOFs of a floating base (a ground segment with translations). */
 int swl_chain_dof_is_joint(const swl_chain *c, int j);
 const char *swl_chain_marker_name(const swl_chain *c, int m);
+/* The segment DOF j moves, and a segment's parent (-1: the ground). */
+int swl_chain_dof_segment(const swl_chain *c, int j);
+int swl_chain_segment_parent(const swl_chain *c, int s);
+const char *swl_chain_segment_name(const swl_chain *c, int s);
 /* Index of a segment, marker or DOF by name, or -1. */
 int swl_chain_find_segment(const swl_chain *c, const char *name);
 int swl_chain_find_marker(const swl_chain *c, const char *name);
