@@ -15,5 +15,6 @@
 #include "core/numparse.h"
 #include "core/rng.h"
 #include "core/ode.h"
+#include "core/synth.h"
 
 #endif
