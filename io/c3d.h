@@ -1,0 +1,61 @@
+/*
+ * swinglab io: a reader of C3D motion-capture files (the c3d.org format).
+ *
+ * Handles the header, the parameter section, 16-bit integer and floating
+ * point 3-D point data, the Intel, DEC (VAX) and MIPS processor types
+ * (byte orders; DEC floats are converted from VAX F-floating), POINT:SCALE
+ * (negative: float data; integers are multiplied by |scale|), residuals
+ * (a negative residual word marks the sample invalid), POINT:USED against
+ * longer label lists (LABELS, LABELS2, ...), and files shorter than their
+ * header claims (the complete frames are returned and the missing ones
+ * counted in swl_markers.truncated). Analog data are skipped.
+ *
+ * c3d_parse works on a byte span and never reads outside it. Ownership:
+ * the caller owns the swl_markers, filled here and released with
+ * swl_markers_free(). Nothing blocks except c3d_read's file read.
+ */
+#ifndef SWL_IO_C3D_H
+#define SWL_IO_C3D_H
+
+#include <stddef.h>
+
+#include "core/chain.h"
+
+enum c3d_processor { C3D_INTEL = 1, C3D_DEC = 2, C3D_MIPS = 3 };
+
+typedef struct c3d_info {
+	int processor;        /* enum c3d_processor */
+	int is_float;         /* point data stored as floats */
+	double scale;         /* POINT:SCALE (or the header's) */
+	int header_points;    /* points per frame in the header */
+	int used;             /* POINT:USED, -1 if absent */
+	int labels;           /* labels found (all LABELS* parameters) */
+	int analog_per_frame; /* analog values stored per point frame */
+	int invalid_samples;  /* point samples with a negative residual */
+	int header_frames;    /* frames the header promises */
+} c3d_info;
+
+/* Decode a whole C3D file held in buf[0..len). On success fills *m (and
+ * *info if not NULL) and returns 0. Errors: SWL_ERR_FORMAT (not a C3D
+ * file, unknown processor), SWL_ERR_DATA (corrupt header or parameter
+ * section, data section missing), SWL_ERR_MEM; err receives a message with
+ * the byte offset ("byte 1536: parameter record runs past the section"). */
+int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *info,
+	      char *err, size_t errlen);
+
+/* Read a file and c3d_parse it; errors also SWL_ERR_IO (errno kept). The
+ * message in err names the file. */
+int c3d_read(const char *path, swl_markers *m, c3d_info *info, char *err, size_t errlen);
+
+/* Read a marker file of either format, told apart by its content (TRC
+ * starts with "PathFileType"; C3D has 0x50 as its second byte). *format
+ * (may be NULL) receives "C3D" or "TRC"; info is filled for C3D only.
+ * Returns as c3d_read / trc_read. */
+int c3d_read_any(const char *path, swl_markers *m, c3d_info *info, const char **format,
+		 char *err, size_t errlen);
+
+/* Read a whole file into a new buffer (caller frees). Returns 0 or
+ * SWL_ERR_IO / SWL_ERR_MEM. Shared with the TRC reader. */
+int c3d_slurp(const char *path, unsigned char **buf, size_t *len);
+
+#endif
