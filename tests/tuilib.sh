@@ -1,0 +1,50 @@
+# swinglab interface tests: the real program in a private tmux server at a
+# fixed size. Source after tests/lib.sh. Screens are awaited by polling
+# capture-pane (wait_for), never by fixed sleeps.
+if [ -z "$TMUX_BIN" ] || ! command -v "$TMUX_BIN" >/dev/null 2>&1; then
+	# A missing test dependency fails loudly, never passes with nothing.
+	echo "1..1"
+	echo "not ok 1 - tmux is needed for the interface tests (install tmux, re-run configure)"
+	exit 1
+fi
+# One private server per session (a new session on a server that is still
+# shutting down can fail), all killed at exit.
+tmux_n=0
+tmux_sock="swl-tui-$$-0"
+T() { "$TMUX_BIN" -L "$tmux_sock" -f /dev/null "$@"; }
+tui_new_server() {
+	T kill-server >/dev/null 2>&1
+	tmux_n=$((tmux_n + 1))
+	tmux_sock="swl-tui-$$-$tmux_n"
+}
+trap 'T kill-server >/dev/null 2>&1; rm -rf "$scratch"' EXIT
+# UTF-8 for braille; only LC_CTYPE, as the program itself does.
+tui_env="env TERM=screen LC_ALL= LANG= LC_CTYPE=C.UTF-8 NO_COLOR= XDG_DATA_HOME=$scratch/xdg HOME=$scratch"
+# tui_start SHELL-COMMAND: a new 100x30 session "t" running the command
+# through sh, which then prints the exit status and the terminal modes,
+# so a test can see that the terminal was given back.
+tui_start() {
+	tui_new_server
+	T -u new-session -d -x 100 -y 30 -s t \
+		"$tui_env sh -c '$1; echo \"exit status \$?\"; stty -a > \"$scratch/stty.txt\"; echo STTY-DONE; sleep 600'"
+}
+pane() { T capture-pane -p -t t; }
+pane_has() { pane | grep -qF -- "$1"; }
+pane_lacks() { ! pane | grep -qF -- "$1"; }
+# screen_is TEXT...: wait (10 s at most) until every TEXT is on the pane.
+screen_is() {
+	local s
+	for s in "$@"; do
+		wait_for 10 pane_has "$s" || { diag "waited for '$s'; the pane:"; pane | sed 's/^/# | /'; return 1; }
+	done
+	return 0
+}
+keys() { T send-keys -t t "$@"; }
+# The program's pid: the child of the pane's shell.
+prog_pid() { ps -o pid= --ppid "$(T display -p -t t '#{pane_pid}')" | head -n 1 | tr -d ' '; }
+# The terminal after the program: canonical mode and echo back on.
+stty_sane() {
+	wait_for 10 pane_has STTY-DONE || return 1
+	grep -Eq '(^| )icanon( |$)' "$scratch/stty.txt" && grep -Eq '(^| )echo( |$)' "$scratch/stty.txt" &&
+		[ "$(T display -p -t t '#{alternate_on}')" = 0 ]
+}

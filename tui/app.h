@@ -1,0 +1,175 @@
+/*
+ * swinglab tui: the application context and its one event loop.
+ *
+ * One poll() loop waits on the terminal, a self-pipe for signals (resize,
+ * interrupt, terminate, hang-up) and every descriptor a screen registers
+ * (ports, workers). Key presses become actions through the key table
+ * (keys.h) and go to the current screen, which updates its state and sets
+ * the dirty flag; only the loop draws, at most APP_FPS times a second,
+ * into an off-screen cell grid (plot.h) that it then copies to the
+ * terminal. Screens are const tables of functions (app_screen).
+ *
+ * The terminal is restored on every way out: the normal return, exit(),
+ * the signals above, and fatal signals (SIGSEGV, SIGABRT, ...).
+ *
+ * Ownership: the app owns its screens' states, the grid and the
+ * terminal between app_run's start and its return. No global state except
+ * what signal handlers need (see app.c).
+ */
+#ifndef SWL_TUI_APP_H
+#define SWL_TUI_APP_H
+
+#include <poll.h>
+#include <stddef.h>
+
+#include "tui/plot.h"
+#include "tui/theme.h"
+
+#define APP_FPS 30
+#define APP_MIN_COLS 80
+#define APP_MIN_ROWS 24
+#define APP_MAX_DIRS 8
+#define APP_MAX_FDS 16
+#define APP_STACK 8
+
+enum app_screen_id {
+	APP_SCREEN_START = 0,
+	APP_SCREEN_REPLAY,
+	APP_SCREEN_HELP,
+	APP_SCREEN_SETTINGS,
+	APP_SCREEN_COUNT
+};
+
+typedef struct app app;
+
+/* A screen: a const table of functions. state points to state_size
+ * zeroed bytes that the app allocates once and keeps for the run. */
+typedef struct app_screen {
+	const char *title;
+	unsigned keys;    /* keys.h contexts the screen handles */
+	size_t state_size;
+	/* Called when the screen is pushed, with the argument of app_push.
+	 * Returns 0, or negative to refuse (it should set a message). */
+	int (*enter)(app *a, void *state, const void *arg);
+	/* Called when the screen is popped (may be NULL). */
+	void (*leave)(app *a, void *state);
+	/* Draw into g (the whole terminal; row 0 is the app's title bar). */
+	void (*draw)(app *a, void *state, plot_grid *g);
+	/* Handle an action (keys.h) or, for KEYS_NONE, the raw key ch.
+	 * Returns 1 if handled; unhandled actions fall to the global ones. */
+	int (*key)(app *a, void *state, int action, int ch);
+	/* The terminal changed size (may be NULL). */
+	void (*resize)(app *a, void *state, int rows, int cols);
+	/* Called every frame while app_want_ticks is on (may be NULL). now is
+	 * the monotonic clock in seconds. */
+	void (*tick)(app *a, void *state, double now);
+	/* Text for the right side of the title bar (may be NULL). */
+	const char *(*title_right)(app *a, void *state);
+} app_screen;
+
+typedef struct app_opts {
+	double speed;          /* replay speed at start (1) */
+	long frames;           /* exit after this many redraws; 0: never */
+	int ascii;             /* ASCII only, no braille or box characters */
+	int color;             /* 0 for --no-color */
+	const char *replay;    /* open this recording at start (NULL: none) */
+	const char *dirs[APP_MAX_DIRS]; /* recordings folders to list */
+	int n_dirs;
+} app_opts;
+
+/* Settings the user changes on the settings screen. */
+enum app_angle_unit { APP_DEG = 0, APP_RAD };
+typedef struct app_settings {
+	int angle_unit;   /* enum app_angle_unit for angles and rates */
+	int plot_style;   /* enum plot_style */
+	int color;        /* colours on (if the terminal and NO_COLOR allow) */
+} app_settings;
+
+typedef void (*app_fd_fn)(app *a, void *user, short revents);
+
+struct app {
+	app_opts opt;
+	app_settings set;
+	theme th;
+	int rows, cols;
+	int quit;               /* set to leave the loop */
+	int exit_status;
+	int dirty;              /* something changed: draw at the next frame */
+	long frames;            /* redraws so far */
+	int ticks[APP_SCREEN_COUNT]; /* which screens want ticks */
+	const app_screen *screens[APP_SCREEN_COUNT];
+	void *state[APP_SCREEN_COUNT];
+	int stack[APP_STACK];
+	int depth;
+	plot_grid *grid;
+	int sig_pipe[2];
+	double next_frame;      /* earliest time of the next draw */
+	char msg[200];          /* transient message on the status line */
+	double msg_until;
+	/* A yes/no question over the screen. */
+	char confirm[160];
+	void (*confirm_yes)(app *a);
+	struct pollfd pfd[APP_MAX_FDS];
+	app_fd_fn fd_fn[APP_MAX_FDS];
+	void *fd_user[APP_MAX_FDS];
+	int n_fds;              /* registered descriptors (beyond tty, pipe) */
+};
+
+/* The screens (one per screen_*.c). */
+extern const app_screen screen_start;
+extern const app_screen screen_replay;
+extern const app_screen screen_help;
+extern const app_screen screen_settings;
+
+/* Set up the terminal and the screens, run the loop until quit, restore
+ * the terminal. Blocks until the user quits. Returns the exit status (0,
+ * 1 when a start-up file could not be opened, 128+N after signal N). */
+int app_run(const app_opts *opt);
+
+/* Push screen id with an argument for its enter(). Returns 0 or the
+ * negative value enter() returned. */
+int app_push(app *a, int id, const void *arg);
+/* Pop the current screen (quit when it is the last one). */
+void app_pop(app *a);
+/* The id of the screen under the current one, or -1. */
+int app_below(const app *a);
+
+/* Draw at the next frame. */
+void app_dirty(app *a);
+/* Ask for tick() calls every frame (on = 1) or stop them. */
+void app_want_ticks(app *a, int on);
+/* A message on the status line for a few seconds (printf-style). */
+void app_message(app *a, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 2, 3)))
+#endif
+	;
+/* Ask a yes/no question; yes() runs on yes. */
+void app_ask(app *a, const char *question, void (*yes)(app *a));
+
+/* Register fd for poll() with events; fn runs when it is ready. Returns 0
+ * or -1 when the table is full. Remove with app_fd_remove. */
+int app_fd_add(app *a, int fd, short events, app_fd_fn fn, void *user);
+void app_fd_remove(app *a, int fd);
+
+/* Monotonic clock in seconds. */
+double app_now(void);
+
+/* Drawing helpers for screens, on the off-screen grid. */
+void app_fill_row(plot_grid *g, int y, int role);
+/* The status line (last row) with text on the left. */
+void app_status(app *a, plot_grid *g, const char *text);
+/* A key hint "KEY label" pair at x in row y; returns the next x. */
+int app_hint(plot_grid *g, int x, int y, const char *key, const char *label);
+/* printf into the grid at (x, y), clipped to max_w cells (<= 0: edge). */
+int app_printf(plot_grid *g, int x, int y, int max_w, int role, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 6, 7)))
+#endif
+	;
+/* Plot style in use (ASCII when --ascii or no UTF-8 locale). */
+int app_plot_style(const app *a);
+/* Draw the "terminal too small" screen into g (exposed for tests). */
+void app_draw_too_small(plot_grid *g, int rows, int cols);
+
+#endif

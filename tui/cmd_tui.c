@@ -1,0 +1,173 @@
+/* swinglab tui / swinglab replay FILE: the terminal interface (app.h). */
+#include <config.h>
+
+#include <libgen.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "tui/app.h"
+#include "tui/commands.h"
+#include "tui/opts.h"
+
+struct dirs {
+	char buf[APP_MAX_DIRS][PATH_MAX];
+	int n;
+};
+
+static void usage(FILE *fp, const char *cmd)
+{
+	if (strcmp(cmd, "replay") == 0)
+		fprintf(fp, "usage: swinglab replay FILE [OPTIONS]\n\n"
+			    "The interface opened on the recording FILE (.swrec).\n\n");
+	else
+		fprintf(fp, "usage: swinglab [tui] [OPTIONS]\n\n"
+			    "The terminal interface: the recordings, replay, settings.\n\n");
+	fprintf(fp, "options:\n"
+		    "  --recordings DIR  list the recordings in DIR (repeatable; replaces the\n"
+		    "                    default folders: recordings/ next to the program and\n"
+		    "                    $XDG_DATA_HOME/swinglab, else ~/.local/share/swinglab)\n"
+		    "  --speed X         replay speed at start, 0.01..1000 (default 1)\n"
+		    "  --frames N        exit after N redraws (for tests and timing)\n"
+		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
+		    "  --no-color        no colours (also when NO_COLOR is set)\n"
+		    "  -h, --help        this help\n"
+		    "\nKeys: ? or F1 in the interface shows every key.\n");
+}
+
+static void add_dir(struct dirs *d, const char *path)
+{
+	if (d->n >= APP_MAX_DIRS || !path || !*path)
+		return;
+	for (int i = 0; i < d->n; i++)
+		if (strcmp(d->buf[i], path) == 0)
+			return;
+	snprintf(d->buf[d->n++], PATH_MAX, "%s", path);
+}
+
+/* The default folders: recordings/ of the source tree (when the build
+ * says where it is), next to the program and in the installed data
+ * folder, then the user's own folder. Only folders that exist are listed,
+ * except the user's folder, which is where new recordings go. */
+static void default_dirs(struct dirs *d)
+{
+	char exe[PATH_MAX], path[PATH_MAX];
+	struct stat st;
+#ifdef SWL_SRCDIR
+	snprintf(path, sizeof path, "%s/recordings", SWL_SRCDIR);
+	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+		add_dir(d, path);
+#endif
+	ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	if (n > 0) {
+		exe[n] = '\0';
+		char *dir = dirname(exe);
+		const char *const rel[] = {"recordings", "../share/swinglab/recordings"};
+		for (size_t i = 0; i < sizeof rel / sizeof rel[0]; i++) {
+			char real[PATH_MAX];
+			snprintf(path, sizeof path, "%s/%s", dir, rel[i]);
+			if (stat(path, &st) == 0 && S_ISDIR(st.st_mode) && realpath(path, real))
+				add_dir(d, real);
+		}
+	}
+	const char *xdg = getenv("XDG_DATA_HOME");
+	const char *home = getenv("HOME");
+	if (xdg && *xdg)
+		snprintf(path, sizeof path, "%s/swinglab", xdg);
+	else if (home && *home)
+		snprintf(path, sizeof path, "%s/.local/share/swinglab", home);
+	else
+		return;
+	add_dir(d, path);
+}
+
+static int run(int argc, char **argv, int replay)
+{
+	const char *cmd = replay ? "replay" : "tui";
+	app_opts opt;
+	memset(&opt, 0, sizeof opt);
+	opt.speed = 1.0;
+	opt.color = 1;
+	struct dirs *d = calloc(1, sizeof *d);
+	if (!d) {
+		fprintf(stderr, "swinglab %s: out of memory\n", cmd);
+		return 1;
+	}
+	int status = 2;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+		if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+			usage(stdout, cmd);
+			status = 0;
+			goto out;
+		} else if (strcmp(a, "--ascii") == 0) {
+			opt.ascii = 1;
+		} else if (strcmp(a, "--no-color") == 0 || strcmp(a, "--no-colour") == 0) {
+			opt.color = 0;
+		} else if (strcmp(a, "--speed") == 0 || strcmp(a, "--frames") == 0 ||
+			   strcmp(a, "--recordings") == 0) {
+			if (!val) {
+				opts_usage_error(cmd, "%s needs a value", a);
+				usage(stderr, cmd);
+				goto out;
+			}
+			i++;
+			if (strcmp(a, "--speed") == 0) {
+				if (opts_double(cmd, a, val, 0.01, 1000, &opt.speed) != 0)
+					goto out;
+			} else if (strcmp(a, "--frames") == 0) {
+				if (opts_long(cmd, a, val, 1, 1000000000L, &opt.frames) != 0)
+					goto out;
+			} else {
+				if (d->n >= APP_MAX_DIRS) {
+					opts_usage_error(cmd, "at most %d --recordings folders", APP_MAX_DIRS);
+					goto out;
+				}
+				add_dir(d, val);
+			}
+		} else if (a[0] == '-' && a[1]) {
+			opts_usage_error(cmd, "unknown option '%s'", a);
+			usage(stderr, cmd);
+			goto out;
+		} else if (replay && !opt.replay) {
+			opt.replay = a;
+		} else {
+			opts_usage_error(cmd, "unexpected argument '%s'", a);
+			usage(stderr, cmd);
+			goto out;
+		}
+	}
+	if (replay && !opt.replay) {
+		opts_usage_error(cmd, "which recording? (swinglab replay FILE)");
+		usage(stderr, cmd);
+		goto out;
+	}
+	if (opt.replay && access(opt.replay, R_OK) != 0) {
+		fprintf(stderr, "swinglab replay: %s: cannot read the file\n", opt.replay);
+		status = 1;
+		goto out;
+	}
+	if (d->n == 0)
+		default_dirs(d);
+	for (int i = 0; i < d->n; i++)
+		opt.dirs[i] = d->buf[i];
+	opt.n_dirs = d->n;
+	status = app_run(&opt);
+out:
+	free(d);
+	return status;
+}
+
+int cmd_tui(int argc, char **argv)
+{
+	return run(argc, argv, 0);
+}
+
+int cmd_replay(int argc, char **argv)
+{
+	return run(argc, argv, 1);
+}

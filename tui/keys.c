@@ -1,0 +1,138 @@
+/* swinglab tui: the one key-binding table (see keys.h). */
+#include <config.h>
+
+#include <curses.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "tui/keys.h"
+
+#define G KEYS_CTX_GLOBAL
+#define L KEYS_CTX_LIST
+#define ST KEYS_CTX_START
+#define R KEYS_CTX_REPLAY
+#define SE KEYS_CTX_SETTINGS
+#define C KEYS_CTX_CONFIRM
+
+/* Screen rows first, then shared lists, then global keys: keys_lookup
+ * takes the first match, so a screen may rebind a global key. */
+static const keys_binding table[] = {
+	{'y', "y", C, KEYS_YES, "yes"},
+	{'\n', "Enter", C, KEYS_YES, "yes"},
+	{'n', "n", C, KEYS_NO, "no"},
+	{27, "Esc", C, KEYS_NO, "no"},
+	{'q', "q", C, KEYS_NO, "no"},
+
+	{'r', "r", ST, KEYS_RESCAN, "look for recordings again"},
+
+	{' ', "Space", R, KEYS_PLAY, "play / pause"},
+	{KEY_RIGHT, "Right", R, KEYS_STEP_FWD, "one sample forward (pauses)"},
+	{'l', "l", R, KEYS_STEP_FWD, "one sample forward (pauses)"},
+	{KEY_LEFT, "Left", R, KEYS_STEP_BACK, "one sample back (pauses)"},
+	{'h', "h", R, KEYS_STEP_BACK, "one sample back (pauses)"},
+	{KEY_NPAGE, "PgDn", R, KEYS_JUMP_FWD, "one second forward"},
+	{KEY_PPAGE, "PgUp", R, KEYS_JUMP_BACK, "one second back"},
+	{'+', "+", R, KEYS_FASTER, "play faster (up to 8x)"},
+	{']', "]", R, KEYS_FASTER, "play faster (up to 8x)"},
+	{'-', "-", R, KEYS_SLOWER, "play slower (down to 0.1x)"},
+	{'[', "[", R, KEYS_SLOWER, "play slower (down to 0.1x)"},
+	{'n', "n", R, KEYS_NEXT_EVENT, "jump to the next event"},
+	{'p', "p", R, KEYS_PREV_EVENT, "jump to the previous event"},
+	{KEY_HOME, "Home", R, KEYS_START_OF, "go to the start"},
+	{KEY_END, "End", R, KEYS_END_OF, "go to the end"},
+	{'z', "z", R, KEYS_ZOOM_IN, "shorter plot window (zoom in)"},
+	{'Z', "Z", R, KEYS_ZOOM_OUT, "longer plot window (zoom out)"},
+	{'c', "c", R, KEYS_CHANNEL, "plot angular speed / acceleration / field"},
+	{'\t', "Tab", R, KEYS_NEXT_NODE, "next node in the readout"},
+
+	{KEY_RIGHT, "Right", SE, KEYS_VALUE_UP, "next value"},
+	{'l', "l", SE, KEYS_VALUE_UP, "next value"},
+	{'\n', "Enter", SE, KEYS_VALUE_UP, "next value"},
+	{' ', "Space", SE, KEYS_VALUE_UP, "next value"},
+	{KEY_LEFT, "Left", SE, KEYS_VALUE_DOWN, "previous value"},
+	{'h', "h", SE, KEYS_VALUE_DOWN, "previous value"},
+
+	{KEY_UP, "Up", L, KEYS_UP, "move up"},
+	{'k', "k", L, KEYS_UP, "move up"},
+	{KEY_DOWN, "Down", L, KEYS_DOWN, "move down"},
+	{'j', "j", L, KEYS_DOWN, "move down"},
+	{KEY_PPAGE, "PgUp", L, KEYS_PAGE_UP, "page up"},
+	{KEY_NPAGE, "PgDn", L, KEYS_PAGE_DOWN, "page down"},
+	{KEY_HOME, "Home", L, KEYS_FIRST, "first item"},
+	{'g', "g", L, KEYS_FIRST, "first item"},
+	{KEY_END, "End", L, KEYS_LAST, "last item"},
+	{'G', "G", L, KEYS_LAST, "last item"},
+	{'\n', "Enter", L, KEYS_OPEN, "open the selected item"},
+	{KEY_ENTER, "Enter", L, KEYS_OPEN, "open the selected item"},
+	{KEY_RIGHT, "Right", L, KEYS_OPEN, "open the selected item"},
+
+	{'?', "?", G, KEYS_HELP, "this help"},
+	{KEY_F(1), "F1", G, KEYS_HELP, "this help"},
+	{'o', "o", G, KEYS_SETTINGS, "settings: units, plots, colours"},
+	{KEY_F(2), "F2", G, KEYS_SETTINGS, "settings: units, plots, colours"},
+	{'q', "q", G, KEYS_QUIT, "back; quit from the start screen"},
+	{27, "Esc", G, KEYS_QUIT, "back; quit from the start screen"},
+	{12, "Ctrl-L", G, KEYS_REDRAW, "redraw the screen"},
+};
+
+#define N_KEYS ((int)(sizeof table / sizeof table[0]))
+
+int keys_lookup(unsigned ctx_mask, int key)
+{
+	for (int i = 0; i < N_KEYS; i++)
+		if (table[i].key == key && (table[i].ctx & ctx_mask))
+			return table[i].action;
+	return KEYS_NONE;
+}
+
+const keys_binding *keys_get(int i)
+{
+	return i >= 0 && i < N_KEYS ? &table[i] : NULL;
+}
+
+const char *keys_help_of(unsigned ctx, int action)
+{
+	for (int i = 0; i < N_KEYS; i++)
+		if (table[i].action == action && (table[i].ctx & ctx))
+			return table[i].help;
+	return NULL;
+}
+
+char *keys_names(unsigned ctx, int action, char *buf, int len)
+{
+	int o = 0;
+	buf[0] = '\0';
+	for (int i = 0; i < N_KEYS; i++) {
+		if (table[i].action != action || !(table[i].ctx & ctx))
+			continue;
+		/* Two codes may share a name (Enter): list it once. */
+		int dup = 0;
+		for (int j = 0; j < i; j++)
+			if (table[j].action == action && (table[j].ctx & ctx) &&
+			    strcmp(table[j].name, table[i].name) == 0)
+				dup = 1;
+		if (dup)
+			continue;
+		int k = snprintf(buf + o, (size_t)(len - o), "%s%s", o ? " " : "", table[i].name);
+		if (k < 0 || k >= len - o)
+			break;
+		o += k;
+	}
+	return buf;
+}
+
+const char *keys_context_name(unsigned ctx)
+{
+	switch (ctx) {
+	case KEYS_CTX_GLOBAL: return "Everywhere";
+	case KEYS_CTX_LIST: return "Lists";
+	case KEYS_CTX_START: return "Start";
+	case KEYS_CTX_REPLAY: return "Replay";
+	case KEYS_CTX_SETTINGS: return "Settings";
+	case KEYS_CTX_HELP: return "Help";
+	case KEYS_CTX_CONFIRM: return "Questions";
+	case KEYS_CTX_SIMULATE: return "Simulate";
+	case KEYS_CTX_LIVE: return "Live";
+	default: return "?";
+	}
+}

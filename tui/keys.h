@@ -1,0 +1,90 @@
+/*
+ * swinglab tui: the one key-binding table.
+ *
+ * Every key the interface reacts to is a row of one const table: the key,
+ * the name shown in the help, the contexts (screens) where it applies, the
+ * action it triggers and one line of help. Dispatch (keys_lookup) and the
+ * help screen (keys_get) both read this table, so the help cannot drift
+ * from what the keys do. A screen that is not built is not in the table.
+ *
+ * Ownership: the table is static and const; nothing allocates or blocks.
+ */
+#ifndef SWL_TUI_KEYS_H
+#define SWL_TUI_KEYS_H
+
+/* Contexts: a screen handles the keys of its own context plus the shared
+ * ones it lists (KEYS_CTX_LIST for any screen with a selectable list). */
+enum keys_context {
+	KEYS_CTX_GLOBAL   = 1u << 0,
+	KEYS_CTX_LIST     = 1u << 1,
+	KEYS_CTX_START    = 1u << 2,
+	KEYS_CTX_REPLAY   = 1u << 3,
+	KEYS_CTX_SETTINGS = 1u << 4,
+	KEYS_CTX_HELP     = 1u << 5,
+	KEYS_CTX_CONFIRM  = 1u << 6,
+	KEYS_CTX_SIMULATE = 1u << 7,
+	KEYS_CTX_LIVE     = 1u << 8,
+};
+
+enum keys_action {
+	KEYS_NONE = 0,
+	KEYS_QUIT,        /* back out; quit from the first screen */
+	KEYS_HELP,
+	KEYS_SETTINGS,
+	KEYS_REDRAW,
+	KEYS_UP,
+	KEYS_DOWN,
+	KEYS_PAGE_UP,
+	KEYS_PAGE_DOWN,
+	KEYS_FIRST,
+	KEYS_LAST,
+	KEYS_OPEN,        /* open the selected item */
+	KEYS_RESCAN,      /* look for ports and recordings again */
+	KEYS_PLAY,        /* play / pause */
+	KEYS_STEP_FWD,    /* one sample forward */
+	KEYS_STEP_BACK,
+	KEYS_JUMP_FWD,    /* one second forward */
+	KEYS_JUMP_BACK,
+	KEYS_FASTER,
+	KEYS_SLOWER,
+	KEYS_NEXT_EVENT,
+	KEYS_PREV_EVENT,
+	KEYS_START_OF,    /* to the start of the recording */
+	KEYS_END_OF,
+	KEYS_ZOOM_IN,
+	KEYS_ZOOM_OUT,
+	KEYS_CHANNEL,     /* cycle the plotted quantity */
+	KEYS_NEXT_NODE,   /* cycle the node whose numbers are shown */
+	KEYS_VALUE_UP,    /* settings and forms: next value */
+	KEYS_VALUE_DOWN,
+	KEYS_YES,
+	KEYS_NO,
+	KEYS_ACTION_COUNT
+};
+
+typedef struct keys_binding {
+	int key;            /* curses key code or character */
+	const char *name;   /* as shown in the help: "q", "Space", "F1" */
+	unsigned ctx;       /* enum keys_context bits */
+	int action;         /* enum keys_action */
+	const char *help;   /* one line */
+} keys_binding;
+
+/* The action bound to key in any of the contexts of ctx_mask, searching
+ * the screen's own rows before shared and global ones; KEYS_NONE if none. */
+int keys_lookup(unsigned ctx_mask, int key);
+
+/* Row i of the table (NULL past the end), for the help screen. */
+const keys_binding *keys_get(int i);
+
+/* The help text of the first row with this action in ctx (NULL if none). */
+const char *keys_help_of(unsigned ctx, int action);
+
+/* All key names bound to action in ctx, joined by spaces, into buf.
+ * Returns buf ("" when none). */
+char *keys_names(unsigned ctx, int action, char *buf, int len);
+
+/* Heading for a context bit in the help ("Replay"). */
+const char *keys_context_name(unsigned ctx);
+
+#endif

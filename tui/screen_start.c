@@ -1,0 +1,289 @@
+/* swinglab tui: the start screen. What a new user sees first, with or
+ * without hardware: the recordings in the bundled recordings/ folder and
+ * in the user's folder, each with what its header says, and the way to
+ * the settings. Enter opens the selected item. */
+#include <config.h>
+
+#include <dirent.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "io/recording.h"
+#include "tui/app.h"
+#include "tui/keys.h"
+
+#define START_MAX_ITEMS 400
+
+enum item_kind { ITEM_RECORDING, ITEM_SETTINGS, ITEM_HELP };
+
+struct item {
+	int kind;
+	int dir;              /* index into opt.dirs for recordings */
+	char path[PATH_MAX];
+	char name[64];
+	char detail[96];      /* rate, nodes, size: from the header */
+};
+
+struct start_state {
+	struct item *items;
+	int n_items;
+	int n_recordings;
+	int dir_count[APP_MAX_DIRS];
+	int sel, top, page;
+	int scanned;
+};
+
+static int cmp_item(const void *pa, const void *pb)
+{
+	const struct item *a = pa, *b = pb;
+	if (a->dir != b->dir)
+		return a->dir - b->dir;
+	return strcmp(a->name, b->name);
+}
+
+static void describe(struct item *it, off_t size)
+{
+	recording_reader *r;
+	char err[RECORDING_MSG_LEN];
+	double kib = (double)size / 1024.0;
+	if (recording_open(it->path, 0, &r, err, sizeof err) != 0) {
+		snprintf(it->detail, sizeof it->detail, "not readable: %.60s", err);
+		return;
+	}
+	const swl_session *s = recording_session(r);
+	char places[48] = "";
+	size_t o = 0;
+	for (int i = 0; i < s->n_nodes && o + 12 < sizeof places; i++) {
+		int k = snprintf(places + o, sizeof places - o, "%s%s", i ? "," : "",
+				 swl_placement_name(s->nodes[i].placement));
+		if (k < 0)
+			break;
+		o += (size_t)k;
+	}
+	snprintf(it->detail, sizeof it->detail, "%6.0f Hz  %d node%s  %7.0f KiB  %s",
+		 s->rate_hz, s->n_nodes, s->n_nodes == 1 ? " " : "s", kib, places);
+	recording_close(r);
+}
+
+static int already_listed(const struct start_state *s, const char *real)
+{
+	for (int i = 0; i < s->n_items; i++)
+		if (strcmp(s->items[i].path, real) == 0)
+			return 1;
+	return 0;
+}
+
+static void scan_dir(struct start_state *s, int d, const char *dir)
+{
+	DIR *dp = opendir(dir);
+	if (!dp)
+		return;
+	struct dirent *e;
+	while ((e = readdir(dp)) && s->n_items < START_MAX_ITEMS - 2) {
+		size_t len = strlen(e->d_name);
+		if (len < 7 || strcmp(e->d_name + len - 6, ".swrec") != 0)
+			continue;
+		char full[PATH_MAX], real[PATH_MAX];
+		if (snprintf(full, sizeof full, "%s/%s", dir, e->d_name) >= (int)sizeof full)
+			continue;
+		struct stat st;
+		if (stat(full, &st) != 0 || !S_ISREG(st.st_mode))
+			continue;
+		if (!realpath(full, real) || already_listed(s, real))
+			continue;
+		struct item *it = &s->items[s->n_items++];
+		memset(it, 0, sizeof *it);
+		it->kind = ITEM_RECORDING;
+		it->dir = d;
+		snprintf(it->path, sizeof it->path, "%s", real);
+		snprintf(it->name, sizeof it->name, "%.*s", (int)(len - 6), e->d_name);
+		describe(it, st.st_size);
+		s->dir_count[d]++;
+	}
+	closedir(dp);
+}
+
+static void scan(app *a, struct start_state *s)
+{
+	s->n_items = 0;
+	memset(s->dir_count, 0, sizeof s->dir_count);
+	for (int d = 0; d < a->opt.n_dirs; d++)
+		scan_dir(s, d, a->opt.dirs[d]);
+	qsort(s->items, (size_t)s->n_items, sizeof s->items[0], cmp_item);
+	s->n_recordings = s->n_items;
+	struct item *it = &s->items[s->n_items++];
+	memset(it, 0, sizeof *it);
+	it->kind = ITEM_SETTINGS;
+	snprintf(it->name, sizeof it->name, "Settings");
+	snprintf(it->detail, sizeof it->detail, "units, plot style, colours");
+	it = &s->items[s->n_items++];
+	memset(it, 0, sizeof *it);
+	it->kind = ITEM_HELP;
+	snprintf(it->name, sizeof it->name, "Help");
+	snprintf(it->detail, sizeof it->detail, "every key of every screen");
+	if (s->sel >= s->n_items)
+		s->sel = s->n_items - 1;
+	s->scanned = 1;
+}
+
+static int start_enter(app *a, void *state, const void *arg)
+{
+	(void)arg;
+	struct start_state *s = state;
+	if (!s->items) {
+		s->items = calloc(START_MAX_ITEMS, sizeof *s->items);
+		if (!s->items)
+			return -1;
+	}
+	scan(a, s);
+	return 0;
+}
+
+static void start_leave(app *a, void *state)
+{
+	(void)a;
+	struct start_state *s = state;
+	free(s->items);
+	s->items = NULL;
+	s->n_items = 0;
+}
+
+/* Lines of the list: a heading per folder, then its recordings; then the
+ * other entries. Line i maps to an item or to a heading (-1 - dir). */
+static int list_lines(const app *a, const struct start_state *s, int *map, int max)
+{
+	int n = 0, it = 0;
+	for (int d = 0; d < a->opt.n_dirs && n < max; d++) {
+		map[n++] = -1 - d;
+		while (it < s->n_recordings && s->items[it].dir == d && n < max)
+			map[n++] = it++;
+		if (s->dir_count[d] == 0 && n < max)
+			map[n++] = -100 - d; /* "no recordings here" */
+	}
+	if (n < max)
+		map[n++] = -1000; /* blank line */
+	for (; it < s->n_items && n < max; it++)
+		map[n++] = it;
+	return n;
+}
+
+static void start_draw(app *a, void *state, plot_grid *g)
+{
+	struct start_state *s = state;
+	int map[START_MAX_ITEMS + 2 * APP_MAX_DIRS + 4];
+	int n = list_lines(a, s, map, (int)(sizeof map / sizeof map[0]));
+	int y0 = 2, rows = g->h - 4;
+	s->page = rows;
+	/* Keep the selected item's line on the page. */
+	int sel_line = 0;
+	for (int i = 0; i < n; i++)
+		if (map[i] == s->sel)
+			sel_line = i;
+	if (sel_line < s->top)
+		s->top = sel_line > 0 && map[sel_line - 1] < 0 ? sel_line - 1 : sel_line;
+	if (sel_line >= s->top + rows)
+		s->top = sel_line - rows + 1;
+	for (int i = s->top; i < n && i - s->top < rows; i++) {
+		int y = y0 + i - s->top;
+		int m = map[i];
+		if (m <= -1000)
+			continue;
+		if (m <= -100) {
+			plot_text(g, 4, y, g->w - 6, "(no recordings here)", THEME_DIM);
+			continue;
+		}
+		if (m < 0) {
+			int d = -1 - m;
+			int x = plot_text(g, 1, y, 0, "Recordings in ", THEME_HEADING) + 1;
+			plot_text(g, x, y, g->w - x - 1, a->opt.dirs[d], THEME_HEADING);
+			continue;
+		}
+		const struct item *it = &s->items[m];
+		int role = m == s->sel ? THEME_SELECT : THEME_NORMAL;
+		if (m == s->sel)
+			app_fill_row(g, y, role);
+		plot_text(g, 1, y, 2, m == s->sel ? ">" : " ", role);
+		plot_text(g, 3, y, 36, it->name, role);
+		plot_text(g, 40, y, g->w - 41, it->detail,
+			  m == s->sel ? role : it->kind == ITEM_RECORDING ? THEME_NORMAL : THEME_DIM);
+	}
+	char st[160];
+	if (s->n_recordings == 0)
+		snprintf(st, sizeof st, "No recordings found; put .swrec files in %s",
+			 a->opt.n_dirs > 0 ? a->opt.dirs[a->opt.n_dirs - 1] : "a recordings folder");
+	else
+		snprintf(st, sizeof st, "%d recording%s", s->n_recordings, s->n_recordings == 1 ? "" : "s");
+	plot_text(g, 1, g->h - 2, g->w - 2, st, THEME_DIM);
+	app_fill_row(g, g->h - 1, THEME_STATUS);
+	int x = 1;
+	x = app_hint(g, x, g->h - 1, "Enter", "open");
+	x = app_hint(g, x, g->h - 1, "Up/Down", "choose");
+	x = app_hint(g, x, g->h - 1, "r", "rescan");
+	x = app_hint(g, x, g->h - 1, "o", "settings");
+	x = app_hint(g, x, g->h - 1, "?", "help");
+	app_hint(g, x, g->h - 1, "q", "quit");
+}
+
+static int start_key(app *a, void *state, int action, int ch)
+{
+	(void)ch;
+	struct start_state *s = state;
+	switch (action) {
+	case KEYS_UP: if (s->sel > 0) s->sel--; break;
+	case KEYS_DOWN: if (s->sel < s->n_items - 1) s->sel++; break;
+	case KEYS_PAGE_UP: s->sel -= s->page > 1 ? s->page - 1 : 1; break;
+	case KEYS_PAGE_DOWN: s->sel += s->page > 1 ? s->page - 1 : 1; break;
+	case KEYS_FIRST: s->sel = 0; break;
+	case KEYS_LAST: s->sel = s->n_items - 1; break;
+	case KEYS_RESCAN:
+		scan(a, s);
+		app_message(a, "found %d recording%s", s->n_recordings, s->n_recordings == 1 ? "" : "s");
+		break;
+	case KEYS_OPEN:
+		if (s->sel < 0 || s->sel >= s->n_items)
+			break;
+		switch (s->items[s->sel].kind) {
+		case ITEM_RECORDING:
+			app_push(a, APP_SCREEN_REPLAY, s->items[s->sel].path);
+			break;
+		case ITEM_SETTINGS:
+			app_push(a, APP_SCREEN_SETTINGS, NULL);
+			break;
+		case ITEM_HELP:
+			app_push(a, APP_SCREEN_HELP, NULL);
+			break;
+		}
+		break;
+	default:
+		return 0;
+	}
+	if (s->sel >= s->n_items)
+		s->sel = s->n_items - 1;
+	if (s->sel < 0)
+		s->sel = 0;
+	app_dirty(a);
+	return 1;
+}
+
+static void start_resize(app *a, void *state, int rows, int cols)
+{
+	(void)a;
+	(void)rows;
+	(void)cols;
+	struct start_state *s = state;
+	s->top = 0;
+}
+
+const app_screen screen_start = {
+	.title = "Start",
+	.keys = KEYS_CTX_START | KEYS_CTX_LIST,
+	.state_size = sizeof(struct start_state),
+	.enter = start_enter,
+	.leave = start_leave,
+	.draw = start_draw,
+	.key = start_key,
+	.resize = start_resize,
+};
