@@ -246,7 +246,9 @@ int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *in
 		scale = param_num(c, p, 0);
 	if ((p = find_param(c, "POINT", "RATE")) && p->count >= 1 && p->type == 4)
 		rate = param_num(c, p, 0);
-	if ((p = find_param(c, "POINT", "DATA_START")) && p->count >= 1 && p->type == 2) {
+	/* the header's data pointer rules; POINT:DATA_START only stands in
+	 * for a header that has none */
+	if (dstart < 2 && (p = find_param(c, "POINT", "DATA_START")) && p->count >= 1 && p->type == 2) {
 		double v = param_num(c, p, 0);
 		if (v >= 1)
 			dstart = (size_t)(uint16_t)(int)v;

@@ -1,0 +1,303 @@
+/* Unit tests of io/c3d and io/trc: the six binary variants of the c3d.org
+ * sample trial decode to the same numbers; truncated and corrupt copies
+ * (made here from the real bytes, in buffers of their exact length so that
+ * a sanitizer sees any read past the end) give clear errors or flagged
+ * truncation; TRC writes and reads back exactly. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/chain.h"
+#include "core/error.h"
+#include "core/rng.h"
+#include "io/c3d.h"
+#include "io/trc.h"
+#include "tests/testutil.h"
+
+static const char *const variants[6] = {"Eb015pi", "Eb015si", "Eb015vi", "Eb015pr", "Eb015sr", "Eb015vr"};
+
+static unsigned char *load(const char *name, size_t *len)
+{
+	char path[512];
+	snprintf(path, sizeof path, "%s/c3d/%s.c3d", SHARED_DATA, name);
+	unsigned char *b = NULL;
+	ck_assert_msg(c3d_slurp(path, &b, len) == 0, "cannot read %s", path);
+	return b;
+}
+
+static void read_variant(int v, swl_markers *m, c3d_info *info)
+{
+	size_t len;
+	unsigned char *b = load(variants[v], &len);
+	char err[200];
+	int rc = c3d_parse(b, len, m, info, err, sizeof err);
+	ck_assert_msg(rc == 0, "%s: %s", variants[v], err);
+	free(b);
+}
+
+START_TEST(variant_decodes)
+{
+	swl_markers m;
+	c3d_info info;
+	read_variant(_i, &m, &info);
+	ck_assert_int_eq(info.processor, _i % 3 == 0 ? C3D_INTEL : _i % 3 == 1 ? C3D_MIPS : C3D_DEC);
+	ck_assert_int_eq(info.is_float, _i >= 3);
+	ck_assert_int_eq(m.n_points, 26);
+	ck_assert_int_eq(m.n_frames, 450);
+	ck_assert_int_eq(m.truncated, 0);
+	ck_assert_int_eq(m.first_frame, 1);
+	ck_assert_double_eq_tol(m.rate, 50.0, 1e-9);
+	ck_assert_double_eq_tol(fabs(info.scale), 1.0 / 12.0, 1e-7);
+	ck_assert_str_eq(m.units, "mm");
+	/* POINT:USED (26) is shorter than the label list (48 names) */
+	ck_assert_int_eq(info.used, 26);
+	ck_assert_int_gt(info.labels, m.n_points);
+	ck_assert_str_eq(m.labels[0], "RFT1");
+	ck_assert_str_eq(m.labels[25], "pv4");
+	ck_assert_int_gt(info.invalid_samples, 0);
+	/* first sample of RFT1, in mm */
+	ck_assert(m.valid[0]);
+	ck_assert_double_eq_tol(m.xyz[0], 248.583, 0.01);
+	ck_assert_double_eq_tol(m.xyz[1], 226.833, 0.01);
+	ck_assert_double_eq_tol(m.xyz[2], 37.417, 0.01);
+	swl_markers_free(&m);
+}
+END_TEST
+
+START_TEST(variants_identical)
+{
+	swl_markers m[6];
+	c3d_info info[6];
+	for (int v = 0; v < 6; v++)
+		read_variant(v, &m[v], &info[v]);
+	double res = fabs(info[0].scale);
+	size_t ns = (size_t)m[0].n_points * (size_t)m[0].n_frames;
+	for (int v = 1; v < 6; v++) {
+		ck_assert_int_eq(m[v].n_points, m[0].n_points);
+		ck_assert_int_eq(m[v].n_frames, m[0].n_frames);
+		for (int k = 0; k < m[0].n_points; k++)
+			ck_assert_str_eq(m[v].labels[k], m[0].labels[k]);
+		int ref = v < 3 ? 0 : 3; /* same number type: exactly equal */
+		for (size_t i = 0; i < ns; i++) {
+			ck_assert_int_eq(m[v].valid[i], m[0].valid[i]);
+			if (!m[v].valid[i])
+				continue;
+			for (int c = 0; c < 3; c++) {
+				double a = m[v].xyz[3 * i + c];
+				ck_assert_msg(a == m[ref].xyz[3 * i + c], "%s sample %zu differs from %s",
+					      variants[v], i, variants[ref]);
+				/* integers are float values rounded to the scale's grid */
+				ck_assert_msg(fabs(a - m[0].xyz[3 * i + c]) <= 0.5 * res + 1e-3,
+					      "%s sample %zu: %g vs %g", variants[v], i, a, m[0].xyz[3 * i + c]);
+			}
+		}
+	}
+	for (int v = 0; v < 6; v++)
+		swl_markers_free(&m[v]);
+}
+END_TEST
+
+/* a copy of the first n bytes in a buffer of exactly n bytes */
+static unsigned char *cut(const unsigned char *b, size_t n)
+{
+	unsigned char *c = malloc(n ? n : 1);
+	memcpy(c, b, n);
+	return c;
+}
+
+START_TEST(truncated_files)
+{
+	size_t len;
+	unsigned char *b = load(variants[_i], &len);
+	swl_markers m;
+	c3d_info info;
+	char err[200];
+	/* inside the header, inside the parameter section: clear errors */
+	static const size_t hard[] = {0, 1, 100, 511, 512, 515, 700, 2047};
+	for (size_t k = 0; k < sizeof hard / sizeof hard[0]; k++) {
+		unsigned char *c = cut(b, hard[k]);
+		int rc = c3d_parse(c, hard[k], &m, &info, err, sizeof err);
+		ck_assert_msg(rc == SWL_ERR_DATA, "cut at %zu: rc %d", hard[k], rc);
+		ck_assert_msg(strstr(err, "byte ") == err, "message '%s'", err);
+		free(c);
+	}
+	/* inside the data: the complete frames, the rest flagged */
+	size_t doff = 10 * 512, fsize = (size_t)(4 * 26 + 64) * (_i >= 3 ? 4 : 2);
+	size_t n = doff + 10 * fsize + fsize / 2;
+	unsigned char *c = cut(b, n);
+	ck_assert_int_eq(c3d_parse(c, n, &m, &info, err, sizeof err), 0);
+	ck_assert_int_eq(m.n_frames, 10);
+	ck_assert_int_eq(m.truncated, 440);
+	swl_markers full;
+	read_variant(_i, &full, &info);
+	ck_assert(memcmp(m.xyz, full.xyz, sizeof(double) * 3 * 26 * 10) == 0);
+	swl_markers_free(&m);
+	swl_markers_free(&full);
+	free(c);
+	/* the file ends where the data would start: no frames, all flagged */
+	c = cut(b, doff);
+	ck_assert_int_eq(c3d_parse(c, doff, &m, &info, err, sizeof err), 0);
+	ck_assert_int_eq(m.n_frames, 0);
+	ck_assert_int_eq(m.truncated, 450);
+	swl_markers_free(&m);
+	free(c);
+	free(b);
+}
+END_TEST
+
+START_TEST(corrupt_files)
+{
+	size_t len;
+	unsigned char *b = load("Eb015pi", &len);
+	swl_markers m;
+	c3d_info info;
+	char err[200];
+	unsigned char *c = cut(b, len);
+	c[1] = 0x51;
+	ck_assert_int_eq(c3d_parse(c, len, &m, &info, err, sizeof err), SWL_ERR_FORMAT);
+	ck_assert_ptr_nonnull(strstr(err, "not a C3D file"));
+	memcpy(c, b, len);
+	c[512 + 3] = 99; /* processor type */
+	ck_assert_int_eq(c3d_parse(c, len, &m, &info, err, sizeof err), SWL_ERR_FORMAT);
+	ck_assert_ptr_nonnull(strstr(err, "processor"));
+	memcpy(c, b, len);
+	c[0] = 200; /* parameter block past the end (of a 20-block copy) */
+	ck_assert_int_eq(c3d_parse(c, 20 * 512, &m, &info, err, sizeof err), SWL_ERR_DATA);
+	ck_assert_ptr_nonnull(strstr(err, "parameter section"));
+	memcpy(c, b, len);
+	c[512 + 2] = 250; /* parameter section longer than the file */
+	ck_assert_int_eq(c3d_parse(c, len, &m, &info, err, sizeof err), SWL_ERR_DATA);
+	memcpy(c, b, len);
+	c[16] = 0xff; c[17] = 0x7f; /* data start far past the end */
+	ck_assert_int_eq(c3d_parse(c, len, &m, &info, err, sizeof err), SWL_ERR_DATA);
+	/* random damage in the header and parameter section: any outcome but a
+	 * crash or a read out of bounds (the sanitizer build checks that) */
+	swl_rng r;
+	swl_rng_seed(&r, 5);
+	int ok = 0, bad = 0;
+	for (int t = 0; t < 400; t++) {
+		memcpy(c, b, len);
+		int nflip = 1 + (int)(swl_rng_uniform(&r) * 8);
+		for (int k = 0; k < nflip; k++) {
+			size_t at = (size_t)(swl_rng_uniform(&r) * 10 * 512);
+			c[at] = (unsigned char)(swl_rng_next(&r) & 0xff);
+		}
+		size_t n = swl_rng_uniform(&r) < 0.3 ? (size_t)(swl_rng_uniform(&r) * (double)len) : len;
+		unsigned char *d = cut(c, n);
+		int rc = c3d_parse(d, n, &m, &info, err, sizeof err);
+		if (rc == 0) {
+			ok++;
+			ck_assert_int_ge(m.n_frames, 0);
+			swl_markers_free(&m);
+		} else {
+			bad++;
+			ck_assert_msg(rc == SWL_ERR_DATA || rc == SWL_ERR_FORMAT || rc == SWL_ERR_MEM, "rc %d", rc);
+			ck_assert(err[0] != '\0');
+		}
+		free(d);
+	}
+	ck_assert_int_gt(ok, 0);
+	ck_assert_int_gt(bad, 0);
+	free(c);
+	free(b);
+}
+END_TEST
+
+START_TEST(trc_round_trip)
+{
+	swl_markers m, back;
+	c3d_info info;
+	read_variant(0, &m, &info);
+	char *text = NULL;
+	size_t tlen = 0;
+	FILE *fp = open_memstream(&text, &tlen);
+	ck_assert_int_eq(trc_write(fp, &m, "Eb015pi.trc"), 0);
+	fclose(fp);
+	char err[200];
+	ck_assert_msg(trc_parse(text, tlen, &back, err, sizeof err) == 0, "%s", err);
+	ck_assert_int_eq(back.n_points, m.n_points);
+	ck_assert_int_eq(back.n_frames, m.n_frames);
+	ck_assert_int_eq(back.truncated, 0);
+	ck_assert_double_eq(back.rate, m.rate);
+	ck_assert_str_eq(back.units, m.units);
+	for (int k = 0; k < m.n_points; k++)
+		ck_assert_str_eq(back.labels[k], m.labels[k]);
+	size_t ns = (size_t)m.n_points * (size_t)m.n_frames;
+	for (size_t i = 0; i < ns; i++) {
+		ck_assert_int_eq(back.valid[i], m.valid[i]);
+		if (m.valid[i])
+			for (int c = 0; c < 3; c++)
+				ck_assert(back.xyz[3 * i + c] == m.xyz[3 * i + c]);
+	}
+	swl_markers_free(&back);
+	/* fewer data lines than NumFrames: flagged as truncated */
+	char *cutp = text;
+	for (int lines = 0; lines < 6 + 100; cutp++)
+		lines += *cutp == '\n';
+	ck_assert_int_eq(trc_parse(text, (size_t)(cutp - text), &back, err, sizeof err), 0);
+	ck_assert_int_eq(back.n_frames, 100);
+	ck_assert_int_eq(back.truncated, 350);
+	swl_markers_free(&back);
+	free(text);
+	swl_markers_free(&m);
+}
+END_TEST
+
+START_TEST(trc_hand_written)
+{
+	const char *t =
+		"PathFileType\t4\t(X/Y/Z)\tx.trc\r\n"
+		"DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\r\n"
+		"120\t120\t3\t2\tm\t120\t5\t3\r\n"
+		"Frame#\tTime\tHEAD\t\t\tTOE\r\n"
+		"\t\tX1\tY1\tZ1\tX2\tY2\tZ2\r\n"
+		"\r\n"
+		"5\t0\t1\t2\t3\t4\t5\t6\r\n"
+		"6\t0.00833\t1.5\t2.5\t3.5\r\n"
+		"7\t0.01667\t\t\t\t7\t8\tNaN\r\n";
+	swl_markers m;
+	char err[200];
+	ck_assert_msg(trc_parse(t, strlen(t), &m, err, sizeof err) == 0, "%s", err);
+	ck_assert_int_eq(m.n_points, 2);
+	ck_assert_int_eq(m.n_frames, 3);
+	ck_assert_int_eq(m.first_frame, 5);
+	ck_assert_double_eq(m.rate, 120);
+	ck_assert_str_eq(m.units, "m");
+	ck_assert_str_eq(m.labels[1], "TOE");
+	ck_assert(m.valid[0] && m.valid[1] && m.valid[2] && !m.valid[3] && !m.valid[4] && !m.valid[5]);
+	ck_assert_double_eq(m.xyz[3 * 2 + 1], 2.5);
+	swl_markers_free(&m);
+	const char *badnum =
+		"PathFileType\t4\t(X/Y/Z)\tx.trc\n"
+		"DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n"
+		"100\t100\t1\t1\tmm\n"
+		"Frame#\tTime\tA\n"
+		"\t\tX1\tY1\tZ1\n"
+		"\n"
+		"1\t0\t1\tabc\t3\n";
+	ck_assert_int_eq(trc_parse(badnum, strlen(badnum), &m, err, sizeof err), SWL_ERR_DATA);
+	ck_assert_msg(strstr(err, "line 7") != NULL, "%s", err);
+	ck_assert_int_eq(trc_parse("hello", 5, &m, err, sizeof err), SWL_ERR_FORMAT);
+}
+END_TEST
+
+Suite *c3d_suite(void);
+Suite *c3d_suite(void)
+{
+	Suite *s = suite_create("c3d");
+	TCase *tc = tcase_create("c3d");
+	tcase_set_timeout(tc, 60);
+	tcase_add_loop_test(tc, variant_decodes, 0, 6);
+	tcase_add_test(tc, variants_identical);
+	tcase_add_loop_test(tc, truncated_files, 0, 6);
+	tcase_add_test(tc, corrupt_files);
+	tcase_add_test(tc, trc_round_trip);
+	tcase_add_test(tc, trc_hand_written);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+SWL_TEST_MAIN(c3d_suite)
