@@ -39,6 +39,11 @@ screen_is() {
 	done
 	return 0
 }
+pane_matches() { pane | grep -Eq -- "$1"; }
+# screen_re REGEX: wait until the pane matches the extended regex.
+screen_re() {
+	wait_for 10 pane_matches "$1" || { diag "waited for /$1/; the pane:"; pane | sed 's/^/# | /'; return 1; }
+}
 keys() { T send-keys -t t "$@"; }
 # The program's pid: the child of the pane's shell.
 prog_pid() { ps -o pid= --ppid "$(T display -p -t t '#{pane_pid}')" | head -n 1 | tr -d ' '; }

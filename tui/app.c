@@ -569,6 +569,7 @@ int app_run(const app_opts *opt)
 	a->screens[APP_SCREEN_REPLAY] = &screen_replay;
 	a->screens[APP_SCREEN_HELP] = &screen_help;
 	a->screens[APP_SCREEN_SETTINGS] = &screen_settings;
+	a->screens[APP_SCREEN_SIMULATE] = &screen_simulate;
 	int status = 1;
 	for (int i = 0; i < APP_SCREEN_COUNT; i++) {
 		a->state[i] = calloc(1, a->screens[i]->state_size ? a->screens[i]->state_size : 1);

@@ -37,6 +37,7 @@ enum app_screen_id {
 	APP_SCREEN_REPLAY,
 	APP_SCREEN_HELP,
 	APP_SCREEN_SETTINGS,
+	APP_SCREEN_SIMULATE,
 	APP_SCREEN_COUNT
 };
 
@@ -75,12 +76,17 @@ typedef struct app_opts {
 	const char *replay;    /* open this recording at start (NULL: none) */
 	const char *dirs[APP_MAX_DIRS]; /* recordings folders to list */
 	int n_dirs;
+	const char *out_dir;   /* where exports go (the user's folder) */
 } app_opts;
 
 /* Settings the user changes on the settings screen. */
 enum app_angle_unit { APP_DEG = 0, APP_RAD };
+enum app_speed_unit { APP_MPS = 0, APP_MPH };
+/* The models of the simulate screen (its enter() argument). */
+enum app_sim_model { APP_SIM_RELEASE = 0, APP_SIM_ROBOT };
 typedef struct app_settings {
 	int angle_unit;   /* enum app_angle_unit for angles and rates */
+	int speed_unit;   /* enum app_speed_unit for club-head speeds */
 	int plot_style;   /* enum plot_style */
 	int color;        /* colours on (if the terminal and NO_COLOR allow) */
 } app_settings;
@@ -120,6 +126,7 @@ extern const app_screen screen_start;
 extern const app_screen screen_replay;
 extern const app_screen screen_help;
 extern const app_screen screen_settings;
+extern const app_screen screen_simulate;
 
 /* Set up the terminal and the screens, run the loop until quit, restore
  * the terminal. Blocks until the user quits. Returns the exit status (0,

@@ -16,6 +16,7 @@
 struct dirs {
 	char buf[APP_MAX_DIRS][PATH_MAX];
 	int n;
+	char user[PATH_MAX];   /* the user's folder: exports go there */
 };
 
 static void usage(FILE *fp, const char *cmd)
@@ -29,7 +30,8 @@ static void usage(FILE *fp, const char *cmd)
 	fprintf(fp, "options:\n"
 		    "  --recordings DIR  list the recordings in DIR (repeatable; replaces the\n"
 		    "                    default folders: recordings/ next to the program and\n"
-		    "                    $XDG_DATA_HOME/swinglab, else ~/.local/share/swinglab)\n"
+		    "                    $XDG_DATA_HOME/swinglab, else ~/.local/share/swinglab,\n"
+		    "                    the user's folder, where CSV exports are written)\n"
 		    "  --speed X         replay speed at start, 0.01..1000 (default 1)\n"
 		    "  --frames N        exit after N redraws (for tests and timing)\n"
 		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
@@ -46,6 +48,16 @@ static void add_dir(struct dirs *d, const char *path)
 		if (strcmp(d->buf[i], path) == 0)
 			return;
 	snprintf(d->buf[d->n++], PATH_MAX, "%s", path);
+}
+
+static void user_dir(struct dirs *d)
+{
+	const char *xdg = getenv("XDG_DATA_HOME");
+	const char *home = getenv("HOME");
+	if (xdg && *xdg)
+		snprintf(d->user, sizeof d->user, "%s/swinglab", xdg);
+	else if (home && *home)
+		snprintf(d->user, sizeof d->user, "%s/.local/share/swinglab", home);
 }
 
 /* The default folders: recordings/ of the source tree (when the build
@@ -73,16 +85,10 @@ static void default_dirs(struct dirs *d)
 				add_dir(d, real);
 		}
 	}
-	const char *xdg = getenv("XDG_DATA_HOME");
-	const char *home = getenv("HOME");
-	if (xdg && *xdg)
-		snprintf(path, sizeof path, "%s/swinglab", xdg);
-	else if (home && *home)
-		snprintf(path, sizeof path, "%s/.local/share/swinglab", home);
-	else
-		return;
-	add_dir(d, path);
+	user_dir(d);
+	add_dir(d, d->user);
 }
+
 
 static int run(int argc, char **argv, int replay)
 {
@@ -156,6 +162,8 @@ static int run(int argc, char **argv, int replay)
 	for (int i = 0; i < d->n; i++)
 		opt.dirs[i] = d->buf[i];
 	opt.n_dirs = d->n;
+	user_dir(d);
+	opt.out_dir = d->user[0] ? d->user : NULL;
 	status = app_run(&opt);
 out:
 	free(d);

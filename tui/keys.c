@@ -13,6 +13,7 @@
 #define R KEYS_CTX_REPLAY
 #define SE KEYS_CTX_SETTINGS
 #define C KEYS_CTX_CONFIRM
+#define SI KEYS_CTX_SIMULATE
 
 /* Screen rows first, then shared lists, then global keys: keys_lookup
  * takes the first match, so a screen may rebind a global key. */
@@ -22,6 +23,7 @@ static const keys_binding table[] = {
 	{'n', "n", C, KEYS_NO, "no"},
 	{27, "Esc", C, KEYS_NO, "no"},
 	{'q', "q", C, KEYS_NO, "no"},
+	{'x', "x", SI, KEYS_CANCEL, "cancel a running sweep"},
 
 	{'r', "r", ST, KEYS_RESCAN, "look for recordings again"},
 
@@ -44,6 +46,17 @@ static const keys_binding table[] = {
 	{'Z', "Z", R, KEYS_ZOOM_OUT, "longer plot window (zoom out)"},
 	{'c', "c", R, KEYS_CHANNEL, "plot angular speed / acceleration / field"},
 	{'\t', "Tab", R, KEYS_NEXT_NODE, "next node in the readout"},
+
+	{'r', "r", SI, KEYS_RUN, "run the model with the values of the form"},
+	{KEY_F(5), "F5", SI, KEYS_RUN, "run the model with the values of the form"},
+	{'w', "w", SI, KEYS_SWEEP, "release model: sweep the shoulder torque (x cancels)"},
+	{'e', "e", SI, KEYS_EXPORT, "export the last run as CSV to the user's folder"},
+	{'d', "d", SI, KEYS_DEFAULTS, "restore the default values (the thesis' tables)"},
+	{KEY_RIGHT, "Right", SI, KEYS_VALUE_UP, "next value / one step up"},
+	{'l', "l", SI, KEYS_VALUE_UP, "next value / one step up"},
+	{KEY_LEFT, "Left", SI, KEYS_VALUE_DOWN, "previous value / one step down"},
+	{'h', "h", SI, KEYS_VALUE_DOWN, "previous value / one step down"},
+	{'\n', "Enter", SI, KEYS_OPEN, "type a value (digits also start typing)"},
 
 	{KEY_RIGHT, "Right", SE, KEYS_VALUE_UP, "next value"},
 	{'l', "l", SE, KEYS_VALUE_UP, "next value"},

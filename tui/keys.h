@@ -57,6 +57,11 @@ enum keys_action {
 	KEYS_NEXT_NODE,   /* cycle the node whose numbers are shown */
 	KEYS_VALUE_UP,    /* settings and forms: next value */
 	KEYS_VALUE_DOWN,
+	KEYS_RUN,         /* run the simulation */
+	KEYS_SWEEP,       /* sweep a parameter */
+	KEYS_EXPORT,      /* write the last result as CSV */
+	KEYS_DEFAULTS,    /* back to the default values */
+	KEYS_CANCEL,      /* stop running work */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT

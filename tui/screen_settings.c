@@ -12,9 +12,10 @@ struct settings_state {
 	int sel;
 };
 
-enum { ROW_ANGLE, ROW_PLOT, ROW_COLOR, N_ROWS };
+enum { ROW_ANGLE, ROW_SPEED, ROW_PLOT, ROW_COLOR, N_ROWS };
 
 static const char *const angle_names[] = {"degrees (deg, deg/s)", "radians (rad, rad/s)"};
+static const char *const speed_names[] = {"m/s", "mph"};
 static const char *const plot_names[] = {"braille (2x4 dots a cell)", "blocks (1x2 a cell)",
 					 "ASCII"};
 
@@ -31,6 +32,8 @@ static const char *value_text(app *a, int row, char *buf, size_t len)
 	switch (row) {
 	case ROW_ANGLE:
 		return angle_names[a->set.angle_unit];
+	case ROW_SPEED:
+		return speed_names[a->set.speed_unit];
 	case ROW_PLOT:
 		if (a->opt.ascii && a->set.plot_style != PLOT_ASCII)
 			return "ASCII (forced: --ascii or no UTF-8 locale)";
@@ -50,7 +53,7 @@ static const char *value_text(app *a, int row, char *buf, size_t len)
 static void settings_draw(app *a, void *state, plot_grid *g)
 {
 	struct settings_state *s = state;
-	static const char *const labels[N_ROWS] = {"Angles and rates", "Plots", "Colours"};
+	static const char *const labels[N_ROWS] = {"Angles and rates", "Club-head speed", "Plots", "Colours"};
 	plot_text(g, 2, 2, 0, "Settings", THEME_HEADING);
 	for (int r = 0; r < N_ROWS; r++) {
 		char buf[96];
@@ -76,6 +79,9 @@ static void change(app *a, int row, int dir)
 	switch (row) {
 	case ROW_ANGLE:
 		a->set.angle_unit = !a->set.angle_unit;
+		break;
+	case ROW_SPEED:
+		a->set.speed_unit = !a->set.speed_unit;
 		break;
 	case ROW_PLOT:
 		a->set.plot_style = (a->set.plot_style + dir + PLOT_STYLE_COUNT) % PLOT_STYLE_COUNT;

@@ -17,7 +17,7 @@
 
 #define START_MAX_ITEMS 400
 
-enum item_kind { ITEM_RECORDING, ITEM_SETTINGS, ITEM_HELP };
+enum item_kind { ITEM_RECORDING, ITEM_SIM_RELEASE, ITEM_SIM_ROBOT, ITEM_SETTINGS, ITEM_HELP };
 
 struct item {
 	int kind;
@@ -82,7 +82,7 @@ static void scan_dir(struct start_state *s, int d, const char *dir)
 	if (!dp)
 		return;
 	struct dirent *e;
-	while ((e = readdir(dp)) && s->n_items < START_MAX_ITEMS - 2) {
+	while ((e = readdir(dp)) && s->n_items < START_MAX_ITEMS - 4) {
 		size_t len = strlen(e->d_name);
 		if (len < 7 || strcmp(e->d_name + len - 6, ".swrec") != 0)
 			continue;
@@ -114,6 +114,20 @@ static void scan(app *a, struct start_state *s)
 		scan_dir(s, d, a->opt.dirs[d]);
 	qsort(s->items, (size_t)s->n_items, sizeof s->items[0], cmp_item);
 	s->n_recordings = s->n_items;
+	static const struct {
+		int kind;
+		const char *name, *detail;
+	} fixed[] = {
+		{ITEM_SIM_RELEASE, "Simulate: release point", "double pendulum downswing (chapter 3)"},
+		{ITEM_SIM_ROBOT, "Simulate: swing robot", "two-link robot, energy control (chapter 5)"},
+	};
+	for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
+		struct item *f = &s->items[s->n_items++];
+		memset(f, 0, sizeof *f);
+		f->kind = fixed[k].kind;
+		snprintf(f->name, sizeof f->name, "%s", fixed[k].name);
+		snprintf(f->detail, sizeof f->detail, "%s", fixed[k].detail);
+	}
 	struct item *it = &s->items[s->n_items++];
 	memset(it, 0, sizeof *it);
 	it->kind = ITEM_SETTINGS;
@@ -249,6 +263,12 @@ static int start_key(app *a, void *state, int action, int ch)
 		case ITEM_RECORDING:
 			app_push(a, APP_SCREEN_REPLAY, s->items[s->sel].path);
 			break;
+		case ITEM_SIM_RELEASE:
+		case ITEM_SIM_ROBOT: {
+			int model = s->items[s->sel].kind == ITEM_SIM_ROBOT ? APP_SIM_ROBOT : APP_SIM_RELEASE;
+			app_push(a, APP_SCREEN_SIMULATE, &model);
+			break;
+		}
 		case ITEM_SETTINGS:
 			app_push(a, APP_SCREEN_SETTINGS, NULL);
 			break;

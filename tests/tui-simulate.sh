@@ -1,0 +1,56 @@
+#!/bin/sh
+# The simulate screen in tmux: the release model run from the form gives
+# the numbers of `swinglab simulate release --json` (same core, two front
+# ends), a typed value changes the run, the sweep runs and cancels, the
+# CSV export holds the time history, and the robot runs from its form.
+. "$top_srcdir/tests/lib.sh"
+. "$top_srcdir/tests/tuilib.sh"
+plan 7
+
+mkdir -p "$scratch/none"
+# head_speed_mps of the CLI, rounded as the screen shows it.
+cli_speed() {
+	"$SWINGLAB" simulate release --json "$@" | sed -n 's/^ *"head_speed_mps": *\([-0-9.e+]*\).*/\1/p' |
+		awk '{ printf "%.2f", $1 }'
+}
+v100=$(cli_speed)
+v150=$(cli_speed --shoulder-torque 150)
+diag "CLI head speed: $v100 m/s at 100 N m, $v150 m/s at 150 N m"
+
+tui_start "$SWINGLAB --recordings $scratch/none"
+screen_is "Simulate: release point" >/dev/null
+keys Enter
+if screen_is "Release point: double pendulum" "r runs the model" && screen_re "Shoulder torque +100 N m"; then
+	ok "the release form opens with the thesis' defaults"
+else fail "the release form opens with the thesis' defaults"; fi
+
+keys r
+if [ -n "$v100" ] && screen_is "Result" && screen_re "Head speed +$v100 m/s" && screen_re "Release +natural"; then
+	ok "r runs it: head speed $v100 m/s as the CLI"
+else fail "r runs it: head speed $v100 m/s as the CLI"; fi
+
+keys 1 5 0 Enter r
+if [ -n "$v150" ] && screen_re "Shoulder torque +150 N m" && screen_re "Head speed +$v150 m/s"; then
+	ok "typing 150 N m and running gives the CLI's $v150 m/s"
+else fail "typing 150 N m and running gives the CLI's $v150 m/s"; fi
+
+keys e
+if screen_is "wrote " "$scratch/xdg/swinglab/release-" &&
+	f=$(ls "$scratch"/xdg/swinglab/release-*.csv | head -n 1) &&
+	head -n 1 "$f" | grep -q '^t_s,th1_deg,th2_deg,head_speed_mps,' &&
+	[ "$(tail -n 1 "$f" | awk -F, '{ printf "%.2f", $4 }')" = "$v150" ] &&
+	[ "$(wc -l < "$f")" -gt 50 ]; then
+	ok "e exports the time history; its last row is the impact"
+else fail "e exports the time history; its last row is the impact"; fi
+
+keys w x
+if screen_is "sweep cancelled after 0 of 29 downswings"; then ok "x cancels a sweep"; else fail "x cancels a sweep"; fi
+keys w
+if screen_is "sweep done: 29 downswings"; then ok "w sweeps the shoulder torque to the end, screen live"; else fail "w sweeps the shoulder torque to the end, screen live"; fi
+
+keys q Down Enter
+screen_is "Swing robot (chapter 5)" >/dev/null
+keys r
+if screen_is "Energy target E*" "Energy at impact" "Peak shoulder torque" && pane_lacks "failed"; then
+	ok "the robot runs from its form"
+else fail "the robot runs from its form"; fi
