@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/smooth.h"
+#include "core/smooth_study.h"
 #include "tests/testutil.h"
 
 /* ---- dense reference: MAP of the linear-Gaussian problem ------------------
@@ -292,6 +293,262 @@ START_TEST(butter_and_diff)
 }
 END_TEST
 
+
+/* ---- chains ---- */
+static swl_chain *load_chain(const char *name)
+{
+	char path[512];
+	snprintf(path, sizeof path, "%s/io/models/%s.chain", SRCDIR, name);
+	FILE *f = fopen(path, "rb");
+	ck_assert_msg(f != NULL, "cannot open %s", path);
+	static char buf[1 << 16];
+	size_t n = fread(buf, 1, sizeof buf, f);
+	fclose(f);
+	swl_chain *c = NULL;
+	char err[200];
+	int rc = swl_chain_parse(buf, n, &c, err, sizeof err);
+	ck_assert_msg(rc == 0, "%s: %s", path, err);
+	return c;
+}
+
+START_TEST(chain_parse_errors)
+{
+	swl_chain *c = NULL;
+	char err[200];
+	const char *t1 = "segment a ground 0 0 0\ndof x rz\nmarker m 1 0 0\nbogus 1\n";
+	ck_assert_int_eq(swl_chain_parse(t1, strlen(t1), &c, err, sizeof err), SWL_ERR_FORMAT);
+	ck_assert_str_eq(err, "line 4: unknown directive: bogus");
+	const char *t2 = "segment a nowhere 0 0 0\n";
+	ck_assert_int_eq(swl_chain_parse(t2, strlen(t2), &c, err, sizeof err), SWL_ERR_FORMAT);
+	ck_assert_ptr_nonnull(strstr(err, "line 1: unknown parent"));
+	const char *t3 = "segment a ground 0 0 0\ndof x rw\n";
+	ck_assert_int_eq(swl_chain_parse(t3, strlen(t3), &c, err, sizeof err), SWL_ERR_FORMAT);
+	ck_assert_ptr_nonnull(strstr(err, "line 2"));
+	const char *t4 = "segment a ground 0 0 x\n";
+	ck_assert_int_eq(swl_chain_parse(t4, strlen(t4), &c, err, sizeof err), SWL_ERR_FORMAT);
+	const char *t5 = "segment a ground 0 0 0\ndof x rz\nmarker m 1 0 0\nmarker m 2 0 0\n";
+	ck_assert_int_eq(swl_chain_parse(t5, strlen(t5), &c, err, sizeof err), SWL_ERR_FORMAT);
+	ck_assert_ptr_nonnull(strstr(err, "repeated marker"));
+}
+END_TEST
+
+START_TEST(chain_jacobian)
+{
+	swl_chain *c = load_chain(_i ? "gait21" : "golf2");
+	int J = swl_chain_ndof(c), M = swl_chain_nmarkers(c);
+	ck_assert_int_eq(J, _i ? 21 : 2);
+	ck_assert_int_eq(M, _i ? 30 : 6);
+	double *q = malloc(sizeof(double) * J), *pos = malloc(sizeof(double) * 3 * M);
+	double *p2 = malloc(sizeof(double) * 3 * M), *jac = malloc(sizeof(double) * 3 * M * J);
+	swl_rng r;
+	swl_rng_seed(&r, 3);
+	for (int j = 0; j < J; j++)
+		q[j] = 0.6 * swl_rng_normal(&r);
+	swl_chain_markers(c, q, pos, jac);
+	double h = 1e-6;
+	for (int j = 0; j < J; j++) {
+		double keep = q[j];
+		q[j] = keep + h;
+		swl_chain_markers(c, q, p2, NULL);
+		q[j] = keep - h;
+		double *p3 = malloc(sizeof(double) * 3 * M);
+		swl_chain_markers(c, q, p3, NULL);
+		q[j] = keep;
+		for (int k = 0; k < 3 * M; k++)
+			ck_assert_double_eq_tol(jac[k * J + j], (p2[k] - p3[k]) / (2 * h), 1e-7);
+		free(p3);
+	}
+	free(q); free(pos); free(p2); free(jac);
+	swl_chain_free(c);
+}
+END_TEST
+
+START_TEST(chain_inverse_dynamics_pendulum)
+{
+	/* golf2 is the double pendulum of chapter 3: its joint moments must be
+	 * M q'' + C + G of thesis-notes.md (eq 3.2 re-derived) */
+	swl_chain *c = load_chain("golf2");
+	const double m1 = 7.312, m2 = 0.394, L1 = 0.615, R1 = 0.326, R2 = 0.753;
+	const double J1 = 0.373 + m1 * R1 * R1, J2 = 0.077, g = 4.905;
+	swl_rng r;
+	swl_rng_seed(&r, 9);
+	for (int t = 0; t < 20; t++) {
+		double q[2], qd[2], qdd[2], tau[2];
+		for (int k = 0; k < 2; k++) {
+			q[k] = 3 * swl_rng_normal(&r);
+			qd[k] = 10 * swl_rng_normal(&r);
+			qdd[k] = 50 * swl_rng_normal(&r);
+		}
+		swl_chain_inverse_dynamics(c, q, qd, qdd, tau);
+		double c2 = cos(q[1]), h = m2 * L1 * R2 * sin(q[1]);
+		double M11 = J1 + J2 + m2 * (L1 * L1 + R2 * R2 + 2 * L1 * R2 * c2);
+		double M12 = J2 + m2 * (R2 * R2 + L1 * R2 * c2), M22 = J2 + m2 * R2 * R2;
+		double C1 = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]), C2 = h * qd[0] * qd[0];
+		double G1 = g * ((m1 * R1 + m2 * L1) * cos(q[0]) + m2 * R2 * cos(q[0] + q[1]));
+		double G2 = g * m2 * R2 * cos(q[0] + q[1]);
+		ck_assert_double_eq_tol(tau[0], M11 * qdd[0] + M12 * qdd[1] + C1 + G1, 1e-9 * (1 + fabs(tau[0])));
+		ck_assert_double_eq_tol(tau[1], M12 * qdd[0] + M22 * qdd[1] + C2 + G2, 1e-9 * (1 + fabs(tau[1])));
+	}
+	ck_assert(swl_chain_dof_is_joint(c, 0) && swl_chain_dof_is_joint(c, 1));
+	swl_chain_free(c);
+}
+END_TEST
+
+START_TEST(chain_inverse_dynamics_static)
+{
+	/* gait21 standing still: the pelvis' vertical force carries the body's
+	 * weight, and the horizontal ones vanish */
+	swl_chain *c = load_chain("gait21");
+	int J = swl_chain_ndof(c);
+	double q[21] = {0}, z[21] = {0}, tau[21];
+	swl_chain_inverse_dynamics(c, q, z, z, tau);
+	double mass = 11.8 + 34 + 2 * (8.8 + 3.5 + 1.2);
+	ck_assert_int_eq(J, 21);
+	ck_assert_double_eq_tol(tau[2], mass * 9.81, 1e-9);
+	ck_assert_double_eq_tol(tau[0], 0, 1e-9);
+	ck_assert_double_eq_tol(tau[1], 0, 1e-9);
+	ck_assert(!swl_chain_dof_is_joint(c, 0) && swl_chain_dof_is_joint(c, 6));
+	swl_chain_free(c);
+}
+END_TEST
+
+/* synthetic markers from the model's motion */
+static void synth_markers(swl_chain *c, int n, double dt, double noise, double *z, double *qt, double *qddt)
+{
+	int J = swl_chain_ndof(c), M = swl_chain_nmarkers(c);
+	swl_rng r;
+	swl_rng_seed(&r, 21);
+	for (int i = 0; i < n; i++) {
+		swl_chain_motion(c, i * dt, qt + i * J, NULL, qddt + i * J);
+		swl_chain_markers(c, qt + i * J, z + (size_t)i * 3 * M, NULL);
+		for (int k = 0; k < 3 * M; k++)
+			z[(size_t)i * 3 * M + k] += noise * swl_rng_normal(&r);
+	}
+}
+
+START_TEST(eks_golf_with_gaps)
+{
+	swl_chain *c = load_chain("golf2");
+	enum { N = 200 };
+	int J = 2, M = 6;
+	double dt = 0.005;
+	double *z = malloc(sizeof(double) * N * 3 * M), qt[N * 2], qddt[N * 2];
+	unsigned char valid[N * 6];
+	double *out = malloc(sizeof(double) * N * J * 4);
+	synth_markers(c, N, dt, 0.001, z, qt, qddt);
+	memset(valid, 1, sizeof valid);
+	for (int i = 50; i < 90; i++)
+		valid[i * M + 5] = valid[i * M + 4] = 0; /* club head and shaft lost */
+	for (int i = 120; i < 135; i++)
+		memset(valid + i * M, 0, M);         /* every marker lost */
+	swl_eks *e = swl_eks_new(c, 4, N);
+	ck_assert_ptr_nonnull(e);
+	swl_eks_params p;
+	memset(&p, 0, sizeof p);
+	p.order = 3;
+	p.dt = dt;
+	p.sigma_meas = 0.001;
+	p.sigma_rot = 3000;
+	p.sigma_trans = 1;
+	p.iterations = 2;
+	p.mode = SWL_SMOOTH_RTS;
+	ck_assert_int_eq(swl_eks_run(e, &p, z, valid, N, out), 0);
+	double emax = 0, egap = 0;
+	for (int i = 0; i < N; i++)
+		for (int j = 0; j < J; j++) {
+			double d = fabs(out[(i * J + j) * 4] - qt[i * J + j]);
+			emax = fmax(emax, d);
+			if (i >= 120 && i < 135)
+				egap = fmax(egap, d);
+		}
+	ck_assert_msg(emax < 0.02, "max angle error %g rad", emax);
+	ck_assert_msg(egap < 0.02, "max angle error in the full gap %g rad", egap);
+	/* not enough markers anywhere: a clear error */
+	memset(valid, 0, sizeof valid);
+	ck_assert_int_eq(swl_eks_run(e, &p, z, valid, N, out), SWL_ERR_DATA);
+	p.order = 4;
+	p.mode = 7;
+	ck_assert_int_eq(swl_eks_run(e, &p, z, valid, N + 1, out), SWL_ERR_ARG);
+	swl_eks_free(e);
+	free(z);
+	free(out);
+	swl_chain_free(c);
+}
+END_TEST
+
+START_TEST(eks_linear_case_matches_linear_smoother)
+{
+	/* a single translation measured by one marker is the linear problem:
+	 * the chain smoother must agree with the per-DOF smoother */
+	const char *t = "gravity 0 0 0\nsegment s ground 0 0 0\ndof x tx\nmass 1\nmarker m 0 0 0\n";
+	swl_chain *c = NULL;
+	ck_assert_int_eq(swl_chain_parse(t, strlen(t), &c, NULL, 0), 0);
+	enum { N = 120 };
+	double z[N * 3], zl[N], out[N * 4], ref[N * 4];
+	unsigned char valid[N];
+	make_signal(zl, N, 0.01, 0.01, 4);
+	for (int i = 0; i < N; i++) {
+		z[3 * i] = zl[i];
+		z[3 * i + 1] = z[3 * i + 2] = 0;
+		valid[i] = !(i >= 40 && i < 52);
+		if (!valid[i])
+			zl[i] = NAN;
+	}
+	swl_eks *e = swl_eks_new(c, 3, N);
+	swl_eks_params p;
+	memset(&p, 0, sizeof p);
+	p.order = 3; p.dt = 0.01; p.sigma_meas = 0.01; p.sigma_rot = 1; p.sigma_trans = 500;
+	p.mode = SWL_SMOOTH_RTS;
+	double q0 = 0.3;
+	p.q0 = &q0;
+	p.p0_pos = 0.5; p.p0_der = 20;
+	ck_assert_int_eq(swl_eks_run(e, &p, z, valid, N, out), 0);
+	swl_smooth_params lp;
+	memset(&lp, 0, sizeof lp);
+	lp.order = 3; lp.dt = 0.01; lp.sigma_meas = 0.01; lp.sigma_proc = 500;
+	lp.m0[0] = 0.3;
+	lp.p0[0] = 0.25; lp.p0[1] = lp.p0[2] = lp.p0[3] = 400;
+	swl_smooth *s = swl_smooth_new(N);
+	ck_assert_int_eq(swl_smooth_run(s, &lp, zl, 1, N, SWL_SMOOTH_RTS, ref, NULL), 0);
+	for (int i = 0; i < N * 4; i++)
+		ck_assert_double_eq_tol(out[i], ref[i], 1e-8 * fmax(1, fabs(ref[i])));
+	swl_smooth_free(s);
+	swl_eks_free(e);
+	swl_chain_free(c);
+}
+END_TEST
+
+START_TEST(study_headline_ratios)
+{
+	/* the comparison with 1 mm noise and with the two model errors, on
+	 * the 21-DOF model, two strides at 100 Hz */
+	swl_chain *c = load_chain("gait21");
+	swl_study_params p;
+	swl_study_defaults(&p);
+	p.cond_mask = (1u << SWL_STUDY_NOISE) | (1u << SWL_STUDY_LONG) | (1u << SWL_STUDY_DISLOCATE);
+	swl_study_result r;
+	ck_assert_int_eq(swl_study_run(c, &p, &r), 0);
+	const int N = SWL_STUDY_NOISE;
+	double acc_ratio = r.eps_acc[N][SWL_STUDY_KS3] / r.eps_acc[N][SWL_STUDY_KF];
+	double t_gom = r.eps_t[N][SWL_STUDY_KS3] / r.eps_t[N][SWL_STUDY_GOM];
+	double t_lp = r.eps_t[N][SWL_STUDY_KS3] / r.eps_t[N][SWL_STUDY_GOM_LP];
+	ck_assert_msg(acc_ratio <= 0.2, "KS/KF acceleration error %g", acc_ratio);
+	ck_assert_msg(t_gom <= 0.15, "KS/GOM joint-moment error %g", t_gom);
+	ck_assert_msg(t_lp <= 0.5, "KS/(GOM+LP) joint-moment error %g", t_lp);
+	/* marker noise of 1 mm shows as d_RMS near 1.7 mm (3-D distance) */
+	ck_assert_double_eq_tol(r.d_rms[N][SWL_STUDY_GOM], 0.0015, 0.0003);
+	for (int k = SWL_STUDY_LONG; k <= SWL_STUDY_DISLOCATE; k++) {
+		ck_assert_msg(r.eps_acc[k][SWL_STUDY_KS3] < r.eps_acc[k][SWL_STUDY_GOM],
+			      "%s: KS %g vs GOM %g", swl_study_condition_name(k),
+			      r.eps_acc[k][SWL_STUDY_KS3], r.eps_acc[k][SWL_STUDY_GOM]);
+		ck_assert_msg(r.eps_pos[k][SWL_STUDY_KS3] < r.eps_pos[k][SWL_STUDY_GOM] + 0.05,
+			      "%s: position", swl_study_condition_name(k));
+	}
+	ck_assert(isnan(r.eps_t[SWL_STUDY_IDEAL][0]));
+	swl_chain_free(c);
+}
+END_TEST
+
 Suite *smooth_suite(void);
 Suite *smooth_suite(void)
 {
@@ -302,6 +559,16 @@ Suite *smooth_suite(void)
 	tcase_add_test(tc, linear_gap_bridges_motion);
 	tcase_add_test(tc, butter_and_diff);
 	suite_add_tcase(s, tc);
+	TCase *tch = tcase_create("chain");
+	tcase_set_timeout(tch, 120);
+	tcase_add_test(tch, chain_parse_errors);
+	tcase_add_loop_test(tch, chain_jacobian, 0, 2);
+	tcase_add_test(tch, chain_inverse_dynamics_pendulum);
+	tcase_add_test(tch, chain_inverse_dynamics_static);
+	tcase_add_test(tch, eks_golf_with_gaps);
+	tcase_add_test(tch, eks_linear_case_matches_linear_smoother);
+	tcase_add_test(tch, study_headline_ratios);
+	suite_add_tcase(s, tch);
 	return s;
 }
 
