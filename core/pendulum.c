@@ -1,0 +1,633 @@
+/* swinglab core: double-pendulum downswing on CVODE (see pendulum.h). */
+#include <config.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/ode.h"
+#include "core/pendulum.h"
+
+#define DEG (M_PI / 180.0)
+#define N_ROOTS 6
+#define N_STATE 4
+#define N_WORK 4
+
+/* Root functions, in this order. */
+enum {
+	ROOT_HOLD = 0,    /* phase 1: Q2hold - target (falling) */
+	ROOT_ANGLE = 1,   /* phase 1: th1 - release angle (rising) */
+	ROOT_ONSET = 2,   /* phase 2: th1 - onset angle (rising) */
+	ROOT_OFFSET = 3,  /* phase 2: th1 - offset angle (rising) */
+	ROOT_IMPACT = 4,  /* vertical shaft (rising) or d v_x/dt (falling) */
+	ROOT_REVERSE = 5, /* th1' (falling): the arm stops and swings back */
+};
+
+struct swl_pend {
+	swl_ode *ode;
+	int n;            /* 4 or 8 states */
+	int with_energy;
+	/* the run in progress */
+	const swl_pend_config *c;
+	double j1s, gphi, alpha;
+	int phase;        /* 1 or 2 */
+	int hold_root;    /* ROOT_HOLD active in phase 1 */
+	double hold_target;
+	int angle_root;   /* ROOT_ANGLE active in phase 1 */
+	double th1r;
+	int onset_pending, offset_pending, torque_on;
+	double th_on, th_off;
+	long acc_steps, acc_rhs; /* solver work before the last restart */
+	char err[256];
+};
+
+/* ---- parameters ---------------------------------------------------------- */
+
+void swl_pend_params_default(swl_pend_params *p)
+{
+	memset(p, 0, sizeof *p);
+	p->m1 = 7.312;
+	p->m2 = 0.394;
+	p->l1 = 0.615;
+	p->l2 = 1.105;
+	p->r1 = 0.326;
+	p->r2 = 0.753;
+	p->j1 = 1.150;
+	p->j2 = 0.077;
+	p->j1_about_com = 0;
+	p->g = 9.81;
+	p->plane_deg = 60.0;
+	p->gravity = 1;
+}
+
+void swl_pend_config_default(swl_pend_config *c)
+{
+	memset(c, 0, sizeof *c);
+	swl_pend_params_default(&c->p);
+	c->q1 = 100.0;
+	c->shoulder = SWL_PEND_SHOULDER_CONSTANT;
+	c->shoulder_slope = 300.0;
+	c->cock_deg = 90.0;
+	c->top_deg = 135.0;
+	c->wrist = SWL_PEND_WRIST_NATURAL;
+	c->hold_limit = -30.0;
+	c->wrist_torque = 30.0;
+	c->release_deg = NAN;
+	c->onset_deg = NAN;
+	c->offset_deg = NAN;
+	c->criterion = SWL_PEND_IMPACT_VERTICAL;
+	c->t_max = 3.0;
+}
+
+static int bad(char *msg, size_t n, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 3, 4)))
+#endif
+	;
+
+static int bad(char *msg, size_t n, const char *fmt, ...)
+{
+	if (msg && n) {
+		va_list ap;
+		va_start(ap, fmt);
+		vsnprintf(msg, n, fmt, ap);
+		va_end(ap);
+	}
+	return SWL_ERR_ARG;
+}
+
+int swl_pend_config_check(const swl_pend_config *c, char *msg, size_t n)
+{
+	const swl_pend_params *p = &c->p;
+	const struct {
+		const char *name;
+		double v;
+		int positive; /* 1: > 0; 0: >= 0 */
+	} f[] = {
+		{"m1", p->m1, 1}, {"m2", p->m2, 1}, {"l1", p->l1, 1}, {"l2", p->l2, 1},
+		{"r1", p->r1, 0}, {"r2", p->r2, 1}, {"j1", p->j1, 0}, {"j2", p->j2, 0},
+		{"g", p->g, 0}, {"t_max", c->t_max, 1},
+	};
+	if (msg && n)
+		msg[0] = '\0';
+	for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
+		if (!isfinite(f[i].v))
+			return bad(msg, n, "%s must be a finite number", f[i].name);
+		if (f[i].positive ? !(f[i].v > 0) : !(f[i].v >= 0))
+			return bad(msg, n, "%s must be %s (got %g)", f[i].name,
+				   f[i].positive ? "positive" : "non-negative", f[i].v);
+	}
+	if (!isfinite(p->plane_deg) || p->plane_deg < 0 || p->plane_deg > 90)
+		return bad(msg, n, "the swing plane must be in [0, 90] deg (got %g)", p->plane_deg);
+	if (!isfinite(c->cock_deg) || !(c->cock_deg > 0 && c->cock_deg < 180))
+		return bad(msg, n, "the cock angle must be in (0, 180) deg (got %g)", c->cock_deg);
+	if (!isfinite(c->top_deg) || c->top_deg < -360 || c->top_deg > 360)
+		return bad(msg, n, "the top angle must be in [-360, 360] deg (got %g)", c->top_deg);
+	if (!isfinite(c->q1) || !isfinite(c->shoulder_slope) || !isfinite(c->wrist_torque) ||
+	    !isfinite(c->hold_limit))
+		return bad(msg, n, "torques must be finite numbers");
+	if (!(c->hold_limit < 0))
+		return bad(msg, n, "the hold limit must be negative (got %g N m)", c->hold_limit);
+	if (c->shoulder < SWL_PEND_SHOULDER_CONSTANT || c->shoulder > SWL_PEND_SHOULDER_TABLE)
+		return bad(msg, n, "unknown shoulder torque pattern %d", c->shoulder);
+	if (c->wrist < SWL_PEND_WRIST_NATURAL || c->wrist > SWL_PEND_WRIST_DELAYED_ACTIVE)
+		return bad(msg, n, "unknown wrist action %d", c->wrist);
+	if (c->criterion != SWL_PEND_IMPACT_VERTICAL && c->criterion != SWL_PEND_IMPACT_MAX_SPEED)
+		return bad(msg, n, "unknown impact criterion %d", c->criterion);
+	if (c->shoulder == SWL_PEND_SHOULDER_TABLE) {
+		if (c->table_n < 1 || c->table_n > SWL_PEND_TABLE_MAX)
+			return bad(msg, n, "the shoulder torque table needs 1 to %d points (got %d)",
+				   SWL_PEND_TABLE_MAX, c->table_n);
+		for (int i = 0; i < c->table_n; i++) {
+			if (!isfinite(c->table_t[i]) || !isfinite(c->table_q[i]))
+				return bad(msg, n, "shoulder torque table point %d is not finite", i + 1);
+			if (i > 0 && !(c->table_t[i] > c->table_t[i - 1]))
+				return bad(msg, n, "shoulder torque table: times must increase (point %d)", i + 1);
+		}
+	}
+	double angles[3] = {c->release_deg, c->onset_deg, c->offset_deg};
+	for (int i = 0; i < 3; i++)
+		if (isinf(angles[i]))
+			return bad(msg, n, "release/onset/offset angles must be finite or unset");
+	if (!isnan(c->onset_deg) && !isnan(c->offset_deg) && !(c->offset_deg > c->onset_deg))
+		return bad(msg, n, "the offset angle (%g) must be beyond the onset angle (%g)",
+			   c->offset_deg, c->onset_deg);
+	if (c->top_deg - c->cock_deg >= 270.0)
+		return bad(msg, n, "the shaft is already past vertical at the top (top %g - cock %g >= 270)",
+			   c->top_deg, c->cock_deg);
+	return 0;
+}
+
+double swl_pend_j1_shoulder(const swl_pend_params *p)
+{
+	return p->j1_about_com ? p->j1 + p->m1 * p->r1 * p->r1 : p->j1;
+}
+
+static void mass_matrix(const swl_pend_params *p, double j1s, double c2, double m[4])
+{
+	double a = p->m2 * p->l1 * p->r2 * c2;
+	double m22 = p->j2 + p->m2 * p->r2 * p->r2;
+	m[0] = j1s + m22 + p->m2 * p->l1 * p->l1 + 2 * a;
+	m[1] = m[2] = m22 + a;
+	m[3] = m22;
+}
+
+void swl_pend_mass_matrix(const swl_pend_params *p, double th2, double m[4])
+{
+	mass_matrix(p, swl_pend_j1_shoulder(p), cos(th2), m);
+}
+
+double swl_pend_shoulder_torque(const swl_pend_config *c, double t)
+{
+	switch (c->shoulder) {
+	case SWL_PEND_SHOULDER_INCREASING:
+		return c->q1 + c->shoulder_slope * t;
+	case SWL_PEND_SHOULDER_DECREASING:
+		return c->q1 - c->shoulder_slope * t;
+	case SWL_PEND_SHOULDER_TABLE: {
+		int n = c->table_n;
+		if (t <= c->table_t[0])
+			return c->table_q[0];
+		if (t >= c->table_t[n - 1])
+			return c->table_q[n - 1];
+		int lo = 0, hi = n - 1; /* table_t[lo] < t < table_t[hi] */
+		while (hi - lo > 1) {
+			int mid = (lo + hi) / 2;
+			if (c->table_t[mid] <= t)
+				lo = mid;
+			else
+				hi = mid;
+		}
+		double u = (t - c->table_t[lo]) / (c->table_t[hi] - c->table_t[lo]);
+		return c->table_q[lo] + u * (c->table_q[hi] - c->table_q[lo]);
+	}
+	default:
+		return c->q1;
+	}
+}
+
+/* ---- dynamics ----------------------------------------------------------- */
+
+typedef struct dyn_out {
+	double a1, a2, q1, q2, q2hold;
+} dyn_out;
+
+/* Accelerations and torques of the current phase at (t, y). */
+static void dynamics(const swl_pend *pd, double t, const double *y, dyn_out *d)
+{
+	const swl_pend_config *c = pd->c;
+	const swl_pend_params *p = &c->p;
+	double th1 = y[0], th2 = y[1], w1 = y[2], w2 = y[3];
+	double s2 = sin(th2), c2 = cos(th2);
+	double m[4];
+	mass_matrix(p, pd->j1s, c2, m);
+	double h = p->m2 * p->l1 * p->r2 * s2;
+	double C1 = -h * (2 * w1 * w2 + w2 * w2);
+	double C2 = h * w1 * w1;
+	double c12 = cos(th1 + th2);
+	double G1 = pd->gphi * ((p->m1 * p->r1 + p->m2 * p->l1) * cos(th1) + p->m2 * p->r2 * c12);
+	double G2 = pd->gphi * p->m2 * p->r2 * c12;
+	d->q1 = swl_pend_shoulder_torque(c, t);
+	if (pd->phase == 1) {
+		d->a1 = (d->q1 - C1 - G1) / m[0];
+		d->a2 = 0;
+		d->q2hold = m[1] * d->a1 + C2 + G2;
+		d->q2 = d->q2hold;
+	} else {
+		d->q2 = pd->torque_on ? c->wrist_torque : 0.0;
+		d->q2hold = NAN;
+		double b1 = d->q1 - C1 - G1, b2 = d->q2 - C2 - G2;
+		double det = m[0] * m[3] - m[1] * m[2];
+		d->a1 = (m[3] * b1 - m[1] * b2) / det;
+		d->a2 = (m[0] * b2 - m[2] * b1) / det;
+	}
+}
+
+/* Power into the club through the wrist joint force, F . v_wrist. */
+static double joint_power(const swl_pend *pd, const double *y, const dyn_out *d)
+{
+	const swl_pend_params *p = &pd->c->p;
+	double th1 = y[0], th2 = y[1], w1 = y[2], om = y[2] + y[3];
+	double al = d->a1 + d->a2;
+	return p->m2 * p->l1 * w1 *
+	       (p->l1 * d->a1 + p->r2 * (al * cos(th2) - om * om * sin(th2)) + pd->gphi * cos(th1));
+}
+
+static double head_vx(const swl_pend_params *p, const double *y)
+{
+	return -p->l1 * sin(y[0]) * y[2] - p->l2 * sin(y[0] + y[1]) * (y[2] + y[3]);
+}
+
+/* d v_x / dt (eq 3.29). */
+static double head_ax(const swl_pend_params *p, const double *y, const dyn_out *d)
+{
+	double th1 = y[0], th12 = y[0] + y[1], w1 = y[2], om = y[2] + y[3];
+	return -p->l1 * (sin(th1) * d->a1 + cos(th1) * w1 * w1) -
+	       p->l2 * (sin(th12) * (d->a1 + d->a2) + cos(th12) * om * om);
+}
+
+static int rhs(double t, const double *y, double *ydot, void *user)
+{
+	swl_pend *pd = user;
+	dyn_out d;
+	dynamics(pd, t, y, &d);
+	ydot[0] = y[2];
+	ydot[1] = pd->phase == 1 ? 0.0 : y[3];
+	ydot[2] = d.a1;
+	ydot[3] = d.a2;
+	if (pd->with_energy) {
+		ydot[4] = d.q1 * y[2];
+		ydot[5] = d.q2 * (y[2] + y[3]);
+		ydot[6] = joint_power(pd, y, &d);
+		ydot[7] = -d.q2 * y[2];
+	}
+	return isfinite(d.a1) && isfinite(d.a2) ? 0 : -1;
+}
+
+static int roots(double t, const double *y, double *g, void *user)
+{
+	swl_pend *pd = user;
+	dyn_out d;
+	dynamics(pd, t, y, &d);
+	int p1 = pd->phase == 1;
+	g[ROOT_HOLD] = p1 && pd->hold_root ? d.q2hold - pd->hold_target : 1.0;
+	g[ROOT_ANGLE] = p1 && pd->angle_root ? y[0] - pd->th1r : -1.0;
+	g[ROOT_ONSET] = !p1 && pd->onset_pending ? y[0] - pd->th_on : -1.0;
+	g[ROOT_OFFSET] = !p1 && pd->torque_on && pd->offset_pending ? y[0] - pd->th_off : -1.0;
+	if (pd->c->criterion == SWL_PEND_IMPACT_VERTICAL)
+		g[ROOT_IMPACT] = y[0] + y[1] - 1.5 * M_PI;
+	else
+		g[ROOT_IMPACT] = head_ax(&pd->c->p, y, &d);
+	g[ROOT_REVERSE] = y[2];
+	return 0;
+}
+
+static void fill_sample(swl_pend *pd, double t, const double *y, swl_pend_sample *s)
+{
+	const swl_pend_params *p = &pd->c->p;
+	dyn_out d;
+	dynamics(pd, t, y, &d);
+	double th1 = y[0], th2 = y[1], w1 = y[2], w2 = y[3], om = w1 + w2;
+	s->t = t;
+	s->phase = pd->phase;
+	s->th1 = th1;
+	s->th2 = th2;
+	s->w1 = w1;
+	s->w2 = w2;
+	s->a1 = d.a1;
+	s->a2 = d.a2;
+	s->q1 = d.q1;
+	s->q2 = d.q2;
+	s->q2hold = d.q2hold;
+	double c2 = cos(th2);
+	double v2 = p->l1 * p->l1 * w1 * w1 + p->l2 * p->l2 * om * om + 2 * p->l1 * p->l2 * w1 * om * c2;
+	s->head_speed = sqrt(fmax(v2, 0));
+	s->head_vx = head_vx(p, y);
+	double vc2 = p->l1 * p->l1 * w1 * w1 + p->r2 * p->r2 * om * om + 2 * p->l1 * p->r2 * w1 * om * c2;
+	s->ke_arm = 0.5 * pd->j1s * w1 * w1;
+	s->ke_club = 0.5 * p->m2 * vc2 + 0.5 * p->j2 * om * om;
+	s->pe_arm = pd->gphi * p->m1 * p->r1 * sin(th1);
+	s->pe_club = pd->gphi * p->m2 * (p->l1 * sin(th1) + p->r2 * sin(th1 + th2));
+	s->p_shoulder = d.q1 * w1;
+	s->p_wrist_muscle_club = d.q2 * om;
+	s->p_wrist_joint_club = joint_power(pd, y, &d);
+	s->p_wrist_muscle_arm = -d.q2 * w1;
+	s->p_wrist_joint_arm = -s->p_wrist_joint_club;
+	if (pd->with_energy) {
+		s->w_shoulder = y[4];
+		s->w_wrist_muscle_club = y[5];
+		s->w_wrist_joint_club = y[6];
+		s->w_wrist_muscle_arm = y[7];
+		s->w_wrist_joint_arm = -y[6];
+	} else {
+		s->w_shoulder = s->w_wrist_muscle_club = s->w_wrist_joint_club = NAN;
+		s->w_wrist_muscle_arm = s->w_wrist_joint_arm = NAN;
+	}
+}
+
+/* ---- context and runs ----------------------------------------------------- */
+
+swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts)
+{
+	swl_pend *pd = calloc(1, sizeof *pd);
+	if (!pd)
+		return NULL;
+	pd->with_energy = with_energy ? 1 : 0;
+	pd->n = N_STATE + (pd->with_energy ? N_WORK : 0);
+	double y0[N_STATE + N_WORK] = {0};
+	pd->ode = swl_ode_new(pd->n, N_ROOTS, rhs, roots, pd, opts, 0.0, y0);
+	if (!pd->ode) {
+		free(pd);
+		return NULL;
+	}
+	return pd;
+}
+
+void swl_pend_free(swl_pend *pd)
+{
+	if (!pd)
+		return;
+	swl_ode_free(pd->ode);
+	free(pd);
+}
+
+const char *swl_pend_error(const swl_pend *pd)
+{
+	return pd->err;
+}
+
+static int solver_fail(swl_pend *pd)
+{
+	snprintf(pd->err, sizeof pd->err, "%s", swl_ode_error(pd->ode));
+	if (!pd->err[0])
+		snprintf(pd->err, sizeof pd->err, "the ODE solver failed");
+	return SWL_ERR_SOLVER;
+}
+
+/* Restart the integrator at a discontinuity (phase switch, torque step). */
+static int restart(swl_pend *pd, double t, const double *y)
+{
+	pd->acc_steps += swl_ode_num_steps(pd->ode);
+	pd->acc_rhs += swl_ode_num_rhs(pd->ode);
+	if (swl_ode_reinit(pd->ode, t, y) < 0 || swl_ode_set_stop_time(pd->ode, pd->c->t_max) < 0)
+		return solver_fail(pd);
+	return 0;
+}
+
+/* Turn the wrist torque on at th1 (active actions), arming the offset root. */
+static void torque_start(swl_pend *pd, double th1)
+{
+	pd->onset_pending = 0;
+	pd->torque_on = 1;
+	pd->offset_pending = !isnan(pd->th_off);
+	if (pd->offset_pending && th1 >= pd->th_off - 1e-12) {
+		pd->offset_pending = 0;
+		pd->torque_on = 0;
+	}
+}
+
+/* Enter phase 2 at (t, y). */
+static void enter_phase2(swl_pend *pd, double th1)
+{
+	const swl_pend_config *c = pd->c;
+	pd->phase = 2;
+	int active = c->wrist == SWL_PEND_WRIST_ACTIVE || c->wrist == SWL_PEND_WRIST_DELAYED_ACTIVE;
+	pd->torque_on = 0;
+	pd->onset_pending = 0;
+	pd->offset_pending = 0;
+	if (!active)
+		return;
+	if (isnan(pd->th_on) || th1 >= pd->th_on - 1e-12)
+		torque_start(pd, th1);
+	else
+		pd->onset_pending = 1;
+}
+
+static int emit(swl_pend *pd, swl_pend_sample_fn fn, void *user, double t, const double *y)
+{
+	if (!fn)
+		return 0;
+	swl_pend_sample s;
+	fill_sample(pd, t, y, &s);
+	return fn(&s, user);
+}
+
+int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
+		 swl_pend_sample_fn fn, double dt, void *user)
+{
+	pd->err[0] = '\0';
+	if (swl_pend_config_check(c, pd->err, sizeof pd->err) < 0)
+		return SWL_ERR_ARG;
+	if (!(dt >= 0) || !isfinite(dt)) {
+		snprintf(pd->err, sizeof pd->err, "the output interval must be >= 0");
+		return SWL_ERR_ARG;
+	}
+	const swl_pend_params *p = &c->p;
+	pd->c = c;
+	pd->j1s = swl_pend_j1_shoulder(p);
+	pd->gphi = p->gravity ? p->g * cos(p->plane_deg * DEG) : 0.0;
+	pd->alpha = c->cock_deg * DEG;
+	pd->phase = 1;
+	pd->th1r = c->release_deg * DEG;
+	pd->th_on = c->onset_deg * DEG;
+	pd->th_off = c->offset_deg * DEG;
+	pd->torque_on = pd->onset_pending = pd->offset_pending = 0;
+	int delayed = c->wrist == SWL_PEND_WRIST_DELAYED || c->wrist == SWL_PEND_WRIST_DELAYED_ACTIVE;
+	pd->hold_root = 1;
+	pd->hold_target = delayed ? c->hold_limit : 0.0;
+	pd->angle_root = delayed && !isnan(c->release_deg);
+
+	memset(res, 0, sizeof *res);
+	res->release_cause = SWL_PEND_RELEASE_NONE;
+	res->release_t = res->release_th1 = res->release_w1 = res->release_a1 = NAN;
+	res->release_q2hold = res->release_residual = NAN;
+	res->onset_t = res->offset_t = res->onset_th1 = res->offset_th1 = NAN;
+	res->hold_min = 0.0;
+
+	double y[N_STATE + N_WORK] = {0};
+	y[0] = c->top_deg * DEG;
+	y[1] = -pd->alpha;
+	double t = 0.0;
+	int dir[N_ROOTS] = {-1, +1, +1, +1, c->criterion == SWL_PEND_IMPACT_VERTICAL ? +1 : -1, -1};
+	if (swl_ode_set_root_direction(pd->ode, dir) < 0)
+		return solver_fail(pd);
+
+	/* Release already due at the top (holding torque not positive). */
+	dyn_out d0;
+	dynamics(pd, 0.0, y, &d0);
+	res->hold_min = fmin(0.0, d0.q2hold);
+	int rc;
+	if (d0.q2hold - pd->hold_target <= 0 || (pd->angle_root && y[0] >= pd->th1r)) {
+		if ((rc = emit(pd, fn, user, t, y)) != 0)
+			return rc;
+		res->release_cause = SWL_PEND_RELEASE_AT_START;
+		res->release_t = 0;
+		res->release_th1 = y[0];
+		res->release_w1 = 0;
+		res->release_a1 = d0.a1;
+		res->release_q2hold = d0.q2hold;
+		res->release_residual = 0;
+		fill_sample(pd, t, y, &res->release);
+		enter_phase2(pd, y[0]);
+		if (pd->torque_on) {
+			res->onset_t = 0;
+			res->onset_th1 = y[0];
+		}
+	}
+	if ((rc = restart(pd, t, y)) < 0)
+		return rc;
+	pd->acc_steps = pd->acc_rhs = 0; /* the previous run's work */
+	if ((rc = emit(pd, fn, user, t, y)) != 0)
+		return rc;
+
+	int one_step = fn && dt == 0;
+	double tout = fn && dt > 0 ? dt : c->t_max;
+	int found[N_ROOTS];
+	for (;;) {
+		int r = swl_ode_advance(pd->ode, fmin(tout, c->t_max), one_step, &t, y, found);
+		if (r < 0)
+			return solver_fail(pd);
+		if (pd->phase == 1 && fn) {
+			dyn_out d;
+			dynamics(pd, t, y, &d);
+			res->hold_min = fmin(res->hold_min, d.q2hold);
+		}
+		if (r == 2 || (r == 0 && t >= c->t_max)) {
+			emit(pd, fn, user, t, y);
+			snprintf(pd->err, sizeof pd->err, "no impact within %g s (th1 = %.1f deg, th1 + th2 = %.1f deg)",
+				 c->t_max, y[0] / DEG, (y[0] + y[1]) / DEG);
+			return SWL_ERR_NOIMPACT;
+		}
+		if (r == 0) {
+			if ((rc = emit(pd, fn, user, t, y)) != 0)
+				return rc;
+			if (!one_step)
+				tout += dt;
+			continue;
+		}
+		/* r == 1: a root. */
+		if (found[ROOT_IMPACT]) {
+			int ok = 1;
+			if (c->criterion == SWL_PEND_IMPACT_MAX_SPEED)
+				ok = head_vx(p, y) > 0;
+			if (ok) {
+				dyn_out d;
+				dynamics(pd, t, y, &d);
+				fill_sample(pd, t, y, &res->impact);
+				res->impact_residual = c->criterion == SWL_PEND_IMPACT_VERTICAL
+							       ? y[0] + y[1] - 1.5 * M_PI
+							       : head_ax(p, y, &d);
+				res->steps = pd->acc_steps + swl_ode_num_steps(pd->ode);
+				res->rhs = pd->acc_rhs + swl_ode_num_rhs(pd->ode);
+				if (pd->phase == 1)
+					res->hold_min = fmin(res->hold_min, d.q2hold);
+				return emit(pd, fn, user, t, y);
+			}
+		}
+		if (found[ROOT_REVERSE]) {
+			emit(pd, fn, user, t, y);
+			snprintf(pd->err, sizeof pd->err,
+				 "no impact: the arm stopped at th1 = %.1f deg (t = %.4f s) and swings back",
+				 y[0] / DEG, t);
+			return SWL_ERR_NOIMPACT;
+		}
+		if (pd->phase == 1 && (found[ROOT_HOLD] || found[ROOT_ANGLE])) {
+			dyn_out d;
+			dynamics(pd, t, y, &d);
+			res->hold_min = fmin(res->hold_min, d.q2hold);
+			if (found[ROOT_HOLD]) {
+				res->release_cause = delayed ? SWL_PEND_RELEASE_HOLD_LIMIT : SWL_PEND_RELEASE_NATURAL;
+				res->release_residual = d.q2hold - pd->hold_target;
+			} else {
+				res->release_cause = SWL_PEND_RELEASE_ANGLE;
+				res->release_residual = y[0] - pd->th1r;
+			}
+			res->release_t = t;
+			res->release_th1 = y[0];
+			res->release_w1 = y[2];
+			res->release_a1 = d.a1;
+			res->release_q2hold = d.q2hold;
+			fill_sample(pd, t, y, &res->release);
+			if ((rc = emit(pd, fn, user, t, y)) != 0)
+				return rc;
+			enter_phase2(pd, y[0]);
+			if (pd->torque_on) {
+				res->onset_t = t;
+				res->onset_th1 = y[0];
+			}
+			if ((rc = restart(pd, t, y)) < 0)
+				return rc;
+			if ((rc = emit(pd, fn, user, t, y)) != 0)
+				return rc;
+			continue;
+		}
+		if (pd->phase == 2 && found[ROOT_ONSET] && pd->onset_pending) {
+			torque_start(pd, y[0]);
+			res->onset_t = t;
+			res->onset_th1 = y[0];
+			if ((rc = restart(pd, t, y)) < 0)
+				return rc;
+			if ((rc = emit(pd, fn, user, t, y)) != 0)
+				return rc;
+			continue;
+		}
+		if (pd->phase == 2 && found[ROOT_OFFSET] && pd->torque_on && pd->offset_pending) {
+			pd->torque_on = 0;
+			pd->offset_pending = 0;
+			res->offset_t = t;
+			res->offset_th1 = y[0];
+			if ((rc = restart(pd, t, y)) < 0)
+				return rc;
+			if ((rc = emit(pd, fn, user, t, y)) != 0)
+				return rc;
+			continue;
+		}
+		/* A root of no consequence (e.g. d v_x/dt = 0 with v_x <= 0): go on. */
+	}
+}
+
+/* ---- closed form ------------------------------------------------------------ */
+
+int swl_pend_closed_form(const swl_pend_params *p, double alpha, double q0, swl_pend_closed *out)
+{
+	if (!(p->m2 > 0 && p->r2 > 0 && p->l1 > 0) || !(alpha > 0 && alpha < M_PI) || !(q0 > 0))
+		return SWL_ERR_ARG;
+	double j1s = swl_pend_j1_shoulder(p), m[4];
+	out->r2e = p->r2 + p->j2 / (p->m2 * p->r2);
+	out->phi_r = (out->r2e / p->l1 + cos(alpha)) / sin(alpha);
+	mass_matrix(p, j1s, cos(-alpha), m);
+	out->j0 = m[0];
+	mass_matrix(p, j1s, 1.0, m);
+	out->jr = m[0];
+	out->accel = q0 / out->j0;
+	out->t_w = sqrt(out->phi_r / out->accel);
+	out->w1_w = sqrt(out->phi_r * out->accel);
+	out->delta = out->phi_r / 2;
+	out->energy = q0 * out->delta;
+	out->w1_r = sqrt(2 * out->energy / out->jr);
+	out->v_hr = (p->l1 + p->l2) * out->w1_r;
+	return out->phi_r > 0 ? 0 : SWL_ERR_ARG;
+}

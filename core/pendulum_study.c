@@ -1,0 +1,204 @@
+/* swinglab core: the studies of chapter 3 on top of the pendulum runs
+ * (see pendulum.h): the wrist-action sweeps of eqs 3.32-3.34 and the
+ * dimensionless club model of section 3.2.2. */
+#include <config.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/pendulum.h"
+
+#define DEG (M_PI / 180.0)
+
+/* ---- wrist-action sweeps ------------------------------------------------- */
+
+static double score_of(const swl_pend_config *c, const swl_pend_result *r)
+{
+	return c->criterion == SWL_PEND_IMPACT_MAX_SPEED ? r->impact.head_vx : r->impact.head_speed;
+}
+
+static void best_init(swl_pend_best *b)
+{
+	memset(b, 0, sizeof *b);
+	b->release_deg = b->onset_deg = b->offset_deg = NAN;
+	b->head_speed = b->head_vx = b->impact_t = NAN;
+	b->score = -INFINITY;
+}
+
+/* Run one configuration; score it into b. Returns 1 scored, 0 no impact,
+ * < 0 a hard error (solver). *res holds the run. */
+static int try_run(swl_pend *pd, const swl_pend_config *c, swl_pend_best *b, swl_pend_result *res,
+		   long *failed)
+{
+	b->runs++;
+	int rc = swl_pend_run(pd, c, res, NULL, 0, NULL);
+	if (rc == SWL_ERR_NOIMPACT) {
+		(*failed)++;
+		return 0;
+	}
+	if (rc < 0)
+		return rc;
+	double s = score_of(c, res);
+	if (s > b->score) {
+		b->score = s;
+		b->release_deg = c->release_deg;
+		b->onset_deg = c->onset_deg;
+		b->offset_deg = c->offset_deg;
+		b->head_speed = res->impact.head_speed;
+		b->head_vx = res->impact.head_vx;
+		b->impact_t = res->impact.t;
+	}
+	return 1;
+}
+
+int swl_pend_sweep_wrist(swl_pend *pd, const swl_pend_config *base, swl_pend_sweep *out)
+{
+	swl_pend_config c = *base;
+	swl_pend_result r;
+	memset(out, 0, sizeof *out);
+	best_init(&out->delayed);
+	best_init(&out->active);
+	best_init(&out->delayed_active);
+	out->hold_limit_deg = NAN;
+
+	/* The natural release: theta1n and theta1(t_imp). */
+	c.wrist = SWL_PEND_WRIST_NATURAL;
+	c.release_deg = c.onset_deg = c.offset_deg = NAN;
+	int rc = swl_pend_run(pd, &c, &r, NULL, 0, NULL);
+	if (rc < 0)
+		return rc;
+	if (r.release_cause == SWL_PEND_RELEASE_NONE)
+		return SWL_ERR_ARG; /* nothing to sweep: impact before the natural release */
+	out->natural_release_deg = r.release_th1 / DEG;
+	out->natural_impact_deg = r.impact.th1 / DEG;
+	out->natural_score = score_of(&c, &r);
+	double theta = floor(out->natural_release_deg);
+	double th_imp = floor(out->natural_impact_deg);
+
+	/* theta1p: where the holding torque reaches the hold limit. */
+	c.wrist = SWL_PEND_WRIST_DELAYED;
+	rc = swl_pend_run(pd, &c, &r, NULL, 0, NULL);
+	if (rc < 0 && rc != SWL_ERR_NOIMPACT)
+		return rc;
+	double th_p = th_imp;
+	if (rc == 0 && r.release_cause == SWL_PEND_RELEASE_HOLD_LIMIT) {
+		out->hold_limit_deg = r.release_th1 / DEG;
+		th_p = out->hold_limit_deg;
+	} else if (rc == 0) {
+		th_p = r.impact.th1 / DEG;
+	}
+
+	/* Eq 3.32: release angle theta + p1, p1 = 1, 2, ... up to theta1p. */
+	for (double thr = theta + 1; thr < th_p; thr += 1) {
+		c.wrist = SWL_PEND_WRIST_DELAYED;
+		c.release_deg = thr;
+		c.onset_deg = c.offset_deg = NAN;
+		if ((rc = try_run(pd, &c, &out->delayed, &r, &out->failed)) < 0)
+			return rc;
+		if (rc == 1 && r.release_cause != SWL_PEND_RELEASE_ANGLE)
+			break; /* impact or the hold limit came first: later angles repeat it */
+	}
+
+	/* Eq 3.33: onset theta + p2 (to theta1(t_imp) - 1), offset onset + p3. */
+	int onset_reached = 1;
+	for (double tho = theta + 1; tho <= th_imp - 1 && onset_reached; tho += 1) {
+		for (double tht = tho + 1; tht <= th_imp; tht += 1) {
+			c.wrist = SWL_PEND_WRIST_ACTIVE;
+			c.release_deg = NAN;
+			c.onset_deg = tho;
+			c.offset_deg = tht;
+			if ((rc = try_run(pd, &c, &out->active, &r, &out->failed)) < 0)
+				return rc;
+			if (rc == 1 && isnan(r.onset_t)) {
+				onset_reached = 0; /* impact before the onset: later onsets too */
+				break;
+			}
+			if (rc == 1 && isnan(r.offset_t))
+				break; /* impact before the offset: later offsets repeat it */
+		}
+	}
+
+	/* Eq 3.34: release angle of eq 3.32, onset release + p4 (p4 = 0, 1, ...), to impact. */
+	for (double thr = theta + 1; thr < th_p; thr += 1) {
+		int released_by_angle = 1;
+		for (double tho = thr; tho <= th_imp - 1; tho += 1) {
+			c.wrist = SWL_PEND_WRIST_DELAYED_ACTIVE;
+			c.release_deg = thr;
+			c.onset_deg = tho;
+			c.offset_deg = NAN;
+			if ((rc = try_run(pd, &c, &out->delayed_active, &r, &out->failed)) < 0)
+				return rc;
+			if (rc == 1 && r.release_cause != SWL_PEND_RELEASE_ANGLE) {
+				released_by_angle = 0;
+				break;
+			}
+			if (rc == 1 && isnan(r.onset_t))
+				break; /* impact before the onset */
+		}
+		if (!released_by_angle)
+			break;
+	}
+	return 0;
+}
+
+/* ---- dimensionless club model ------------------------------------------- */
+
+static const char *const club_names[SWL_PEND_CLUB_N] = {"mu_w", "mu_h", "mu_s", "gamma", "alpha"};
+
+void swl_pend_club_default(swl_pend_club *c)
+{
+	c->v[SWL_PEND_CLUB_MU_W] = 0.016;
+	c->v[SWL_PEND_CLUB_MU_H] = 0.08;
+	c->v[SWL_PEND_CLUB_MU_S] = 0.25;
+	c->v[SWL_PEND_CLUB_GAMMA] = 1.3;
+	c->v[SWL_PEND_CLUB_ALPHA] = M_PI / 2;
+	c->eta_s = 0.5;
+	c->mu_js = 1.0 / 12.0;
+}
+
+int swl_pend_club_param_index(const char *name)
+{
+	for (int i = 0; i < SWL_PEND_CLUB_N; i++)
+		if (strcmp(name, club_names[i]) == 0)
+			return i;
+	return -1;
+}
+
+const char *swl_pend_club_param_name(int idx)
+{
+	return idx >= 0 && idx < SWL_PEND_CLUB_N ? club_names[idx] : "?";
+}
+
+int swl_pend_club_eval(const swl_pend_club *c, double q0, double l1, double m_aw, swl_pend_club_out *o)
+{
+	double mu_w = c->v[SWL_PEND_CLUB_MU_W], mu_h = c->v[SWL_PEND_CLUB_MU_H];
+	double mu_s = c->v[SWL_PEND_CLUB_MU_S], gamma = c->v[SWL_PEND_CLUB_GAMMA];
+	double alpha = c->v[SWL_PEND_CLUB_ALPHA];
+	if (!(mu_w >= 0 && mu_h > 0 && mu_s >= 0 && gamma > 0 && alpha > 0 && alpha < M_PI) ||
+	    !(q0 > 0 && l1 > 0 && m_aw > 0) || !(c->eta_s >= 0 && c->eta_s <= 1 && c->mu_js >= 0))
+		return SWL_ERR_ARG;
+	/* eq 3.24: R2 / L2 */
+	double f_r2 = (mu_s * c->eta_s + 1) / (mu_s + 1);
+	/* eq 3.25: J2 / (m_H L2^2) = J2 / (mu_H m_AW L2^2) */
+	double f_j2 = mu_s * (f_r2 - c->eta_s) * (f_r2 - c->eta_s) + (1 - f_r2) * (1 - f_r2) + c->mu_js * mu_s;
+	/* eq 3.26: R2E / L2 = f_R2 + J2 / (m2 R2 L2), m2 = mu_H (1 + mu_S) m_AW */
+	o->eta_r2 = f_r2;
+	o->f_j2 = f_j2;
+	o->eta_r2e = f_r2 + f_j2 / ((1 + mu_s) * f_r2);
+	o->phi_r = (o->eta_r2e * gamma + cos(alpha)) / sin(alpha);
+	/* eq 3.28 with the physical m2 on every club term; rho_R: wrist straight. */
+	double m2n = mu_h * (1 + mu_s);
+	double base = (1 + mu_w) + mu_h * gamma * gamma * f_j2;
+	o->rho_w = base + m2n * (gamma * gamma * f_r2 * f_r2 + 1 + 2 * gamma * f_r2 * cos(alpha));
+	o->rho_r = base + m2n * (gamma * gamma * f_r2 * f_r2 + 1 + 2 * gamma * f_r2);
+	double j0 = o->rho_w * m_aw * l1 * l1, jr = o->rho_r * m_aw * l1 * l1;
+	double a = q0 / j0;
+	o->t_w = sqrt(o->phi_r / a);
+	o->w1_w = sqrt(o->phi_r * a);
+	o->delta = o->phi_r / 2;
+	o->energy = q0 * o->delta;
+	o->w1_r = sqrt(2 * o->energy / jr);
+	o->v_hr = (1 + gamma) * l1 * o->w1_r;
+	return o->phi_r > 0 ? 0 : SWL_ERR_ARG;
+}
