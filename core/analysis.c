@@ -1,0 +1,438 @@
+/* swinglab core: analysis of a whole recording (see analysis.h). */
+#include <config.h>
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "core/analysis.h"
+#include "core/error.h"
+
+static const char *const sm_names[SWL_SM_COUNT] = {
+	"backswing_s", "downswing_s", "tempo_ratio", "shoulder_turn_deg",
+	"hip_turn_deg", "thigh_turn_deg", "turn_ratio", "x_factor_deg",
+	"hinge_top_deg", "club_speed_mps",
+};
+
+const char *swl_session_metric_name(int m)
+{
+	return m >= 0 && m < SWL_SM_COUNT ? sm_names[m] : "unknown";
+}
+
+void swl_analysis_opts_default(swl_analysis_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->level = SWL_LEVEL_MID;
+	o->use_mag = 1;
+}
+
+static void free_track(swl_node_track *nt)
+{
+	free(nt->t);
+	free(nt->q);
+	free(nt->gyro);
+	free(nt->acc);
+	free(nt->mag);
+	free(nt->flags);
+}
+
+void swl_analysis_free(swl_analysis *a)
+{
+	if (!a)
+		return;
+	for (int i = 0; i < a->n_nodes; i++)
+		free_track(&a->nodes[i]);
+	for (int i = 0; i < a->n_legs; i++)
+		free(a->legs[i].strides);
+	free(a->swings);
+	free(a);
+}
+
+void swl_analysis_track(const swl_analysis *a, int k, swl_track *tr)
+{
+	const swl_node_track *nt = &a->nodes[k];
+	tr->placement = nt->info.placement;
+	tr->n = nt->n;
+	tr->t = nt->t;
+	tr->q = nt->q;
+	tr->gyro = nt->gyro;
+	tr->acc = nt->acc;
+	tr->flags = nt->flags;
+	tr->gyro_range = nt->info.gyro_range_dps * M_PI / 180.0;
+}
+
+/* Estimate a rate from the time stamps of one node when the header has none. */
+static double median_rate(const double *t, size_t n)
+{
+	if (n < 3)
+		return 0.0;
+	size_t m = n - 1 < 1001 ? n - 1 : 1001;
+	double *d = malloc(m * sizeof *d);
+	if (!d)
+		return 0.0;
+	for (size_t i = 0; i < m; i++)
+		d[i] = t[i + 1] - t[i];
+	/* Partial selection of the median is not worth it for 1000 values. */
+	for (size_t i = 1; i < m; i++)
+		for (size_t j = i; j > 0 && d[j] < d[j - 1]; j--) {
+			double x = d[j]; d[j] = d[j - 1]; d[j - 1] = x;
+		}
+	double md = d[m / 2];
+	free(d);
+	return md > 0 ? 1.0 / md : 0.0;
+}
+
+struct fuse_job {
+	swl_analysis *a;
+	const swl_analysis_opts *opts;
+	double rate;
+	int next;               /* next node to fuse (under lock) */
+	pthread_mutex_t lock;
+	int err;
+};
+
+static int fuse_node(swl_node_track *nt, double rate, const swl_analysis_opts *o)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = o->use_mag && nt->info.has_mag;
+	if (o->smooth) {
+		swl_sample *s = malloc(nt->n * sizeof *s);
+		if (!s)
+			return SWL_ERR_MEM;
+		for (size_t i = 0; i < nt->n; i++) {
+			s[i].t = nt->t[i];
+			s[i].acc[0] = nt->acc[i].x; s[i].acc[1] = nt->acc[i].y; s[i].acc[2] = nt->acc[i].z;
+			s[i].gyro[0] = nt->gyro[i].x; s[i].gyro[1] = nt->gyro[i].y; s[i].gyro[2] = nt->gyro[i].z;
+			s[i].mag[0] = nt->mag[i].x; s[i].mag[1] = nt->mag[i].y; s[i].mag[2] = nt->mag[i].z;
+			s[i].flags = nt->flags[i];
+			s[i].node = nt->info.id;
+		}
+		int rc = swl_fusion_smooth(&p, rate, nt->info.gyro_range_dps, s, nt->n, nt->q, &nt->fusion);
+		free(s);
+		return rc;
+	}
+	swl_fusion *f;
+	int rc = swl_fusion_new(&p, rate, nt->info.gyro_range_dps, &f);
+	if (rc < 0)
+		return rc;
+	for (size_t i = 0; i < nt->n; i++) {
+		unsigned sat = 0;
+		for (int k = 0; k < 3; k++)
+			if (nt->flags[i] & SWL_FLAG_GYRO_SAT(k))
+				sat |= 1u << k;
+		if (nt->flags[i] & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING)) {
+			nt->q[i] = i > 0 ? nt->q[i - 1] : SWL_QUAT_IDENTITY;
+			continue;
+		}
+		int mag = p.use_mag && !(nt->flags[i] & SWL_FLAG_MAG_MISSING);
+		const double acc[3] = {nt->acc[i].x, nt->acc[i].y, nt->acc[i].z};
+		const double gyr[3] = {nt->gyro[i].x, nt->gyro[i].y, nt->gyro[i].z};
+		const double mg[3] = {nt->mag[i].x, nt->mag[i].y, nt->mag[i].z};
+		swl_fusion_update_raw(f, acc, gyr, mag ? mg : NULL, sat);
+		nt->q[i] = swl_fusion_get_quat(f);
+	}
+	nt->fusion = *swl_fusion_get_stats(f);
+	swl_fusion_free(f);
+	return 0;
+}
+
+static void *fuse_worker(void *arg)
+{
+	struct fuse_job *job = arg;
+	for (;;) {
+		pthread_mutex_lock(&job->lock);
+		int k = job->next++;
+		pthread_mutex_unlock(&job->lock);
+		if (k >= job->a->n_nodes)
+			break;
+		int rc = fuse_node(&job->a->nodes[k], job->rate, job->opts);
+		if (rc < 0) {
+			pthread_mutex_lock(&job->lock);
+			job->err = rc;
+			pthread_mutex_unlock(&job->lock);
+		}
+	}
+	return NULL;
+}
+
+static int fuse_all(swl_analysis *a, double rate, const swl_analysis_opts *o)
+{
+	struct fuse_job job = {.a = a, .opts = o, .rate = rate, .next = 0, .err = 0};
+	pthread_mutex_init(&job.lock, NULL);
+	long cores = sysconf(_SC_NPROCESSORS_ONLN);
+	int nt = o->threads > 0 ? o->threads : (int)(cores > 0 ? cores : 1);
+	if (nt > a->n_nodes)
+		nt = a->n_nodes;
+	if (nt > 16)
+		nt = 16;
+	pthread_t th[16];
+	int started = 0;
+	for (int i = 1; i < nt; i++)
+		if (pthread_create(&th[started], NULL, fuse_worker, &job) == 0)
+			started++;
+	fuse_worker(&job); /* this thread works too */
+	for (int i = 0; i < started; i++)
+		pthread_join(th[i], NULL);
+	pthread_mutex_destroy(&job.lock);
+	return job.err;
+}
+
+/* Split the interleaved samples into one track per node. */
+static int split_nodes(swl_analysis *a, const swl_sample *samples, size_t n)
+{
+	size_t count[SWL_MAX_NODES] = {0};
+	for (size_t i = 0; i < n; i++) {
+		int k = swl_session_node_index(&a->session, samples[i].node);
+		if (k < 0) {
+			swl_node_info info;
+			swl_node_info_default(&info, samples[i].node);
+			k = swl_session_set_node(&a->session, &info);
+			if (k < 0)
+				continue; /* more nodes than we track: ignored */
+		}
+		count[k]++;
+	}
+	a->n_nodes = a->session.n_nodes;
+	for (int k = 0; k < a->n_nodes; k++) {
+		swl_node_track *nt = &a->nodes[k];
+		nt->info = a->session.nodes[k];
+		size_t c = count[k] ? count[k] : 1;
+		nt->t = malloc(c * sizeof *nt->t);
+		nt->q = malloc(c * sizeof *nt->q);
+		nt->gyro = malloc(c * sizeof *nt->gyro);
+		nt->acc = malloc(c * sizeof *nt->acc);
+		nt->mag = malloc(c * sizeof *nt->mag);
+		nt->flags = malloc(c * sizeof *nt->flags);
+		if (!nt->t || !nt->q || !nt->gyro || !nt->acc || !nt->mag || !nt->flags)
+			return SWL_ERR_MEM;
+	}
+	for (size_t i = 0; i < n; i++) {
+		const swl_sample *s = &samples[i];
+		int k = swl_session_node_index(&a->session, s->node);
+		if (k < 0)
+			continue;
+		swl_node_track *nt = &a->nodes[k];
+		size_t j = nt->n++;
+		nt->t[j] = s->t;
+		nt->gyro[j] = swl_vec3_from(s->gyro);
+		nt->acc[j] = swl_vec3_from(s->acc);
+		nt->mag[j] = swl_vec3_from(s->mag);
+		nt->flags[j] = s->flags;
+		if (s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))
+			a->missing_samples++;
+		if (s->flags & SWL_FLAG_SAT_ANY)
+			a->saturated_samples++;
+	}
+	a->samples = (long)n;
+	return 0;
+}
+
+/* The mean rate of a node while still at address: its gyroscope bias. */
+static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
+{
+	swl_vec3 sum = {0, 0, 0};
+	long c = 0;
+	if (isnan(t0))
+		t0 = t1 - 0.5;
+	for (size_t i = 0; i < nt->n; i++) {
+		if (nt->t[i] < t0)
+			continue;
+		if (nt->t[i] > t1 - 0.05)
+			break;
+		sum = swl_vec3_add(sum, nt->gyro[i]);
+		c++;
+	}
+	return c > 0 ? swl_vec3_scale(sum, 1.0 / (double)c) : sum;
+}
+
+static int detect_swings(swl_analysis *a, double rate, const swl_analysis_opts *o)
+{
+	a->driver = swl_phase_driver_node(&a->session);
+	if (a->driver < 0)
+		return 0;
+	swl_phase *ph = swl_phase_new(rate, o->phase);
+	if (!ph)
+		return SWL_ERR_MEM;
+	const swl_node_track *d = &a->nodes[a->driver];
+	int cap = 16;
+	swl_swing *sw = malloc((size_t)cap * sizeof *sw);
+	int ns = 0;
+	if (!sw) {
+		swl_phase_free(ph);
+		return SWL_ERR_MEM;
+	}
+	swl_phase_event ev[8];
+	for (size_t i = 0; i <= d->n; i++) {
+		int ne;
+		if (i < d->n) {
+			swl_sample s = {.t = d->t[i], .flags = d->flags[i], .node = d->info.id};
+			s.acc[0] = d->acc[i].x; s.acc[1] = d->acc[i].y; s.acc[2] = d->acc[i].z;
+			s.gyro[0] = d->gyro[i].x; s.gyro[1] = d->gyro[i].y; s.gyro[2] = d->gyro[i].z;
+			ne = swl_phase_add(ph, &s, d->q[i], ev, 8);
+		} else {
+			ne = swl_phase_finish(ph, ev, 8);
+		}
+		for (int e = 0; e < ne; e++) {
+			if (ev[e].type == SWL_EVENT_REJECTED) {
+				a->n_rejected++;
+				if (ev[e].reason >= 0 && ev[e].reason < 8)
+					a->rejected_by[ev[e].reason]++;
+			}
+			if (ev[e].type != SWL_EVENT_SWING)
+				continue;
+			if (ns == cap) {
+				cap *= 2;
+				swl_swing *nsw = realloc(sw, (size_t)cap * sizeof *sw);
+				if (!nsw) {
+					free(sw);
+					swl_phase_free(ph);
+					return SWL_ERR_MEM;
+				}
+				sw = nsw;
+			}
+			sw[ns++] = ev[e].swing;
+		}
+	}
+	swl_phase_free(ph);
+
+	/* Replay knows the whole swing: the finish is when every node that
+	 * took part has settled, not only the driver (the trunk turns on). */
+	for (int i = 0; i < ns; i++) {
+		if (isnan(sw[i].finish))
+			continue;
+		double fin = sw[i].finish;
+		for (int k = 0; k < a->n_nodes; k++) {
+			const swl_node_track *nt = &a->nodes[k];
+			swl_vec3 bias = node_rest_bias(nt, sw[i].address, sw[i].takeaway);
+			double limit = i + 1 < ns ? sw[i + 1].address : sw[i].finish + 2.0;
+			double e = swl_phase_settle_time(nt->t, nt->gyro, nt->n, sw[i].impact, limit, bias, o->phase);
+			if (isfinite(e) && e > fin && e < sw[i].finish + 1.5)
+				fin = e;
+		}
+		sw[i].finish = fin;
+	}
+
+	a->swings = calloc(ns ? (size_t)ns : 1, sizeof *a->swings);
+	if (!a->swings) {
+		free(sw);
+		return SWL_ERR_MEM;
+	}
+	swl_track tracks[SWL_MAX_NODES];
+	for (int k = 0; k < a->n_nodes; k++)
+		swl_analysis_track(a, k, &tracks[k]);
+	swl_metrics_opts mo;
+	swl_metrics_opts_default(&mo);
+	mo.level = o->level;
+	mo.club_length_m = o->club_length_m > 0 ? o->club_length_m : a->session.club_length_m;
+	for (int i = 0; i < ns; i++)
+		if (swl_metrics_compute(&sw[i], tracks, a->n_nodes, &mo, &a->swings[a->n_swings]) == 0)
+			a->n_swings++;
+	free(sw);
+	return 0;
+}
+
+/* Gait of the lead and trail legs from their thigh/shank/foot nodes. */
+static int detect_gait(swl_analysis *a)
+{
+	static const int places[2][3] = {
+		{SWL_PLACE_LEAD_THIGH, SWL_PLACE_LEAD_SHANK, SWL_PLACE_LEAD_FOOT},
+		{SWL_PLACE_TRAIL_THIGH, SWL_PLACE_TRAIL_SHANK, SWL_PLACE_TRAIL_FOOT},
+	};
+	double *ic_prev = NULL;
+	int n_prev = 0;
+	for (int leg = 0; leg < 2; leg++) {
+		int ki[3];
+		for (int j = 0; j < 3; j++)
+			ki[j] = swl_session_find_placement(&a->session, places[leg][j]);
+		if (ki[1] < 0)
+			continue; /* the shank is needed */
+		const swl_node_track *sh = &a->nodes[ki[1]];
+		/* Thigh and foot are used only when sampled with the shank. */
+		const swl_vec3 *thigh = ki[0] >= 0 && a->nodes[ki[0]].n == sh->n ? a->nodes[ki[0]].gyro : NULL;
+		const swl_vec3 *foot = ki[2] >= 0 && a->nodes[ki[2]].n == sh->n ? a->nodes[ki[2]].gyro : NULL;
+		swl_leg_signals sig = {.n = sh->n, .t = sh->t, .thigh = thigh, .shank = sh->gyro, .foot = foot};
+		swl_leg_gait *lg = &a->legs[a->n_legs];
+		memset(lg, 0, sizeof *lg);
+		lg->lead = leg == 0;
+		int max = (int)(sh->n / 10) + 1;
+		lg->strides = malloc((size_t)max * sizeof *lg->strides);
+		if (!lg->strides)
+			return SWL_ERR_MEM;
+		int ns = swl_gait_analyze(&sig, ic_prev, n_prev, lg->strides, max, &lg->summary);
+		if (ns <= 0) {
+			free(lg->strides);
+			lg->strides = NULL;
+			continue;
+		}
+		lg->n_strides = ns < max ? ns : max;
+		a->n_legs++;
+		free(ic_prev);
+		ic_prev = malloc((size_t)lg->n_strides * sizeof *ic_prev);
+		n_prev = 0;
+		for (int i = 0; ic_prev && i < lg->n_strides; i++)
+			ic_prev[n_prev++] = lg->strides[i].ic;
+	}
+	free(ic_prev);
+	return 0;
+}
+
+static void summarise(swl_analysis *a)
+{
+	int n = a->n_swings;
+	double *v = malloc((n ? (size_t)n : 1) * sizeof *v);
+	if (!v)
+		return;
+	for (int m = 0; m < SWL_SM_COUNT; m++) {
+		for (int i = 0; i < n; i++) {
+			const swl_swing_metrics *s = &a->swings[i];
+			const double vals[SWL_SM_COUNT] = {
+				s->backswing_s, s->downswing_s, s->tempo_ratio, s->shoulder_turn_deg,
+				s->hip_turn_deg, s->thigh_turn_deg, s->turn_ratio, s->x_factor_deg,
+				s->hinge_top_deg, s->club_speed_mps,
+			};
+			v[i] = vals[m];
+		}
+		swl_stat_compute(v, n, &a->summary[m]);
+	}
+	free(v);
+}
+
+int swl_analysis_run(const swl_session *s, const swl_sample *samples, size_t n,
+		     const swl_analysis_opts *opts, swl_analysis **out)
+{
+	swl_analysis_opts def;
+	if (!opts) {
+		swl_analysis_opts_default(&def);
+		opts = &def;
+	}
+	*out = NULL;
+	if (!s || !samples || n == 0)
+		return SWL_ERR_ARG;
+	swl_analysis *a = calloc(1, sizeof *a);
+	if (!a)
+		return SWL_ERR_MEM;
+	a->session = *s;
+	a->driver = -1;
+	int rc = split_nodes(a, samples, n);
+	double rate = s->rate_hz;
+	if (rc == 0 && !(rate > 0))
+		rate = a->n_nodes > 0 ? median_rate(a->nodes[0].t, a->nodes[0].n) : 0.0;
+	if (rc == 0 && !(rate > 0))
+		rc = SWL_ERR_ARG;
+	if (rc == 0)
+		rc = fuse_all(a, rate, opts);
+	if (rc == 0)
+		rc = detect_swings(a, rate, opts);
+	if (rc == 0)
+		rc = detect_gait(a);
+	if (rc < 0) {
+		swl_analysis_free(a);
+		return rc;
+	}
+	summarise(a);
+	*out = a;
+	return 0;
+}

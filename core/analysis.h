@@ -1,0 +1,92 @@
+/*
+ * swinglab core: the analysis of a whole recording.
+ *
+ * Samples (interleaved nodes, time order) go in; out come, per node, its
+ * samples with fused orientations, and for the session its swings (events
+ * and metrics, see core/phase.h and core/metrics.h), what was rejected, the
+ * gait of each instrumented leg (core/gait.h) and statistics across swings.
+ * The same detector as live runs here, so replay and live agree.
+ *
+ * Nodes are fused in parallel threads (one filter per node).
+ *
+ * Ownership: swl_analysis_run() allocates the result; the caller frees it
+ * with swl_analysis_free(). The input is only read. Blocks for the time of
+ * the computation (about 0.2 us per sample per core); no I/O.
+ */
+#ifndef SWL_ANALYSIS_H
+#define SWL_ANALYSIS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/fusion.h"
+#include "core/gait.h"
+#include "core/metrics.h"
+#include "core/phase.h"
+#include "core/sample.h"
+
+typedef struct swl_analysis_opts {
+	int level;              /* enum swl_level for the checks (mid) */
+	int use_mag;            /* 1: 9D fusion where a magnetometer is (1) */
+	int smooth;             /* 1: forward-backward fusion (offline, 0) */
+	double club_length_m;   /* 0: from the session, else 1.0 */
+	int threads;            /* 0: as many as cores (at most one per node) */
+	const swl_phase_params *phase; /* NULL: defaults */
+} swl_analysis_opts;
+
+void swl_analysis_opts_default(swl_analysis_opts *o);
+
+/* One node's samples, split out of the interleaved input. */
+typedef struct swl_node_track {
+	swl_node_info info;
+	size_t n;
+	double *t;
+	swl_quat *q;            /* fused, sensor to world */
+	swl_vec3 *gyro, *acc, *mag;
+	uint32_t *flags;
+	swl_fusion_stats fusion;
+} swl_node_track;
+
+typedef struct swl_leg_gait {
+	int lead;               /* 1: the lead leg, 0: the trail leg */
+	swl_gait_leg summary;
+	int n_strides;
+	swl_stride *strides;
+} swl_leg_gait;
+
+/* Per-metric statistics across the valid swings. */
+enum swl_session_metric {
+	SWL_SM_BACKSWING = 0, SWL_SM_DOWNSWING, SWL_SM_TEMPO, SWL_SM_SHOULDER,
+	SWL_SM_HIP, SWL_SM_THIGH, SWL_SM_TURN_RATIO, SWL_SM_X_FACTOR,
+	SWL_SM_HINGE_TOP, SWL_SM_CLUB_SPEED, SWL_SM_COUNT
+};
+const char *swl_session_metric_name(int m);
+
+typedef struct swl_analysis {
+	swl_session session;
+	int n_nodes;
+	swl_node_track nodes[SWL_MAX_NODES];
+	int driver;                     /* node index driving the detector, -1 none */
+	int n_swings;
+	swl_swing_metrics *swings;
+	int n_rejected;                 /* candidates that were not swings */
+	int rejected_by[8];             /* per enum swl_reject_reason */
+	int n_legs;
+	swl_leg_gait legs[2];
+	swl_stat summary[SWL_SM_COUNT];
+	long samples, missing_samples, saturated_samples;
+} swl_analysis;
+
+/* Analyse samples[0..n-1] of session s. Returns 0 and *out, SWL_ERR_ARG
+ * (no samples, or a rate the session lacks and the data cannot give), or
+ * SWL_ERR_MEM. A recording without an arm node yields no swings (gait may
+ * still be found). */
+int swl_analysis_run(const swl_session *s, const swl_sample *samples, size_t n,
+		     const swl_analysis_opts *opts, swl_analysis **out);
+
+void swl_analysis_free(swl_analysis *a);
+
+/* Build a metrics track (core/metrics.h) over one node's samples. */
+void swl_analysis_track(const swl_analysis *a, int node_index, swl_track *tr);
+
+#endif

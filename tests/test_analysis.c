@@ -1,0 +1,409 @@
+/* Unit tests: swing-phase detection, metrics, gait and the whole-recording
+ * analysis, on analytic motions and on synthesized swings with truth. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/analysis.h"
+#include "core/synth.h"
+#include "tests/testutil.h"
+
+#define DEG (M_PI / 180.0)
+
+/* ---- an analytic arm: rotation about one world axis ---------------------- */
+
+/* Minimum-jerk blend from 0 to 1 over [0, 1], and its derivative. */
+static double mj(double u) { return u <= 0 ? 0 : u >= 1 ? 1 : u * u * u * (10 - 15 * u + 6 * u * u); }
+static double mjd(double u) { return u <= 0 || u >= 1 ? 0 : 30 * u * u * (1 - u) * (1 - u); }
+
+struct seg { double t0, dur, from, to; };
+
+/* Angle and rate of a piecewise minimum-jerk profile. */
+static void profile(const struct seg *s, int n, double t, double *ang, double *rate)
+{
+	*ang = s[0].from;
+	*rate = 0;
+	for (int i = 0; i < n; i++) {
+		if (t < s[i].t0)
+			break;
+		double u = (t - s[i].t0) / s[i].dur;
+		*ang = s[i].from + (s[i].to - s[i].from) * mj(u);
+		*rate = (s[i].to - s[i].from) * mjd(u) / s[i].dur;
+	}
+}
+
+/* Feed a detector an arm rotating about world axis (1,0,0)... with the
+ * given profile; sensor frame = world frame rotated by the angle. Returns
+ * swings found; events in *first. */
+static int run_profile(const struct seg *segs, int nseg, double t_end, double rate, int shock_at_impact,
+		       double impact_t, swl_swing *first, int *rejected)
+{
+	swl_phase *ph = swl_phase_new(rate, NULL);
+	ck_assert_ptr_nonnull(ph);
+	swl_vec3 axis = swl_vec3_normalize(swl_vec3_make(0.3, -0.4, 0.866));
+	int swings = 0;
+	*rejected = 0;
+	swl_phase_event ev[8];
+	for (long k = 0;; k++) {
+		double t = k / rate;
+		int ne;
+		if (t > t_end) {
+			ne = swl_phase_finish(ph, ev, 8);
+		} else {
+			double a, w;
+			profile(segs, nseg, t, &a, &w);
+			swl_quat q = swl_quat_from_axis_angle(axis, a);
+			swl_sample s = {.t = t, .node = 1};
+			swl_vec3 wb = swl_vec3_scale(swl_quat_rotate_inv(q, axis), w); /* body rate */
+			swl_vec3 g = swl_quat_rotate_inv(q, swl_vec3_make(0, 0, SWL_GRAVITY));
+			if (shock_at_impact && t >= impact_t && t < impact_t + 1.5 / rate)
+				g = swl_vec3_add(g, swl_vec3_make(0, 300.0, 0)); /* the ball */
+			s.gyro[0] = wb.x; s.gyro[1] = wb.y; s.gyro[2] = wb.z;
+			s.acc[0] = g.x; s.acc[1] = g.y; s.acc[2] = g.z;
+			ne = swl_phase_add(ph, &s, q, ev, 8);
+		}
+		for (int e = 0; e < ne; e++) {
+			if (ev[e].type == SWL_EVENT_SWING) {
+				if (swings == 0)
+					*first = ev[e].swing;
+				swings++;
+			}
+			if (ev[e].type == SWL_EVENT_REJECTED)
+				(*rejected)++;
+		}
+		if (t > t_end)
+			break;
+	}
+	swl_phase_free(ph);
+	return swings;
+}
+
+START_TEST(detector_on_analytic_swing)
+{
+	/* address 1 s; backswing 2.6 rad in 0.9 s; downswing to -1.0 in 0.3 s
+	 * (through address at the impact); follow to -3.0 in 1.0 s; still. */
+	const struct seg segs[] = {
+		{1.0, 0.9, 0.0, 2.6},
+		{1.9, 0.3, 2.6, -1.0},
+		{2.2, 1.0, -1.0, -3.0},
+	};
+	/* The arm passes the address angle during the downswing: impact. */
+	double t_imp = 1.9, lo = 1.9, hi = 2.2;
+	for (int it = 0; it < 60; it++) {
+		double a, w;
+		t_imp = 0.5 * (lo + hi);
+		profile(segs, 3, t_imp, &a, &w);
+		if (a > 0) lo = t_imp; else hi = t_imp;
+	}
+	const double rates[] = {100.0, 1000.0};
+	for (int r = 0; r < 2; r++) {
+		swl_swing sw;
+		int rej;
+		int n = run_profile(segs, 3, 5.0, rates[r], 1, t_imp, &sw, &rej);
+		ck_assert_int_eq(n, 1);
+		ck_assert_int_eq(rej, 0);
+		ck_assert_double_le(fabs(sw.takeaway - 1.0), 0.04);
+		ck_assert_double_le(fabs(sw.top - 1.9), 0.005);
+		ck_assert_int_eq(sw.impact_from_shock, 1);
+		ck_assert_double_le(fabs(sw.impact - t_imp), 1.0 / rates[r]);
+		ck_assert_double_le(fabs(sw.finish - 3.2), 0.08);
+		ck_assert_double_eq_tol(sw.backswing_amp_rad, 2.6, 0.05);
+	}
+}
+END_TEST
+
+START_TEST(detector_rejects_waggles_and_half_swings)
+{
+	/* A waggle (0.3 rad), a half swing (1.2 rad, slow), then a full swing. */
+	const struct seg segs[] = {
+		{1.0, 0.4, 0.0, 0.3}, {1.4, 0.4, 0.3, 0.0},
+		{3.0, 0.7, 0.0, 1.2}, {3.7, 0.5, 1.2, -0.5}, {4.2, 0.8, -0.5, 0.0},
+		{6.5, 0.9, 0.0, 2.6}, {7.4, 0.3, 2.6, -1.0}, {7.7, 1.0, -1.0, -3.0},
+	};
+	swl_swing sw;
+	int rej;
+	int n = run_profile(segs, 8, 10.0, 100.0, 0, 0.0, &sw, &rej);
+	ck_assert_int_eq(n, 1);
+	ck_assert_double_le(fabs(sw.takeaway - 6.5), 0.04);
+	ck_assert_int_eq(sw.impact_from_shock, 0);
+	/* No shock: the impact is the speed peak, at the downswing's middle. */
+	ck_assert_double_le(fabs(sw.impact - 7.55), 0.01);
+	ck_assert_int_ge(rej, 1); /* the half swing was seen and withdrawn */
+}
+END_TEST
+
+START_TEST(detector_cut_off_swing_is_not_counted)
+{
+	const struct seg segs[] = {{1.0, 0.9, 0.0, 2.6}, {1.9, 0.3, 2.6, -1.0}, {2.2, 1.0, -1.0, -3.0}};
+	swl_swing sw;
+	int rej;
+	/* The data ends in the follow-through. */
+	int n = run_profile(segs, 3, 2.6, 100.0, 1, 2.05, &sw, &rej);
+	ck_assert_int_eq(n, 0);
+	ck_assert_int_eq(rej, 1);
+}
+END_TEST
+
+START_TEST(stats_mean_sd_trend)
+{
+	const double v[] = {1, 2, NAN, 3, 4};
+	swl_stat st;
+	swl_stat_compute(v, 5, &st);
+	ck_assert_int_eq(st.n, 4);
+	ck_assert_double_eq_tol(st.mean, 2.5, 1e-12);
+	ck_assert_double_eq_tol(st.sd, sqrt(5.0 / 3.0), 1e-12);
+	/* Swing indices 0, 1, 3, 4 with values 1, 2, 3, 4: Sxy 7 / Sxx 10. */
+	ck_assert_double_eq_tol(st.trend, 0.7, 1e-12);
+	ck_assert_double_eq(st.min, 1.0);
+	ck_assert_double_eq(st.max, 4.0);
+}
+END_TEST
+
+START_TEST(turn_is_twist_about_world_z)
+{
+	/* A thorax node strapped on crooked turns 80 deg about world Z. */
+	double t[3] = {0.0, 0.5, 1.0};
+	swl_quat strap = swl_quat_from_axis_angle(swl_vec3_make(1, 1, 0), 0.7);
+	swl_quat q[3];
+	for (int i = 0; i < 3; i++)
+		q[i] = swl_quat_mul(swl_quat_from_yaw(-80.0 * DEG * i / 2.0), strap);
+	swl_track tr = {.placement = SWL_PLACE_THORAX, .n = 3, .t = t, .q = q};
+	ck_assert_double_eq_tol(fabs(swl_track_twist(&tr, 0.0, 1.0)) / DEG, 80.0, 1e-9);
+	ck_assert_double_eq_tol(fabs(swl_track_twist(&tr, 0.0, 0.5)) / DEG, 40.0, 1e-9);
+	/* Between samples: slerp. */
+	ck_assert_double_eq_tol(fabs(swl_track_twist(&tr, 0.0, 0.25)) / DEG, 20.0, 1e-6);
+}
+END_TEST
+
+/* ---- synthesized recordings with truth ----------------------------------- */
+
+struct synth_run {
+	swl_session session;
+	swl_sample *s;
+	size_t n;
+	swl_synth_event ev[256];
+	int n_ev;
+	swl_synth_metric m[512];
+	int n_m;
+};
+
+static void synth_run(swl_synth_params *p, struct synth_run *r)
+{
+	swl_synth *sy;
+	ck_assert_int_eq(swl_synth_new(p, &sy), 0);
+	r->session = *swl_synth_session(sy);
+	long cap = swl_synth_sample_count(sy) * swl_synth_session(sy)->n_nodes; /* per node */
+	ck_assert(cap > 0);
+	r->s = malloc((size_t)cap * sizeof *r->s);
+	ck_assert_ptr_nonnull(r->s);
+	r->n = 0;
+	swl_quat truth;
+	while (r->n < (size_t)cap && swl_synth_next(sy, &r->s[r->n], &truth) == 1)
+		r->n++;
+	const swl_synth_event *ev;
+	r->n_ev = swl_synth_events(sy, &ev);
+	if (r->n_ev > 256)
+		r->n_ev = 256;
+	memcpy(r->ev, ev, (size_t)r->n_ev * sizeof *ev);
+	const swl_synth_metric *m;
+	r->n_m = swl_synth_metrics(sy, &m);
+	if (r->n_m > 512)
+		r->n_m = 512;
+	memcpy(r->m, m, (size_t)r->n_m * sizeof *m);
+	swl_synth_free(sy);
+}
+
+static double truth_event(const struct synth_run *r, const char *name, int swing)
+{
+	int k = 0;
+	for (int i = 0; i < r->n_ev; i++)
+		if (strcmp(r->ev[i].name, name) == 0 && k++ == swing)
+			return r->ev[i].t;
+	return NAN;
+}
+
+static double truth_metric(const struct synth_run *r, int swing, const char *name)
+{
+	char key[SWL_SYNTH_NAME_LEN];
+	snprintf(key, sizeof key, "swing%d.%s", swing + 1, name);
+	for (int i = 0; i < r->n_m; i++)
+		if (strcmp(r->m[i].name, key) == 0)
+			return r->m[i].value;
+	return NAN;
+}
+
+static int truth_swings(const struct synth_run *r)
+{
+	int k = 0;
+	for (int i = 0; i < r->n_ev; i++)
+		if (strcmp(r->ev[i].name, "impact") == 0)
+			k++;
+	return k;
+}
+
+/* Events and turns of every swing against the truth, with the issue's
+ * targets: impact within one sample at 100 Hz, top 20 ms, takeaway 40 ms,
+ * turns 2 deg, tempo 0.05. */
+static void check_against_truth(swl_synth_params *p, int expect_turns)
+{
+	struct synth_run r;
+	synth_run(p, &r);
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
+	int nt = truth_swings(&r);
+	ck_assert_int_gt(nt, 0);
+	ck_assert_msg(a->n_swings == nt, "found %d swings, truth has %d", a->n_swings, nt);
+	double dt = 1.0 / p->rate_hz;
+	for (int i = 0; i < a->n_swings; i++) {
+		const swl_swing_metrics *m = &a->swings[i];
+		double e_imp = fabs(m->ev.impact - truth_event(&r, "impact", i));
+		double e_top = fabs(m->ev.top - truth_event(&r, "top", i));
+		double e_ta = fabs(m->ev.takeaway - truth_event(&r, "takeaway", i));
+		ck_assert_msg(e_imp <= fmax(dt, 0.001) + 1e-9, "swing %d impact off by %.4f s", i + 1, e_imp);
+		ck_assert_msg(e_top <= 0.020, "swing %d top off by %.4f s", i + 1, e_top);
+		ck_assert_msg(e_ta <= 0.040, "swing %d takeaway off by %.4f s", i + 1, e_ta);
+		double tr = truth_metric(&r, i, "tempo_ratio");
+		if (isfinite(tr))
+			ck_assert_msg(fabs(m->tempo_ratio - tr) <= 0.05 * tr + 0.05, "swing %d tempo %.3f vs %.3f",
+				      i + 1, m->tempo_ratio, tr);
+		if (expect_turns) {
+			double ts = truth_metric(&r, i, "shoulder_turn_deg");
+			ck_assert_msg(fabs(m->shoulder_turn_deg - ts) <= 2.0, "swing %d shoulder %.2f vs %.2f",
+				      i + 1, m->shoulder_turn_deg, ts);
+			double th = truth_metric(&r, i, "thigh_turn_deg");
+			if (isfinite(th))
+				ck_assert_msg(fabs(m->thigh_turn_deg - th) <= 2.0, "swing %d thigh %.2f vs %.2f",
+					      i + 1, m->thigh_turn_deg, th);
+		}
+	}
+	swl_analysis_free(a);
+	free(r.s);
+}
+
+START_TEST(synth_mid_level_driver)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.swings = 3;
+	p.seed = 11;
+	check_against_truth(&p, 1);
+}
+END_TEST
+
+START_TEST(synth_novice_left_handed)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_NOVICE);
+	p.handedness = SWL_LEFT_HANDED;
+	p.swings = 2;
+	p.seed = 12;
+	check_against_truth(&p, 1);
+}
+END_TEST
+
+START_TEST(synth_tour_1khz)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_TOUR);
+	p.rate_hz = 1000;
+	p.swings = 1;
+	p.seed = 13;
+	check_against_truth(&p, 1);
+}
+END_TEST
+
+START_TEST(synth_wrist_only)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.swings = 2;
+	p.seed = 14;
+	p.n_nodes = 1;
+	p.placement[0] = SWL_PLACE_LEAD_WRIST;
+	check_against_truth(&p, 0);
+	/* And what a lone wrist cannot know is NAN (null in JSON). */
+	struct synth_run r;
+	synth_run(&p, &r);
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
+	ck_assert_int_ge(a->n_swings, 1);
+	ck_assert(isnan(a->swings[0].shoulder_turn_deg));
+	ck_assert(isnan(a->swings[0].hip_turn_deg));
+	ck_assert(isnan(a->swings[0].turn_ratio));
+	ck_assert(isfinite(a->swings[0].tempo_ratio));
+	swl_analysis_free(a);
+	free(r.s);
+}
+END_TEST
+
+START_TEST(synth_long_session_no_false_swings)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.session_min = 2.0;
+	p.seed = 15;
+	struct synth_run r;
+	synth_run(&p, &r);
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
+	ck_assert_int_eq(a->n_swings, truth_swings(&r));
+	swl_analysis_free(a);
+	free(r.s);
+}
+END_TEST
+
+START_TEST(synth_walking_cadence)
+{
+	const double speeds[] = {0.6, 0.8, 1.3};
+	for (int i = 0; i < 3; i++) {
+		swl_synth_params p;
+		swl_synth_params_default(&p, SWL_SYNTH_WALK);
+		p.walk_speed_mps = speeds[i];
+		p.duration_s = 20;
+		p.seed = 16 + (uint64_t)i;
+		struct synth_run r;
+		synth_run(&p, &r);
+		swl_analysis *a;
+		ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
+		ck_assert_int_eq(a->n_swings, 0); /* walking is not a swing */
+		ck_assert_int_ge(a->n_legs, 1);
+		double truth_stride = NAN;
+		for (int k = 0; k < r.n_m; k++)
+			if (strcmp(r.m[k].name, "stride_time_s") == 0)
+				truth_stride = r.m[k].value;
+		ck_assert_int_ge(a->legs[0].summary.n_strides, 5);
+		if (isfinite(truth_stride))
+			ck_assert_msg(fabs(a->legs[0].summary.stride_time_s - truth_stride) < 0.02,
+				      "stride %.3f vs truth %.3f", a->legs[0].summary.stride_time_s, truth_stride);
+		swl_analysis_free(a);
+		free(r.s);
+	}
+}
+END_TEST
+
+static Suite *analysis_suite(void)
+{
+	Suite *s = suite_create("analysis");
+	TCase *tp = tcase_create("phase");
+	tcase_add_test(tp, detector_on_analytic_swing);
+	tcase_add_test(tp, detector_rejects_waggles_and_half_swings);
+	tcase_add_test(tp, detector_cut_off_swing_is_not_counted);
+	tcase_add_test(tp, stats_mean_sd_trend);
+	tcase_add_test(tp, turn_is_twist_about_world_z);
+	suite_add_tcase(s, tp);
+	TCase *ts = tcase_create("synth");
+	tcase_set_timeout(ts, 300);
+	tcase_add_test(ts, synth_mid_level_driver);
+	tcase_add_test(ts, synth_novice_left_handed);
+	tcase_add_test(ts, synth_tour_1khz);
+	tcase_add_test(ts, synth_wrist_only);
+	tcase_add_test(ts, synth_long_session_no_false_swings);
+	tcase_add_test(ts, synth_walking_cadence);
+	suite_add_tcase(s, ts);
+	return s;
+}
+
+SWL_TEST_MAIN(analysis_suite)
