@@ -76,6 +76,9 @@ AC_ARG_ENABLE([werror],
 SAN_CFLAGS=
 AS_IF([test "x$enable_asan" = xyes], [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=address -fno-omit-frame-pointer"])
 AS_IF([test "x$enable_ubsan" = xyes], [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=undefined -fno-sanitize-recover=undefined"])
+# Fuzzing instruments all code for coverage; only the fuzz targets link
+# libFuzzer's main (tests/fuzz/fuzz.am).
+AS_IF([test "x$enable_fuzzing" = xyes], [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=fuzzer-no-link"])
 AC_SUBST([SAN_CFLAGS])
 AM_CONDITIONAL([ENABLE_FUZZING], [test "x$enable_fuzzing" = xyes])
 AM_CONDITIONAL([SANITIZED], [test "x$enable_asan" = xyes || test "x$enable_ubsan" = xyes])
