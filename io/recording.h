@@ -96,6 +96,10 @@ int recording_extra_index(const recording_reader *r, const char *name);
 
 const recording_stats *recording_get_stats(const recording_reader *r);
 
+/* The message of the last error of the reader (a read error, "FILE:LINE:
+ * read error: cause"), "" if none. Valid until the next call. */
+const char *recording_error(const recording_reader *r);
+
 /* Events ("# event NAME T") and metrics ("# metric NAME V") seen so far. */
 int recording_events(const recording_reader *r, const recording_event **ev);
 int recording_metrics(const recording_reader *r, const recording_metric **m);
@@ -117,6 +121,12 @@ typedef struct recording {
 /* Load a whole recording. Returns 0 and *out (free with recording_free),
  * or negative with err set. */
 int recording_load(const char *path, recording **out, char *err, size_t errlen);
+/* Same with an explicit thread count (1: one thread; 2..16: the data of a
+ * regular file is cut at newlines into that many chunks parsed in parallel;
+ * <= 0: automatic, 2 threads for files over 8 MiB). The result (samples,
+ * events, stats, first bad line and its message) is identical for every
+ * thread count and equal to the streaming reader's. Blocks on reads. */
+int recording_load_threads(const char *path, int nthreads, recording **out, char *err, size_t errlen);
 void recording_free(recording *rec);
 
 typedef struct truth {
@@ -129,6 +139,7 @@ typedef struct truth {
 	int n_events;
 	recording_metric *metrics;
 	int n_metrics;
+	recording_stats stats;    /* bad lines, rows with nan (missing_samples) */
 } truth;
 
 int truth_load(const char *path, truth **out, char *err, size_t errlen);
@@ -138,8 +149,22 @@ void truth_free(truth *t);
 
 typedef struct recording_writer recording_writer;
 
+/* Formats are fixed, so the same samples give the same bytes: t_s %.6f,
+ * acc %.5f, gyro %.6f, mag %.3f (three empty fields when MAG_MISSING or
+ * not finite), "nan" for a non-finite acc/gyro value, events "# event NAME
+ * %.6f", truth quaternions %.7f; always '.' whatever LC_NUMERIC says.
+ * "# created" is the current UTC time, or SOURCE_DATE_EPOCH (seconds since
+ * 1970, the reproducible-builds convention) when that variable is set.
+ * A write that fails half-way (disk full, EFBIG, EIO) cuts the file back to
+ * its last whole line; the writer then stays failed: every call returns
+ * SWL_ERR_IO and recording_writer_error() names the file and the cause.
+ * For EFBIG to be reported rather than kill the process, SIGXFSZ must be
+ * ignored (the writer leaves signal dispositions to the program).
+ * Not thread-safe: one thread per writer. */
+
 /* Create (truncate) path and write the header for session s, with an
- * optional free-text note (NULL for none) and the column line.
+ * optional free-text note (NULL for none) and the column line. The header
+ * is written at once.
  * Returns 0 and *out, or negative with err set. */
 int recording_writer_open(const char *path, const swl_session *s,
 			  const char *note, recording_writer **out,
@@ -160,6 +185,11 @@ int recording_writer_node(recording_writer *w, const swl_node_info *info);
 /* Write out buffered lines now. */
 int recording_writer_flush(recording_writer *w);
 
+/* Write out buffered lines if 100 ms passed since the last write. add()
+ * does this itself; call tick() from an idle poll loop so lines do not
+ * wait in memory while no samples arrive. Returns 0 or SWL_ERR_IO. */
+int recording_writer_tick(recording_writer *w);
+
 /* Create a truth file (TRUTH_MAGIC, the session's header lines). Add its
  * "# event" and "# metric" lines with recording_writer_event() and
  * recording_writer_metric() before the first row; the column line
@@ -178,5 +208,8 @@ const char *recording_writer_error(const recording_writer *w);
 
 /* Flush, fsync and close; frees w. Returns 0 or SWL_ERR_IO. */
 int recording_writer_close(recording_writer *w);
+/* Same, with the message of a failure (or of an earlier sticky one) copied
+ * to err ("" untouched on success). */
+int recording_writer_close_err(recording_writer *w, char *err, size_t errlen);
 
 #endif
