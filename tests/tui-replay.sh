@@ -4,7 +4,7 @@
 # and units, and the errors of `swinglab replay`.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 10
+plan 13
 
 rec="$scratch/swing.swrec"
 # 2 nodes at 100 Hz for 3 s; node 1 spins at 30 rad/s (1718.9 deg/s) for
@@ -33,7 +33,7 @@ else fail "replay opens the recording with one panel per node"; fi
 keys n
 if screen_is "t    0.500 s" "event: takeaway"; then ok "n jumps to the first event"; else fail "n jumps to the first event"; fi
 keys n n
-if screen_is "t    1.500 s" "event: impact" "now 1718.9 deg/s" "gyro     0.0     0.0  1718.9 deg/s"; then
+if screen_is "t    1.500 s" "event: impact (file)" "now 1718.9 deg/s" && screen_re "gyro +0\.0 +0\.0 +1718\.9 deg/s"; then
 	ok "stepping through events reaches impact with its spike"
 else fail "stepping through events reaches impact with its spike"; fi
 keys Right
@@ -46,15 +46,15 @@ keys p
 if screen_is "t    1.200 s" "event: top"; then ok "p jumps to the previous event"; else fail "p jumps to the previous event"; fi
 
 keys Tab
-if screen_is "node 7" "gyro     5.7     0.0     0.0 deg/s"; then ok "Tab shows the next node's readout"; else fail "Tab shows the next node's readout"; fi
+if screen_is "node 7" && screen_re "gyro +5\.7 +0\.0 +0\.0 deg/s"; then ok "Tab shows the next node's readout"; else fail "Tab shows the next node's readout"; fi
 
 keys Space
 if screen_is "playing 8x" && screen_is "t    2.990 s" "paused 8x"; then
 	ok "Space plays (at --speed 8) to the end and pauses"
 else fail "Space plays (at --speed 8) to the end and pauses"; fi
 
-keys o Right Escape c
-if screen_is "|specific force|" "now 9.8 m/s^2" "gyro     0.1     0.0     0.0 rad/s"; then
+keys o Down Right Escape c
+if screen_is "|specific force|" "now 9.8 m/s^2" && screen_re "gyro +0\.1 +0\.0 +0\.0 rad/s"; then
 	ok "c plots specific force; settings switch the readout to rad/s"
 else fail "c plots specific force; settings switch the readout to rad/s"; fi
 
@@ -65,3 +65,28 @@ st2=$?
 if [ $st -eq 1 ] && grep -q "none.swrec" "$scratch/err" && [ ! -s "$scratch/out" ] && [ $st2 -eq 2 ]; then
 	ok "replay of a missing file: status 1 naming the file; no file: status 2"
 else fail "replay of a missing file: status 1 naming the file; no file: status 2 ($st, $st2)"; fi
+
+# The bundled demo recording: the detected swings (core/analysis, as
+# `swinglab analyze`) on the timeline, their cards, the summary.
+demo="$top_srcdir/recordings/demo.swrec"
+if [ -f "$demo" ] && [ -n "$PYTHON3" ]; then
+	"$SWINGLAB" analyze "$demo" --json > "$scratch/demo.json"
+	imp=$("$PYTHON3" -c 'import json,sys; print("%.3f" % json.load(open(sys.argv[1]))["swings"][0]["events"]["impact"])' "$scratch/demo.json")
+	tempo=$("$PYTHON3" -c 'import json,sys; print(json.load(open(sys.argv[1]))["swings"][0]["tempo_ratio"])' "$scratch/demo.json")
+	tui_start "$SWINGLAB replay $demo"
+	screen_is "demo.swrec" >/dev/null
+	keys '>'
+	if screen_is "t    $imp s" "event: impact (swing 1)" "Swing 1 of " "PASS shoulder_turn_90"; then
+		ok "> jumps to the first swing's impact ($imp s, as analyze) and shows its card"
+	else fail "> jumps to the first swing's impact ($imp s, as analyze) and shows its card"; fi
+	shown=$(pane | sed -n 's/.*tempo  *\([0-9.]*\) : 1.*/\1/p' | head -n 1)
+	if [ -n "$shown" ] && awk -v a="$shown" -v b="$tempo" 'BEGIN { d = a - b; exit !(d < 0.006 && d > -0.006) }'; then
+		ok "the card's tempo $shown is analyze's $tempo"
+	else fail "the card's tempo '$shown' is analyze's $tempo"; fi
+	keys v
+	if screen_is "Session summary:" "tempo_ratio" "club_speed_mps"; then ok "v shows the session summary"; else fail "v shows the session summary"; fi
+else
+	skip "no recordings/demo.swrec or no python3"
+	skip "no recordings/demo.swrec or no python3"
+	skip "no recordings/demo.swrec or no python3"
+fi

@@ -37,8 +37,8 @@ keys q
 if screen_is "Recordings in" && wait_for 5 pane_lacks "Everywhere"; then ok "q leaves the help"; else fail "q leaves the help"; fi
 
 keys o
-if screen_is "Angles and rates" "degrees (deg, deg/s)"; then
-	keys Right
+if screen_is "Angles and rates" "degrees (deg, deg/s)" "Level for the checks"; then
+	keys Down Right
 	if screen_is "radians (rad, rad/s)"; then ok "settings change units"; else fail "settings change units"; fi
 else fail "settings change units"; fi
 keys Escape

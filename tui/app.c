@@ -563,6 +563,7 @@ int app_run(const app_opts *opt)
 	if (!utf8_locale())
 		a->opt.ascii = 1;
 	a->set.angle_unit = APP_DEG;
+	a->set.level = 1; /* SWL_LEVEL_MID */
 	a->set.plot_style = a->opt.ascii ? PLOT_ASCII : PLOT_BRAILLE;
 	a->set.color = opt->color;
 	a->screens[APP_SCREEN_START] = &screen_start;

@@ -87,6 +87,7 @@ enum app_sim_model { APP_SIM_RELEASE = 0, APP_SIM_ROBOT };
 typedef struct app_settings {
 	int angle_unit;   /* enum app_angle_unit for angles and rates */
 	int speed_unit;   /* enum app_speed_unit for club-head speeds */
+	int level;        /* enum swl_level of core/metrics.h for the checks */
 	int plot_style;   /* enum plot_style */
 	int color;        /* colours on (if the terminal and NO_COLOR allow) */
 } app_settings;

@@ -62,6 +62,10 @@ enum keys_action {
 	KEYS_EXPORT,      /* write the last result as CSV */
 	KEYS_DEFAULTS,    /* back to the default values */
 	KEYS_CANCEL,      /* stop running work */
+	KEYS_NEXT_SWING,  /* replay: to the next swing's impact */
+	KEYS_PREV_SWING,
+	KEYS_COMPARE,     /* keep this swing to overlay it on another */
+	KEYS_SUMMARY,     /* session summary */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT

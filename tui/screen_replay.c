@@ -5,6 +5,13 @@
  * field magnitude) around a cursor that plays at 0.1x..8x, steps sample by
  * sample and jumps between the events written in the file (and in its
  * .truth sibling, marked as truth). A timeline shows the whole recording.
+ *
+ * The recording also goes through the analysis of core/analysis.h (the
+ * same fusion and swing detector as live): the fused roll/pitch/heading
+ * at the cursor, the detected swings on the timeline and among the events,
+ * the card of the swing at the cursor (metrics, checks green or red
+ * against the level of the settings), one swing overlaid on another
+ * aligned at impact, and the session summary.
  */
 #include <config.h>
 
@@ -13,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/analysis.h"
 #include "io/recording.h"
 #include "tui/app.h"
 #include "tui/keys.h"
@@ -38,6 +46,7 @@ struct event {
 	double t;
 	char name[40];
 	int truth;              /* from the .truth sibling */
+	int swing;              /* detected: swing number (1..), 0: from a file */
 };
 
 struct replay_state {
@@ -55,6 +64,11 @@ struct replay_state {
 	double window;          /* plot width, s */
 	int channel;
 	int readout;            /* node index of the readout line */
+	swl_analysis *an;       /* fusion, swings and metrics (NULL if it failed) */
+	int an_level;           /* level the checks were computed for */
+	int ref;                /* swing overlaid for comparison, -1 none */
+	int summary;            /* session summary shown */
+	double *shift_t;        /* scratch: shifted times for the overlay */
 	char right[160];
 };
 
@@ -135,6 +149,8 @@ static int split_nodes(struct replay_state *r)
 	return 0;
 }
 
+static int cmp_event(const void *pa, const void *pb);
+
 static void add_event(struct replay_state *r, double t, const char *name, int from_truth)
 {
 	if (r->n_ev >= REPLAY_MAX_EVENTS || !isfinite(t))
@@ -142,7 +158,43 @@ static void add_event(struct replay_state *r, double t, const char *name, int fr
 	struct event *e = &r->ev[r->n_ev++];
 	e->t = t;
 	e->truth = from_truth;
+	e->swing = 0;
 	snprintf(e->name, sizeof e->name, "%s", name);
+}
+
+/* Run the analysis (again, when the level changed) and put the detected
+ * swings' events among the others. */
+static void analyse(app *a, struct replay_state *r)
+{
+	swl_analysis_free(r->an);
+	r->an = NULL;
+	int keep = 0;
+	for (int i = 0; i < r->n_ev; i++)
+		if (!r->ev[i].swing)
+			r->ev[keep++] = r->ev[i];
+	r->n_ev = keep;
+	swl_analysis_opts o;
+	swl_analysis_opts_default(&o);
+	o.level = a->set.level;
+	r->an_level = a->set.level;
+	if (swl_analysis_run(&r->rec->session, r->rec->samples, r->rec->n_samples, &o, &r->an) != 0) {
+		r->an = NULL;
+		return;
+	}
+	static const char *const names[] = {"takeaway", "top", "impact", "finish"};
+	for (int k = 0; k < r->an->n_swings; k++) {
+		const swl_swing *sw = &r->an->swings[k].ev;
+		const double t[4] = {sw->takeaway, sw->top, sw->impact, sw->finish};
+		for (int e = 0; e < 4; e++) {
+			int before = r->n_ev;
+			add_event(r, t[e], names[e], 0);
+			if (r->n_ev > before)
+				r->ev[r->n_ev - 1].swing = k + 1;
+		}
+	}
+	qsort(r->ev, (size_t)r->n_ev, sizeof r->ev[0], cmp_event);
+	if (r->ref >= r->an->n_swings)
+		r->ref = -1;
 }
 
 static int cmp_event(const void *pa, const void *pb)
@@ -180,6 +232,10 @@ static void replay_leave(app *a, void *state)
 	(void)a;
 	struct replay_state *r = state;
 	free_nodes(r);
+	swl_analysis_free(r->an);
+	r->an = NULL;
+	free(r->shift_t);
+	r->shift_t = NULL;
 	recording_free(r->rec);
 	r->rec = NULL;
 }
@@ -212,6 +268,18 @@ static int replay_enter(app *a, void *state, const void *arg)
 		add_event(r, rec->events[i].t, rec->events[i].name, 0);
 	load_truth_events(r, path);
 	qsort(r->ev, (size_t)r->n_ev, sizeof r->ev[0], cmp_event);
+	r->ref = -1;
+	size_t most = 1;
+	for (int k = 0; k < r->n_nodes; k++)
+		if (r->node[k].n > most)
+			most = r->node[k].n;
+	r->shift_t = malloc(most * sizeof *r->shift_t);
+	if (!r->shift_t) {
+		replay_leave(a, r);
+		app_message(a, "%s: out of memory", path);
+		return -1;
+	}
+	analyse(a, r);
 	r->t_first = rec->samples[0].t;
 	r->t_last = rec->samples[rec->n_samples - 1].t;
 	r->cur = r->t_first;
@@ -281,10 +349,41 @@ static const char *unit_name(const app *a, int channel)
 static const struct event *event_at(const struct replay_state *r)
 {
 	double tol = r->rec->session.rate_hz > 0 ? 0.5 / r->rec->session.rate_hz : 1e-6;
+	const struct event *found = NULL;
+	/* A detected event first, then one of the file or the truth. */
 	for (int i = 0; i < r->n_ev; i++)
-		if (fabs(r->ev[i].t - r->cur) <= tol)
-			return &r->ev[i];
-	return NULL;
+		if (fabs(r->ev[i].t - r->cur) <= tol && (!found || (r->ev[i].swing && !found->swing)))
+			found = &r->ev[i];
+	return found;
+}
+
+/* The swing at the cursor: the last one whose takeaway is at or before
+ * it, or -1. */
+static int swing_at(const struct replay_state *r)
+{
+	int found = -1;
+	if (!r->an)
+		return -1;
+	for (int k = 0; k < r->an->n_swings; k++)
+		if (r->an->swings[k].ev.takeaway <= r->cur + 1e-9)
+			found = k;
+	return found;
+}
+
+/* The node's trace of swing ref, shifted in time so that its impact lies
+ * on the impact of swing cur: the overlay of a comparison. */
+static void draw_overlay(struct replay_state *r, plot_grid *g, const plot_axes *ax,
+			 const struct node_data *nd, const plot_axes *raw, int cur)
+{
+	(void)ax;
+	double shift = r->an->swings[cur].ev.impact - r->an->swings[r->ref].ev.impact;
+	long a0 = node_at(nd, raw->t0 - shift), a1 = node_at(nd, raw->t1 - shift);
+	size_t i0 = a0 > 0 ? (size_t)a0 : 0, i1 = a1 >= 0 ? (size_t)a1 + 1 : 0;
+	if (i1 <= i0)
+		return;
+	for (size_t i = i0; i < i1; i++)
+		r->shift_t[i - i0] = nd->t[i] + shift;
+	plot_trace(g, raw, r->shift_t, nd->v[r->channel] + i0, i1 - i0, THEME_DIM);
 }
 
 static void draw_panel(app *a, struct replay_state *r, plot_grid *g, plot_rect pr, int k,
@@ -319,20 +418,81 @@ static void draw_panel(app *a, struct replay_state *r, plot_grid *g, plot_rect p
 	long a1 = node_at(nd, t1);
 	i0 = a0 > 0 ? (size_t)a0 : 0;
 	i1 = a1 >= 0 ? (size_t)a1 + 1 : 0;
-	if (i1 > i0) {
-		if (sc == 1.0) {
-			plot_trace(g, &ax, nd->t + i0, nd->v[r->channel] + i0, i1 - i0, role);
-		} else {
-			/* Scaling changes the axes, not the data: map the range back. */
-			plot_axes raw = ax;
-			raw.ymin = lo / sc;
-			raw.ymax = hi / sc;
-			plot_trace(g, &raw, nd->t + i0, nd->v[r->channel] + i0, i1 - i0, role);
-		}
-	}
+	/* Scaling changes the axes, not the data: map the range back. */
+	plot_axes raw = ax;
+	raw.ymin = lo / sc;
+	raw.ymax = hi / sc;
+	int cur = swing_at(r);
+	if (r->ref >= 0 && cur >= 0 && cur != r->ref)
+		draw_overlay(r, g, &ax, nd, &raw, cur);
+	if (i1 > i0)
+		plot_trace(g, &raw, nd->t + i0, nd->v[r->channel] + i0, i1 - i0, role);
 	for (int e = 0; e < r->n_ev; e++)
 		plot_vline(g, &ax, r->ev[e].t, THEME_MARK);
 	plot_vline(g, &ax, r->cur, THEME_CURSOR);
+}
+
+static int card_line(plot_grid *g, int x, int y, int w, const char *label, double v, int dec,
+		     const char *unit)
+{
+	char buf[32];
+	if (isfinite(v))
+		snprintf(buf, sizeof buf, "%.*f", dec, v);
+	else
+		snprintf(buf, sizeof buf, "--");
+	app_printf(g, x, y, w, THEME_NORMAL, "%-13s%7s %s", label, buf, unit);
+	return y + 1;
+}
+
+/* The card of swing k in a column at x of width w, rows y..y_end-1. */
+static void draw_card(app *a, struct replay_state *r, plot_grid *g, int x, int y, int w, int y_end, int k)
+{
+	const swl_swing_metrics *m = &r->an->swings[k];
+	app_printf(g, x, y++, w, THEME_HEADING, "Swing %d of %d  (%s)", k + 1, r->an->n_swings,
+		   swl_level_name(r->an_level));
+	y = card_line(g, x, y, w, "tempo", m->tempo_ratio, 2, ": 1");
+	y = card_line(g, x, y, w, "backswing", m->backswing_s, 3, "s");
+	y = card_line(g, x, y, w, "downswing", m->downswing_s, 3, "s");
+	y = card_line(g, x, y, w, "shoulder turn", m->shoulder_turn_deg, 1, "deg");
+	y = card_line(g, x, y, w, "hip turn", m->hip_turn_deg, 1, "deg");
+	y = card_line(g, x, y, w, "thigh turn", m->thigh_turn_deg, 1, "deg");
+	y = card_line(g, x, y, w, "turn ratio", m->turn_ratio, 2, "");
+	y = card_line(g, x, y, w, "X-factor", m->x_factor_deg, 1, "deg");
+	y = card_line(g, x, y, w, "hinge top", m->hinge_top_deg, 1, "deg");
+	y = card_line(g, x, y, w, "hinge impact", m->hinge_impact_deg, 1, "deg");
+	double v = a->set.speed_unit == APP_MPH ? m->club_speed_mps * 2.2369362920544 : m->club_speed_mps;
+	y = card_line(g, x, y, w, "club speed", v, 1, a->set.speed_unit == APP_MPH ? "mph" : "m/s");
+	app_printf(g, x, y++, w, m->sequence_ok == 1 ? THEME_GOOD : m->sequence_ok == 0 ? THEME_BAD : THEME_DIM,
+		   "%-13s%s", "sequence", m->sequence_ok == 1 ? "proximal->distal" :
+		   m->sequence_ok == 0 ? "out of order" : "unknown");
+	for (int c = 0; c < m->n_checks && y < y_end; c++) {
+		const swl_check *ck = &m->checks[c];
+		int role = ck->pass ? THEME_GOOD : THEME_BAD;
+		int cx = x + app_printf(g, x, y, 6, role, "%s", ck->pass ? "PASS" : "FAIL") + 1;
+		app_printf(g, cx, y++, w - (cx - x), THEME_NORMAL, "%s %.4g", ck->id, ck->value);
+	}
+}
+
+static void draw_summary(struct replay_state *r, plot_grid *g)
+{
+	int w = 66, h = SWL_SM_COUNT + 5;
+	int x = (g->w - w) / 2, y = 3;
+	for (int j = 0; j < h; j++)
+		for (int i = 0; i < w; i++)
+			plot_text(g, x + i, y + j, 1, j == 0 || j == h - 1 ? "-" : i == 0 || i == w - 1 ? "|" : " ",
+				  THEME_HEADING);
+	app_printf(g, x + 2, y + 1, w - 4, THEME_HEADING, "Session summary: %d swing%s, %d rejected", r->an->n_swings,
+		   r->an->n_swings == 1 ? "" : "s", r->an->n_rejected);
+	app_printf(g, x + 2, y + 2, w - 4, THEME_DIM, "%-22s %4s %9s %8s %9s", "metric", "n", "mean", "sd",
+		   "trend");
+	for (int m = 0; m < SWL_SM_COUNT; m++) {
+		const swl_stat *st = &r->an->summary[m];
+		char tr[24] = "--";
+		if (isfinite(st->trend))
+			snprintf(tr, sizeof tr, "%+.3g/sw", st->trend);
+		app_printf(g, x + 2, y + 3 + m, w - 4, THEME_NORMAL, "%-22s %4d %9.4g %8.3g %9s",
+			   swl_session_metric_name(m), st->n, st->mean, st->sd, tr);
+	}
 }
 
 static void replay_draw(app *a, void *state, plot_grid *g)
@@ -340,6 +500,9 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	struct replay_state *r = state;
 	const recording *rec = r->rec;
 	int W = g->w, H = g->h;
+	if (r->an_level != a->set.level)
+		analyse(a, r); /* the level changed in the settings */
+	int card_w = r->an && r->an->n_swings > 0 ? 34 : 0;
 	double dur = r->t_last - r->t_first;
 	app_printf(g, 1, 1, W - 2, THEME_HEADING, "%s", r->name);
 	app_printf(g, 1 + (int)strlen(r->name) + 2, 1, W - (int)strlen(r->name) - 4, THEME_DIM,
@@ -353,8 +516,10 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	x += app_printf(g, x, 2, 0, r->playing ? THEME_GOOD : THEME_WARN, "%s %.2gx",
 			r->playing ? "playing" : "paused", r->speed) + 3;
 	x += app_printf(g, x, 2, 0, THEME_DIM, "window %.3g s", r->window) + 3;
-	if (ev)
-		app_printf(g, x, 2, 0, THEME_MARK, "event: %s%s", ev->name, ev->truth ? " (truth)" : "");
+	if (ev && ev->swing)
+		app_printf(g, x, 2, 0, THEME_MARK, "event: %s (swing %d)", ev->name, ev->swing);
+	else if (ev)
+		app_printf(g, x, 2, 0, THEME_MARK, "event: %s%s", ev->name, ev->truth ? " (truth)" : " (file)");
 	/* Plot panels, one per node. */
 	double t0 = r->cur - 0.75 * r->window, t1;
 	if (t0 > r->t_last - r->window)
@@ -363,7 +528,7 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		t0 = r->t_first;
 	t1 = t0 + r->window;
 	int np = r->n_nodes < REPLAY_PANELS ? r->n_nodes : REPLAY_PANELS;
-	plot_rect area = {1, 3, W - 2, H - 3 - 4};
+	plot_rect area = {1, 3, W - 2 - card_w, H - 3 - 4};
 	plot_rect panels[REPLAY_PANELS];
 	np = plot_layout_rows(area, np, 0, panels);
 	for (int k = 0; k < np; k++)
@@ -377,11 +542,15 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		app_printf(g, W / 2 - 10, axis_y, 0, THEME_DIM, "(%d more nodes)", r->n_nodes - REPLAY_PANELS);
 	/* Timeline of the whole recording with its events. */
 	double marks[REPLAY_MAX_EVENTS];
+	int n_marks = 0;
+	/* Detected swings mark the timeline at their impacts; without any,
+	 * the events of the file do. */
 	for (int e = 0; e < r->n_ev; e++)
-		marks[e] = r->ev[e].t;
+		if (card_w ? (r->ev[e].swing && strcmp(r->ev[e].name, "impact") == 0) : 1)
+			marks[n_marks++] = r->ev[e].t;
 	plot_text(g, 1, H - 3, 0, "all", THEME_DIM);
 	plot_timeline(g, 5, H - 3, W - 6, r->t_first, r->t_last > r->t_first ? r->t_last : r->t_first + 1,
-		      marks, r->n_ev, g->style == PLOT_ASCII ? '^' : 0x25b2u, THEME_MARK, r->cur,
+		      marks, n_marks, g->style == PLOT_ASCII ? '^' : 0x25b2u, THEME_MARK, r->cur,
 		      THEME_CURSOR, THEME_DIM);
 	/* Readout of one node at the cursor. */
 	const struct node_data *nd = &r->node[r->readout];
@@ -391,14 +560,43 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		double sc = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
 		int rx = app_printf(g, 1, H - 2, 0, THEME_HEADING, "node %d", nd->id) + 2;
 		rx += app_printf(g, rx, H - 2, 0, THEME_NORMAL,
-				 "acc %7.2f %7.2f %7.2f m/s^2  gyro %7.1f %7.1f %7.1f %s", s->acc[0],
+				 "acc %6.1f %6.1f %6.1f m/s^2  gyro %6.1f %6.1f %6.1f %s", s->acc[0],
 				 s->acc[1], s->acc[2], s->gyro[0] * sc, s->gyro[1] * sc, s->gyro[2] * sc,
 				 unit_name(a, CH_GYRO)) + 2;
 		if (s->flags & SWL_FLAG_SAT_ANY)
 			rx += app_printf(g, rx, H - 2, 0, THEME_WARN, "SATURATED") + 2;
 		if (s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))
-			app_printf(g, rx, H - 2, 0, THEME_WARN, "MISSING");
+			rx += app_printf(g, rx, H - 2, 0, THEME_WARN, "MISSING") + 2;
+		/* Fused orientation of the node at the cursor (Z-Y'-X''). */
+		const swl_node_track *tr = NULL;
+		for (int k = 0; r->an && k < r->an->n_nodes; k++)
+			if (r->an->nodes[k].info.id == nd->id)
+				tr = &r->an->nodes[k];
+		if (tr && tr->n > 0) {
+			size_t lo = 0, hi = tr->n;
+			while (lo < hi) {
+				size_t mid = lo + (hi - lo) / 2;
+				if (tr->t[mid] <= r->cur)
+					lo = mid + 1;
+				else
+					hi = mid;
+			}
+			static const int zyx[3] = {2, 1, 0};
+			double e[3], as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+			swl_quat_to_euler(tr->q[lo > 0 ? lo - 1 : 0], zyx, e);
+			app_printf(g, rx, H - 2, W - rx - 1, THEME_NORMAL, "roll %.1f pitch %.1f heading %.1f %s",
+				   e[2] * as, e[1] * as, e[0] * as, a->set.angle_unit == APP_DEG ? "deg" : "rad");
+		}
 	}
+	int k = swing_at(r);
+	if (card_w && k >= 0)
+		draw_card(a, r, g, W - card_w + 1, 3, card_w - 2, H - 4, k);
+	else if (card_w)
+		app_printf(g, W - card_w, 3, card_w - 1, THEME_DIM, "%d swings found: > jumps", r->an->n_swings);
+	if (r->ref >= 0)
+		app_printf(g, W - card_w, H - 5, card_w - 1, THEME_DIM, "overlay: swing %d at impact", r->ref + 1);
+	if (r->summary && r->an)
+		draw_summary(r, g);
 	app_fill_row(g, H - 1, THEME_STATUS);
 	x = 1;
 	x = app_hint(g, x, H - 1, "Space", "play");
@@ -481,6 +679,45 @@ static int replay_key(app *a, void *state, int action, int ch)
 		seek(r, r->ev[found].t);
 		break;
 	}
+	case KEYS_NEXT_SWING:
+	case KEYS_PREV_SWING: {
+		int found = -1, n = r->an ? r->an->n_swings : 0;
+		for (int s = 0; s < n; s++) {
+			double ti = r->an->swings[s].ev.impact;
+			if (action == KEYS_NEXT_SWING && ti > r->cur + 1e-9) {
+				found = s;
+				break;
+			}
+			if (action == KEYS_PREV_SWING && ti < r->cur - 1e-9)
+				found = s;
+		}
+		if (found < 0) {
+			app_message(a, n ? "no %s swing" : "no swings found in this recording",
+				    action == KEYS_NEXT_SWING ? "later" : "earlier");
+			break;
+		}
+		set_playing(a, r, 0);
+		seek(r, r->an->swings[found].ev.impact);
+		break;
+	}
+	case KEYS_COMPARE: {
+		int cur = swing_at(r);
+		if (cur < 0) {
+			app_message(a, "move to a swing first (>)");
+			break;
+		}
+		r->ref = r->ref == cur ? -1 : cur;
+		if (r->ref >= 0)
+			app_message(a, "swing %d kept: move to another swing to overlay it at impact", cur + 1);
+		break;
+	}
+	case KEYS_SUMMARY:
+		if (!r->an || r->an->n_swings == 0) {
+			app_message(a, "no swings found in this recording");
+			break;
+		}
+		r->summary = !r->summary;
+		break;
 	case KEYS_START_OF:
 		seek(r, r->t_first);
 		break;

@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 
+#include "core/metrics.h"
 #include "tui/app.h"
 #include "tui/keys.h"
 
@@ -12,7 +13,7 @@ struct settings_state {
 	int sel;
 };
 
-enum { ROW_ANGLE, ROW_SPEED, ROW_PLOT, ROW_COLOR, N_ROWS };
+enum { ROW_LEVEL, ROW_ANGLE, ROW_SPEED, ROW_PLOT, ROW_COLOR, N_ROWS };
 
 static const char *const angle_names[] = {"degrees (deg, deg/s)", "radians (rad, rad/s)"};
 static const char *const speed_names[] = {"m/s", "mph"};
@@ -34,6 +35,8 @@ static const char *value_text(app *a, int row, char *buf, size_t len)
 		return angle_names[a->set.angle_unit];
 	case ROW_SPEED:
 		return speed_names[a->set.speed_unit];
+	case ROW_LEVEL:
+		return swl_level_name(a->set.level);
 	case ROW_PLOT:
 		if (a->opt.ascii && a->set.plot_style != PLOT_ASCII)
 			return "ASCII (forced: --ascii or no UTF-8 locale)";
@@ -53,7 +56,7 @@ static const char *value_text(app *a, int row, char *buf, size_t len)
 static void settings_draw(app *a, void *state, plot_grid *g)
 {
 	struct settings_state *s = state;
-	static const char *const labels[N_ROWS] = {"Angles and rates", "Club-head speed", "Plots", "Colours"};
+	static const char *const labels[N_ROWS] = {"Level for the checks", "Angles and rates", "Club-head speed", "Plots", "Colours"};
 	plot_text(g, 2, 2, 0, "Settings", THEME_HEADING);
 	for (int r = 0; r < N_ROWS; r++) {
 		char buf[96];
@@ -82,6 +85,9 @@ static void change(app *a, int row, int dir)
 		break;
 	case ROW_SPEED:
 		a->set.speed_unit = !a->set.speed_unit;
+		break;
+	case ROW_LEVEL:
+		a->set.level = (a->set.level + dir + SWL_LEVEL_COUNT) % SWL_LEVEL_COUNT;
 		break;
 	case ROW_PLOT:
 		a->set.plot_style = (a->set.plot_style + dir + PLOT_STYLE_COUNT) % PLOT_STYLE_COUNT;
