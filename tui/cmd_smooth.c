@@ -347,6 +347,12 @@ static double cell_num(const struct table *t, int r, int c)
 	return v;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return x < y ? -1 : x > y;
+}
+
 static int run_angles(const struct opts *o, FILE *out)
 {
 	struct table t;
@@ -358,8 +364,7 @@ static int run_angles(const struct opts *o, FILE *out)
 	int tcol = col_index(&t, "t_s"), ncol = col_index(&t, "node");
 	int cols[64], nc = 0;
 	int *rows = NULL;
-	double *z = NULL, *res = NULL;
-	swl_smooth *s = NULL;
+	double *z = NULL;
 	if (tcol < 0) {
 		fprintf(stderr, "swinglab " CMD ": %s:1: no t_s column\n", o->angles);
 		goto done;
@@ -393,10 +398,8 @@ static int run_angles(const struct opts *o, FILE *out)
 	}
 	rows = malloc(sizeof(int) * (size_t)t.nrow);
 	z = malloc(sizeof(double) * (size_t)t.nrow);
-	res = malloc(sizeof(double) * (size_t)t.nrow * 5 * (size_t)nc);
-	s = swl_smooth_new(t.nrow);
 	char *done_node = calloc((size_t)t.nrow, 1);
-	if (!rows || !z || !res || !s || !done_node) {
+	if (!rows || !z || !done_node) {
 		free(done_node);
 		fprintf(stderr, "swinglab " CMD ": out of memory\n");
 		goto done;
@@ -419,50 +422,81 @@ static int run_angles(const struct opts *o, FILE *out)
 				rows[n++] = r;
 				done_node[r] = 1;
 			}
-		double t0 = cell_num(&t, rows[0], tcol), t1 = cell_num(&t, rows[n - 1], tcol);
-		double dt = n > 1 ? (t1 - t0) / (n - 1) : NAN;
-		if (!(dt > 0)) {
-			fprintf(stderr, "swinglab " CMD ": %s: t_s does not increase%s%s\n", o->angles,
+		/* a uniform grid at the median step; missing rows become gaps */
+		double t0 = cell_num(&t, rows[0], tcol);
+		for (int i = 0; i + 1 < n; i++)
+			z[i] = cell_num(&t, rows[i + 1], tcol) - cell_num(&t, rows[i], tcol);
+		double dt = NAN;
+		int bad_t = n < 2 || !isfinite(t0);
+		for (int i = 0; i + 1 < n && !bad_t; i++)
+			bad_t = !(z[i] > 0);
+		if (!bad_t) {
+			qsort(z, (size_t)(n - 1), sizeof(double), cmp_double);
+			dt = z[(n - 1) / 2];
+		}
+		long G = bad_t ? 0 : lround((cell_num(&t, rows[n - 1], tcol) - t0) / dt) + 1;
+		if (bad_t || G > 20L * n + 1000) {
+			fprintf(stderr, "swinglab " CMD ": %s: t_s does not increase steadily%s%s\n", o->angles,
 				node ? " for node " : "", node ? node : "");
 			free(done_node);
 			goto done;
 		}
-		for (int k = 0; k < nc; k++) {
+		long *gi = malloc(sizeof(long) * (size_t)n);
+		double *zg = malloc(sizeof(double) * (size_t)G);
+		double *rg = malloc(sizeof(double) * (size_t)G * 5 * (size_t)nc);
+		swl_smooth *sg = swl_smooth_new((int)G);
+		if (!gi || !zg || !rg || !sg) {
+			free(gi); free(zg); free(rg); swl_smooth_free(sg);
+			free(done_node);
+			fprintf(stderr, "swinglab " CMD ": out of memory\n");
+			goto done;
+		}
+		for (int i = 0; i < n; i++)
+			gi[i] = lround((cell_num(&t, rows[i], tcol) - t0) / dt);
+
+		int failed = 0;
+		for (int k = 0; k < nc && !failed; k++) {
+			for (long g = 0; g < G; g++)
+				zg[g] = NAN;
 			for (int i = 0; i < n; i++)
-				z[i] = cell_num(&t, rows[i], cols[k]);
+				if (gi[i] >= 0 && gi[i] < G)
+					zg[gi[i]] = cell_num(&t, rows[i], cols[k]);
 			swl_smooth_params p;
 			memset(&p, 0, sizeof p);
 			p.order = (int)o->order;
 			p.dt = dt;
 			p.sigma_meas = o->sigma_meas > 0 ? o->sigma_meas : 0.5;
 			p.sigma_proc = o->sigma_proc > 0 ? o->sigma_proc : srot * 180.0 / M_PI;
-			double *dst = res + (size_t)k * (size_t)t.nrow * 5;
-			int rc = swl_smooth_run(s, &p, z, 1, n, o->filter ? SWL_SMOOTH_FILTER : SWL_SMOOTH_RTS, dst, NULL);
+			double *dst = rg + (size_t)k * (size_t)G * 5;
+			int rc = swl_smooth_run(sg, &p, zg, 1, (int)G, o->filter ? SWL_SMOOTH_FILTER : SWL_SMOOTH_RTS, dst, NULL);
 			if (rc == SWL_ERR_DATA) {
-				for (int i = 0; i < n * ns; i++)
+				for (long i = 0; i < G * ns; i++)
 					dst[i] = NAN;
 			} else if (rc != 0) {
 				fprintf(stderr, "swinglab " CMD ": %s: column %s: %s\n", o->angles, t.names[cols[k]], swl_strerror(rc));
-				free(done_node);
-				goto done;
+				failed = 1;
 			}
 		}
-		for (int i = 0; i < n; i++) {
+		for (int i = 0; i < n && !failed; i++) {
 			fprintf(out, "%s", t.cells[(size_t)rows[i] * (size_t)t.ncol + (size_t)tcol]);
 			if (node)
 				fprintf(out, ",%s", node);
 			for (int k = 0; k < nc; k++) {
-				const double *x = res + (size_t)k * (size_t)t.nrow * 5 + (size_t)i * (size_t)ns;
+				const double *x = rg + (size_t)k * (size_t)G * 5 + (size_t)gi[i] * (size_t)ns;
 				fprintf(out, ",%.9g,%.9g,%.9g", x[0], x[1], ns > 2 ? x[2] : 0.0);
 			}
 			fprintf(out, "\n");
+		}
+		free(gi); free(zg); free(rg); swl_smooth_free(sg);
+		if (failed) {
+			free(done_node);
+			goto done;
 		}
 	}
 	free(done_node);
 	rcx = 0;
 done:
-	swl_smooth_free(s);
-	free(rows); free(z); free(res);
+	free(rows); free(z);
 	table_free(&t);
 	return rcx;
 }
