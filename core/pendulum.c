@@ -12,7 +12,7 @@
 #include "core/pendulum.h"
 
 #define DEG (M_PI / 180.0)
-#define N_ROOTS 6
+#define N_ROOTS 7
 #define N_STATE 4
 #define N_WORK 4
 
@@ -24,6 +24,7 @@ enum {
 	ROOT_OFFSET = 3,  /* phase 2: th1 - offset angle (rising) */
 	ROOT_IMPACT = 4,  /* vertical shaft (rising) or d v_x/dt (falling) */
 	ROOT_REVERSE = 5, /* th1' (falling): the arm stops and swings back */
+	ROOT_MARK = 6,    /* th1 - next mark angle (rising): state snapshots */
 };
 
 struct swl_pend {
@@ -41,6 +42,9 @@ struct swl_pend {
 	int onset_pending, offset_pending, torque_on;
 	double th_on, th_off;
 	long acc_steps, acc_rhs; /* solver work before the last restart */
+	int mark_on, mark_n, mark_max;
+	double mark_next, mark_step;
+	swl_pend_sample *marks;
 	char err[256];
 };
 
@@ -302,6 +306,7 @@ static int roots(double t, const double *y, double *g, void *user)
 	else
 		g[ROOT_IMPACT] = head_ax(&pd->c->p, y, &d);
 	g[ROOT_REVERSE] = y[2];
+	g[ROOT_MARK] = pd->mark_on ? y[0] - pd->mark_next : -1.0;
 	return 0;
 }
 
@@ -435,8 +440,9 @@ static int emit(swl_pend *pd, swl_pend_sample_fn fn, void *user, double t, const
 	return fn(&s, user);
 }
 
-int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
-		 swl_pend_sample_fn fn, double dt, void *user)
+/* The run from (t0, state of `from`) or from the top (from NULL). */
+static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
+		    swl_pend_result *res, swl_pend_sample_fn fn, double dt, void *user)
 {
 	pd->err[0] = '\0';
 	if (swl_pend_config_check(c, pd->err, sizeof pd->err) < 0)
@@ -468,34 +474,57 @@ int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
 	res->hold_min = 0.0;
 
 	double y[N_STATE + N_WORK] = {0};
-	y[0] = c->top_deg * DEG;
-	y[1] = -pd->alpha;
 	double t = 0.0;
-	int dir[N_ROOTS] = {-1, +1, +1, +1, c->criterion == SWL_PEND_IMPACT_VERTICAL ? +1 : -1, -1};
+	if (from) {
+		t = from->t;
+		y[0] = from->th1;
+		y[1] = from->th2;
+		y[2] = from->w1;
+		y[3] = from->w2;
+		if (pd->with_energy) {
+			y[4] = isnan(from->w_shoulder) ? 0 : from->w_shoulder;
+			y[5] = isnan(from->w_wrist_muscle_club) ? 0 : from->w_wrist_muscle_club;
+			y[6] = isnan(from->w_wrist_joint_club) ? 0 : from->w_wrist_joint_club;
+			y[7] = isnan(from->w_wrist_muscle_arm) ? 0 : from->w_wrist_muscle_arm;
+		}
+		if (from->phase == 2) {
+			pd->phase = 2;
+			enter_phase2(pd, y[0]);
+		}
+	} else {
+		y[0] = c->top_deg * DEG;
+		y[1] = -pd->alpha;
+	}
+	int dir[N_ROOTS] = {-1, +1, +1, +1, c->criterion == SWL_PEND_IMPACT_VERTICAL ? +1 : -1, -1, +1};
 	if (swl_ode_set_root_direction(pd->ode, dir) < 0)
 		return solver_fail(pd);
 
-	/* Release already due at the top (holding torque not positive). */
+	/* Release already due at the start (holding torque not above its target). */
 	dyn_out d0;
-	dynamics(pd, 0.0, y, &d0);
-	res->hold_min = fmin(0.0, d0.q2hold);
+	dynamics(pd, t, y, &d0);
+	res->hold_min = pd->phase == 1 ? fmin(0.0, d0.q2hold) : 0.0;
 	int rc;
-	if (d0.q2hold - pd->hold_target <= 0 || (pd->angle_root && y[0] >= pd->th1r)) {
+	if (pd->phase == 1 && (d0.q2hold - pd->hold_target <= 0 || (pd->angle_root && y[0] >= pd->th1r))) {
 		if ((rc = emit(pd, fn, user, t, y)) != 0)
 			return rc;
-		res->release_cause = SWL_PEND_RELEASE_AT_START;
-		res->release_t = 0;
+		res->release_cause = from ? (pd->angle_root && y[0] >= pd->th1r ? SWL_PEND_RELEASE_ANGLE
+									: SWL_PEND_RELEASE_HOLD_LIMIT)
+					  : SWL_PEND_RELEASE_AT_START;
+		res->release_t = t;
 		res->release_th1 = y[0];
-		res->release_w1 = 0;
+		res->release_w1 = y[2];
 		res->release_a1 = d0.a1;
 		res->release_q2hold = d0.q2hold;
 		res->release_residual = 0;
 		fill_sample(pd, t, y, &res->release);
 		enter_phase2(pd, y[0]);
 		if (pd->torque_on) {
-			res->onset_t = 0;
+			res->onset_t = t;
 			res->onset_th1 = y[0];
 		}
+	} else if (pd->phase == 2 && pd->torque_on) {
+		res->onset_t = t;
+		res->onset_th1 = y[0];
 	}
 	if ((rc = restart(pd, t, y)) < 0)
 		return rc;
@@ -528,7 +557,13 @@ int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
 				tout += dt;
 			continue;
 		}
-		/* r == 1: a root. */
+		/* r == 1: a root. Snapshots first: they see the state before any switch. */
+		if (found[ROOT_MARK] && pd->mark_on) {
+			fill_sample(pd, t, y, &pd->marks[pd->mark_n++]);
+			pd->mark_next += pd->mark_step;
+			if (pd->mark_n >= pd->mark_max)
+				pd->mark_on = 0;
+		}
 		if (found[ROOT_IMPACT]) {
 			int ok = 1;
 			if (c->criterion == SWL_PEND_IMPACT_MAX_SPEED)
@@ -607,6 +642,46 @@ int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
 		}
 		/* A root of no consequence (e.g. d v_x/dt = 0 with v_x <= 0): go on. */
 	}
+}
+
+int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
+		 swl_pend_sample_fn fn, double dt, void *user)
+{
+	pd->mark_on = 0;
+	return run_core(pd, c, NULL, res, fn, dt, user);
+}
+
+int swl_pend_run_from(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
+		      swl_pend_result *res)
+{
+	pd->mark_on = 0;
+	if (!from || !(from->phase == 1 || from->phase == 2) || !isfinite(from->t) || !isfinite(from->th1) ||
+	    !isfinite(from->th2) || !isfinite(from->w1) || !isfinite(from->w2)) {
+		snprintf(pd->err, sizeof pd->err, "bad start state");
+		return SWL_ERR_ARG;
+	}
+	return run_core(pd, c, from, res, NULL, 0, NULL);
+}
+
+int swl_pend_run_marks(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
+		       swl_pend_result *res, double first_deg, double step_deg, int n, swl_pend_sample *marks,
+		       int *n_marks)
+{
+	*n_marks = 0;
+	if (n <= 0 || !marks || !isfinite(first_deg) || !(step_deg > 0)) {
+		snprintf(pd->err, sizeof pd->err, "bad snapshot request");
+		return SWL_ERR_ARG;
+	}
+	pd->marks = marks;
+	pd->mark_n = 0;
+	pd->mark_max = n;
+	pd->mark_next = first_deg * DEG;
+	pd->mark_step = step_deg * DEG;
+	pd->mark_on = 1;
+	int rc = run_core(pd, c, from, res, NULL, 0, NULL);
+	pd->mark_on = 0;
+	*n_marks = pd->mark_n;
+	return rc;
 }
 
 /* ---- closed form ------------------------------------------------------------ */

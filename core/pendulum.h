@@ -170,6 +170,23 @@ void swl_pend_free(swl_pend *pd);
 int swl_pend_run(swl_pend *pd, const swl_pend_config *c, swl_pend_result *res,
 		 swl_pend_sample_fn fn, double dt, void *user);
 
+/* Continue a run of configuration c from a state `from` that the same
+ * configuration passes through (a snapshot of swl_pend_run_marks): only
+ * t, phase, th1, th2, w1, w2 (and the work integrals) are used; events
+ * already due at the start (release at the angle, torque onset) happen at
+ * once. The release fields of *res are those of this part of the run.
+ * Returns as swl_pend_run. */
+int swl_pend_run_from(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
+		      swl_pend_result *res);
+
+/* Run c from the top (from NULL) or from a snapshot (as swl_pend_run_from)
+ * and take snapshots where th1 crosses first_deg, first_deg + step_deg, ...
+ * (a root function each, at most n, into marks[0..n-1], caller-owned);
+ * *n_marks tells how many were taken. Returns as swl_pend_run. */
+int swl_pend_run_marks(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
+		       swl_pend_result *res, double first_deg, double step_deg, int n, swl_pend_sample *marks,
+		       int *n_marks);
+
 /* The last error message of the context ("" if none), e.g.
  * "CV_TOO_MUCH_WORK in CVode: ..." or "no impact within 3 s". */
 const char *swl_pend_error(const swl_pend *pd);

@@ -4,6 +4,7 @@
 #include <config.h>
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/error.h"
@@ -26,13 +27,12 @@ static void best_init(swl_pend_best *b)
 	b->score = -INFINITY;
 }
 
-/* Run one configuration; score it into b. Returns 1 scored, 0 no impact,
- * < 0 a hard error (solver). *res holds the run. */
-static int try_run(swl_pend *pd, const swl_pend_config *c, swl_pend_best *b, swl_pend_result *res,
-		   long *failed)
+/* Score a finished run (rc of swl_pend_run*) into b. Returns 1 scored,
+ * 0 no impact, < 0 a hard error (solver). */
+static int score_run(int rc, const swl_pend_config *c, const swl_pend_result *res, swl_pend_best *b,
+		     long *failed)
 {
 	b->runs++;
-	int rc = swl_pend_run(pd, c, res, NULL, 0, NULL);
 	if (rc == SWL_ERR_NOIMPACT) {
 		(*failed)++;
 		return 0;
@@ -52,6 +52,24 @@ static int try_run(swl_pend *pd, const swl_pend_config *c, swl_pend_best *b, swl
 	return 1;
 }
 
+#define MAX_MARKS 720
+
+/* Snapshot index of arm angle th (deg) in marks taken from `first` in 1 deg
+ * steps, or -1 when that snapshot was not reached. */
+static int mark_at(double first, double th, int n)
+{
+	int k = (int)lround(th - first);
+	return k >= 0 && k < n ? k : -1;
+}
+
+/*
+ * Every run of a sweep shares its beginning with a reference run (the
+ * natural release, the wrist held to the hold limit, the release at a given
+ * angle): the reference runs take snapshots at every whole degree (a root
+ * function each) and the sweep's runs continue from the snapshot where
+ * their first switch happens. The result is the same downswing as a run
+ * from the top (to the solver's tolerance), at a fraction of the work.
+ */
 int swl_pend_sweep_wrist(swl_pend *pd, const swl_pend_config *base, swl_pend_sweep *out)
 {
 	swl_pend_config c = *base;
@@ -61,26 +79,35 @@ int swl_pend_sweep_wrist(swl_pend *pd, const swl_pend_config *base, swl_pend_swe
 	best_init(&out->active);
 	best_init(&out->delayed_active);
 	out->hold_limit_deg = NAN;
+	swl_pend_sample *nat = malloc(sizeof *nat * MAX_MARKS * 3);
+	if (!nat)
+		return SWL_ERR_MEM;
+	swl_pend_sample *held = nat + MAX_MARKS, *rel = nat + 2 * MAX_MARKS;
+	int n_nat = 0, n_held = 0, n_rel = 0, rc;
 
-	/* The natural release: theta1n and theta1(t_imp). */
+	/* The natural release: theta1n, theta1(t_imp), and its snapshots. */
 	c.wrist = SWL_PEND_WRIST_NATURAL;
 	c.release_deg = c.onset_deg = c.offset_deg = NAN;
-	int rc = swl_pend_run(pd, &c, &r, NULL, 0, NULL);
+	rc = swl_pend_run(pd, &c, &r, NULL, 0, NULL);
 	if (rc < 0)
-		return rc;
-	if (r.release_cause == SWL_PEND_RELEASE_NONE)
-		return SWL_ERR_ARG; /* nothing to sweep: impact before the natural release */
+		goto done;
+	if (r.release_cause == SWL_PEND_RELEASE_NONE) {
+		rc = SWL_ERR_ARG; /* nothing to sweep: impact before the natural release */
+		goto done;
+	}
 	out->natural_release_deg = r.release_th1 / DEG;
 	out->natural_impact_deg = r.impact.th1 / DEG;
 	out->natural_score = score_of(&c, &r);
 	double theta = floor(out->natural_release_deg);
 	double th_imp = floor(out->natural_impact_deg);
+	if ((rc = swl_pend_run_marks(pd, &c, NULL, &r, theta + 1, 1.0, MAX_MARKS, nat, &n_nat)) < 0)
+		goto done;
 
-	/* theta1p: where the holding torque reaches the hold limit. */
+	/* theta1p: where the holding torque reaches the hold limit; snapshots of the held wrist. */
 	c.wrist = SWL_PEND_WRIST_DELAYED;
-	rc = swl_pend_run(pd, &c, &r, NULL, 0, NULL);
+	rc = swl_pend_run_marks(pd, &c, NULL, &r, theta + 1, 1.0, MAX_MARKS, held, &n_held);
 	if (rc < 0 && rc != SWL_ERR_NOIMPACT)
-		return rc;
+		goto done;
 	double th_p = th_imp;
 	if (rc == 0 && r.release_cause == SWL_PEND_RELEASE_HOLD_LIMIT) {
 		out->hold_limit_deg = r.release_th1 / DEG;
@@ -91,55 +118,73 @@ int swl_pend_sweep_wrist(swl_pend *pd, const swl_pend_config *base, swl_pend_swe
 
 	/* Eq 3.32: release angle theta + p1, p1 = 1, 2, ... up to theta1p. */
 	for (double thr = theta + 1; thr < th_p; thr += 1) {
+		int k = mark_at(theta + 1, thr, n_held);
+		if (k < 0 || held[k].phase != 1)
+			break;
 		c.wrist = SWL_PEND_WRIST_DELAYED;
 		c.release_deg = thr;
 		c.onset_deg = c.offset_deg = NAN;
-		if ((rc = try_run(pd, &c, &out->delayed, &r, &out->failed)) < 0)
-			return rc;
-		if (rc == 1 && r.release_cause != SWL_PEND_RELEASE_ANGLE)
-			break; /* impact or the hold limit came first: later angles repeat it */
+		rc = swl_pend_run_from(pd, &c, &held[k], &r);
+		if ((rc = score_run(rc, &c, &r, &out->delayed, &out->failed)) < 0)
+			goto done;
 	}
 
-	/* Eq 3.33: onset theta + p2 (to theta1(t_imp) - 1), offset onset + p3. */
-	int onset_reached = 1;
-	for (double tho = theta + 1; tho <= th_imp - 1 && onset_reached; tho += 1) {
+	/* Eq 3.33: onset theta + p2 (to theta1(t_imp) - 1), offset onset + p3.
+	 * Per onset, the torque left on to impact gives the snapshots where
+	 * each offset run turns it off. */
+	for (double tho = theta + 1; tho <= th_imp - 1; tho += 1) {
+		int k = mark_at(theta + 1, tho, n_nat);
+		if (k < 0)
+			break;
+		c.wrist = SWL_PEND_WRIST_ACTIVE;
+		c.release_deg = NAN;
+		c.onset_deg = tho;
+		c.offset_deg = NAN;
+		rc = swl_pend_run_marks(pd, &c, &nat[k], &r, tho + 1, 1.0, MAX_MARKS, rel, &n_rel);
+		if (rc < 0 && rc != SWL_ERR_NOIMPACT)
+			goto done;
 		for (double tht = tho + 1; tht <= th_imp; tht += 1) {
-			c.wrist = SWL_PEND_WRIST_ACTIVE;
-			c.release_deg = NAN;
-			c.onset_deg = tho;
+			int m = mark_at(tho + 1, tht, n_rel);
 			c.offset_deg = tht;
-			if ((rc = try_run(pd, &c, &out->active, &r, &out->failed)) < 0)
-				return rc;
-			if (rc == 1 && isnan(r.onset_t)) {
-				onset_reached = 0; /* impact before the onset: later onsets too */
+			if (m < 0) {
+				/* impact before the offset: the torque-on-to-impact run, once */
+				c.offset_deg = NAN;
+				rc = swl_pend_run_from(pd, &c, &nat[k], &r);
+				if ((rc = score_run(rc, &c, &r, &out->active, &out->failed)) < 0)
+					goto done;
 				break;
 			}
-			if (rc == 1 && isnan(r.offset_t))
-				break; /* impact before the offset: later offsets repeat it */
+			rc = swl_pend_run_from(pd, &c, &rel[m], &r);
+			if ((rc = score_run(rc, &c, &r, &out->active, &out->failed)) < 0)
+				goto done;
 		}
 	}
 
 	/* Eq 3.34: release angle of eq 3.32, onset release + p4 (p4 = 0, 1, ...), to impact. */
 	for (double thr = theta + 1; thr < th_p; thr += 1) {
-		int released_by_angle = 1;
+		c.wrist = SWL_PEND_WRIST_DELAYED;
+		c.release_deg = thr;
+		c.onset_deg = c.offset_deg = NAN;
+		rc = swl_pend_run_marks(pd, &c, NULL, &r, thr, 1.0, MAX_MARKS, rel, &n_rel);
+		if (rc < 0 && rc != SWL_ERR_NOIMPACT)
+			goto done;
+		if (rc == 0 && r.release_cause != SWL_PEND_RELEASE_ANGLE)
+			break; /* the hold limit came first */
 		for (double tho = thr; tho <= th_imp - 1; tho += 1) {
-			c.wrist = SWL_PEND_WRIST_DELAYED_ACTIVE;
-			c.release_deg = thr;
-			c.onset_deg = tho;
-			c.offset_deg = NAN;
-			if ((rc = try_run(pd, &c, &out->delayed_active, &r, &out->failed)) < 0)
-				return rc;
-			if (rc == 1 && r.release_cause != SWL_PEND_RELEASE_ANGLE) {
-				released_by_angle = 0;
-				break;
-			}
-			if (rc == 1 && isnan(r.onset_t))
+			int k = mark_at(thr, tho, n_rel);
+			if (k < 0)
 				break; /* impact before the onset */
+			c.wrist = SWL_PEND_WRIST_DELAYED_ACTIVE;
+			c.onset_deg = tho;
+			rc = swl_pend_run_from(pd, &c, &rel[k], &r);
+			if ((rc = score_run(rc, &c, &r, &out->delayed_active, &out->failed)) < 0)
+				goto done;
 		}
-		if (!released_by_angle)
-			break;
 	}
-	return 0;
+	rc = 0;
+done:
+	free(nat);
+	return rc;
 }
 
 /* ---- dimensionless club model ------------------------------------------- */

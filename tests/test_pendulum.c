@@ -424,13 +424,13 @@ START_TEST(wrist_sweeps)
 	c.onset_deg = sw.active.onset_deg;
 	c.offset_deg = sw.active.offset_deg;
 	run_ok(pd, &c, &r);
-	ck_assert_double_eq_tol(r.impact.head_speed, sw.active.head_speed, 1e-12);
+	ck_assert_double_eq_tol(r.impact.head_speed, sw.active.head_speed, 1e-7);
 	c.wrist = SWL_PEND_WRIST_DELAYED_ACTIVE;
 	c.release_deg = sw.delayed_active.release_deg;
 	c.onset_deg = sw.delayed_active.onset_deg;
 	c.offset_deg = NAN;
 	run_ok(pd, &c, &r);
-	ck_assert_double_eq_tol(r.impact.head_speed, sw.delayed_active.head_speed, 1e-12);
+	ck_assert_double_eq_tol(r.impact.head_speed, sw.delayed_active.head_speed, 1e-7);
 	swl_pend_free(pd);
 }
 END_TEST
@@ -481,6 +481,36 @@ START_TEST(club_model_standard_conditions)
 }
 END_TEST
 
+START_TEST(snapshots_continue_the_same_run)
+{
+	swl_pend *pd = new_ctx(1, 1);
+	swl_pend_config c;
+	swl_pend_config_default(&c);
+	c.wrist = SWL_PEND_WRIST_DELAYED_ACTIVE;
+	c.release_deg = 230;
+	c.onset_deg = 250;
+	swl_pend_result full, part, m;
+	run_ok(pd, &c, &full);
+	swl_pend_sample marks[200];
+	int n = 0;
+	ck_assert_int_eq(swl_pend_run_marks(pd, &c, NULL, &m, 140, 1.0, 200, marks, &n), 0);
+	ck_assert_double_eq_tol(m.impact.head_speed, full.impact.head_speed, 1e-7);
+	ck_assert_int_eq(n, (int)floor(full.impact.th1 / DEG) - 140 + 1);
+	for (int k = 0; k < n; k++)
+		ck_assert_double_lt(fabs(marks[k].th1 - (140 + k) * DEG), 1e-8);
+	ck_assert_int_eq(marks[230 - 140].phase, 1); /* taken before the switch at the same angle */
+	ck_assert_int_eq(marks[231 - 140].phase, 2);
+	const int from[4] = {150, 230, 240, 260};
+	for (int i = 0; i < 4; i++) {
+		ck_assert_int_eq(swl_pend_run_from(pd, &c, &marks[from[i] - 140], &part), 0);
+		ck_assert_double_eq_tol(part.impact.t, full.impact.t, 1e-8);
+		ck_assert_double_eq_tol(part.impact.head_speed, full.impact.head_speed, 1e-7);
+		ck_assert_double_eq_tol(part.impact.w_shoulder, full.impact.w_shoulder, 1e-6);
+	}
+	swl_pend_free(pd);
+}
+END_TEST
+
 static Suite *pendulum_suite(void)
 {
 	Suite *s = suite_create("pendulum");
@@ -496,6 +526,7 @@ static Suite *pendulum_suite(void)
 	tcase_add_test(tc, shoulder_patterns);
 	tcase_add_test(tc, no_impact_is_reported);
 	tcase_add_test(tc, bad_configurations);
+	tcase_add_test(tc, snapshots_continue_the_same_run);
 	tcase_add_test(tc, wrist_sweeps);
 	tcase_add_test(tc, club_model_standard_conditions);
 	suite_add_tcase(s, tc);
