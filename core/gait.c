@@ -62,6 +62,20 @@ static double zero_time(const double *t, const double *x, size_t i)
 	return d != 0 ? t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1] / d) : t[i];
 }
 
+/* Time of a local minimum at sample i, refined by a parabola. */
+static double min_time(const double *t, const double *x, size_t n, size_t i)
+{
+	if (i == 0 || i + 1 >= n)
+		return t[i];
+	double den = x[i - 1] - 2.0 * x[i] + x[i + 1];
+	if (den <= 0.0)
+		return t[i];
+	double off = 0.5 * (x[i - 1] - x[i + 1]) / den;
+	if (off > 0.5) off = 0.5;
+	if (off < -0.5) off = -0.5;
+	return t[i] + off * 0.5 * (t[i + 1] - t[i - 1]);
+}
+
 static int cmp_double(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
@@ -138,7 +152,10 @@ int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int 
 		}
 	}
 
-	/* Toe off before each peak and initial contact after it. */
+	/* Toe off before each peak and initial contact after it: the shank's
+	 * negative minima on either side of the mid-swing peak (Aminian et al.
+	 * 2002), each at least a third of the peak deep, refined by a
+	 * parabola through the three samples around it. */
 	double *ic = malloc(((size_t)cap + 1) * sizeof *ic);
 	double *to = malloc(((size_t)cap + 1) * sizeof *to);
 	size_t *ic_i = malloc(((size_t)cap + 1) * sizeof *ic_i);
@@ -146,22 +163,40 @@ int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int 
 		free(ws); free(wt); free(wf); free(peaks); free(ic); free(to); free(ic_i);
 		return SWL_ERR_MEM;
 	}
+	double deep = -peak_max / 3.0;
 	for (int k = 0; k < cap; k++) {
 		size_t p = peaks[k];
 		to[k] = NAN;
 		ic[k] = NAN;
 		ic_i[k] = 0;
-		for (size_t i = p; i > 0 && sig->t[p] - sig->t[i] < 1.0; i--)
-			if (ws[i - 1] < 0 && ws[i] >= 0) {
-				to[k] = zero_time(sig->t, ws, i);
+		size_t best = 0;
+		double bv = deep;
+		for (size_t i = p; i > 1 && sig->t[p] - sig->t[i - 1] < 0.6; i--) {
+			if (k > 0 && i - 1 <= peaks[k - 1])
+				break;
+			if (ws[i - 1] < bv) {
+				bv = ws[i - 1];
+				best = i - 1;
+			}
+		}
+		if (best > 0)
+			to[k] = min_time(sig->t, ws, n, best);
+		best = 0;
+		bv = deep;
+		/* The first deep minimum after the peak: contact is the first one. */
+		for (size_t i = p + 1; i + 1 < n && sig->t[i] - sig->t[p] < 0.6; i++) {
+			if (k + 1 < cap && i >= peaks[k + 1])
+				break;
+			if (ws[i] < bv && ws[i] <= ws[i - 1] && ws[i] <= ws[i + 1]) {
+				bv = ws[i];
+				best = i;
 				break;
 			}
-		for (size_t i = p + 1; i < n && sig->t[i] - sig->t[p] < 1.0; i++)
-			if (ws[i - 1] > 0 && ws[i] <= 0) {
-				ic[k] = zero_time(sig->t, ws, i);
-				ic_i[k] = i;
-				break;
-			}
+		}
+		if (best > 0) {
+			ic[k] = min_time(sig->t, ws, n, best);
+			ic_i[k] = best;
+		}
 	}
 
 	/* A stride runs from one contact to the next; its toe off and swing
@@ -214,9 +249,10 @@ int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int 
 		/* Maximum knee flexion: the shank's rate passes the thigh's. */
 		s.mfk = sig->t[p];
 		if (wt) {
-			for (size_t i = 1; i < n && i < p + 1; i++) {
-				if (sig->t[i] <= s.to)
-					continue;
+			size_t i0 = p;
+			while (i0 > 1 && sig->t[i0 - 1] > s.to)
+				i0--;
+			for (size_t i = i0; i <= p; i++) {
 				if (ws[i - 1] - wt[i - 1] < 0 && ws[i] - wt[i] >= 0) {
 					s.mfk = sig->t[i];
 					break;

@@ -12,15 +12,16 @@
  * is chosen so that the swing's large peaks are positive.
  *
  * Events (per stride, s):
- *   ic   initial contact: the shank's forward rotation stops (rate crosses
- *        zero downward after the mid-swing peak)
+ *   ic   initial contact: the shank's first deep negative minimum after
+ *        the mid-swing peak (heel strike; Aminian et al. 2002)
  *   ff   foot flat, end of loading response: the foot rate settles near
  *        zero after contact (shank only: ic + 10 % of the stride)
  *   ho   heel off, end of mid stance: the foot starts to roll (its rate
  *        leaves zero again; shank only: ic + 30 %)
  *   oic  opposite initial contact, end of terminal stance (the other leg's
  *        ic if it is measured, else ic + 50 %)
- *   to   toe off, start of initial swing: the shank rate crosses zero upward
+ *   to   toe off, start of initial swing: the shank's deep negative
+ *        minimum before the mid-swing peak
  *   mfk  maximum knee flexion, start of mid swing: the shank rate passes
  *        the thigh rate (shank only: its peak)
  *   vt   start of terminal swing: the thigh stops flexing (its rate crosses

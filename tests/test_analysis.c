@@ -370,14 +370,24 @@ START_TEST(synth_walking_cadence)
 		ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
 		ck_assert_int_eq(a->n_swings, 0); /* walking is not a swing */
 		ck_assert_int_ge(a->n_legs, 1);
-		double truth_stride = NAN;
-		for (int k = 0; k < r.n_m; k++)
-			if (strcmp(r.m[k].name, "stride_time_s") == 0)
-				truth_stride = r.m[k].value;
+		double truth_cycle = NAN, truth_cadence = NAN;
+		for (int k = 0; k < r.n_m; k++) {
+			if (strcmp(r.m[k].name, "walk.cycle_s") == 0)
+				truth_cycle = r.m[k].value;
+			if (strcmp(r.m[k].name, "walk.cadence_spm") == 0)
+				truth_cadence = r.m[k].value;
+		}
+		ck_assert(isfinite(truth_cycle) && isfinite(truth_cadence));
 		ck_assert_int_ge(a->legs[0].summary.n_strides, 5);
-		if (isfinite(truth_stride))
-			ck_assert_msg(fabs(a->legs[0].summary.stride_time_s - truth_stride) < 0.02,
-				      "stride %.3f vs truth %.3f", a->legs[0].summary.stride_time_s, truth_stride);
+		/* Stride time within 1 % and cadence within 1 step/min of the model. */
+		ck_assert_msg(fabs(a->legs[0].summary.stride_time_s - truth_cycle) < 0.01 * truth_cycle,
+			      "%.1f m/s: stride %.4f s vs truth %.4f s", speeds[i],
+			      a->legs[0].summary.stride_time_s, truth_cycle);
+		ck_assert_msg(fabs(a->legs[0].summary.cadence_spm - truth_cadence) < 1.0,
+			      "%.1f m/s: cadence %.2f vs truth %.2f", speeds[i], a->legs[0].summary.cadence_spm, truth_cadence);
+		/* Stance takes about 60 % of a normal gait cycle (Perry). */
+		ck_assert_msg(a->legs[0].summary.stance_pct > 50 && a->legs[0].summary.stance_pct < 70,
+			      "stance %.1f %%", a->legs[0].summary.stance_pct);
 		swl_analysis_free(a);
 		free(r.s);
 	}
