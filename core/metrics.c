@@ -377,16 +377,19 @@ int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_trac
 	out->release_t = NAN;
 	out->release_hinge_deg = NAN;
 	if (hc.ok) {
-		/* Release: the hinge's largest value in the downswing, after which it opens. */
+		/* Release: the instant the hinge starts to open in the downswing:
+		 * the last time it is still within 3 deg of its largest value (the
+		 * lag is held, as a plateau, then let go). */
 		double best = -INFINITY;
 		for (double t = sw->top; t <= sw->impact; t += 0.001) {
 			double hv = hinge_at(&hc, t);
-			if (hv > best) {
+			if (hv > best)
 				best = hv;
-				out->release_t = t;
-			}
 		}
-		out->release_hinge_deg = best;
+		for (double t = sw->top; t <= sw->impact; t += 0.001)
+			if (hinge_at(&hc, t) >= best - 3.0)
+				out->release_t = t;
+		out->release_hinge_deg = hinge_at(&hc, out->release_t);
 	}
 
 	static const int wrist[] = {SWL_PLACE_LEAD_WRIST, SWL_PLACE_LEAD_FOREARM, SWL_PLACE_LEAD_HAND, SWL_PLACE_LEAD_THUMB};
@@ -424,9 +427,15 @@ int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_trac
 		add_check(out, "sequence_proximal_to_distal", "Cheetham et al. 2008; Lee 2015 ch. 6", "bool",
 			  out->sequence_ok, 1.0, 0.0);
 	}
-	double sway = out->thigh.sway_cm;
-	if (isfinite(sway))
-		check_band(out, level, "sway_small", sway);
+	/* Sway is flagged only beyond the band plus twice the estimate's own
+	 * expected error: double integration cannot resolve a few cm, and
+	 * tour pelvises do move a few cm. */
+	const struct band *sb = band("sway_small");
+	if (isfinite(out->thigh.sway_cm) && sb) {
+		const struct band *b = sb;
+		add_check(out, b->id, b->source, b->unit, out->thigh.sway_cm, b->target,
+			  b->tol[level] + 2.0 * out->thigh.error_cm);
+	}
 	return 0;
 }
 

@@ -394,6 +394,51 @@ START_TEST(synth_walking_cadence)
 }
 END_TEST
 
+/* The metric definitions themselves, on the truth orientations (no fusion
+ * error): the wrist hinge is the synthesizer's hinge coordinate. */
+START_TEST(synth_hinge_on_truth_orientations)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.swings = 2;
+	p.seed = 5;
+	p.variability = 0;
+	swl_synth *sy;
+	ck_assert_int_eq(swl_synth_new(&p, &sy), 0);
+	const swl_session *ses = swl_synth_session(sy);
+	long cap = swl_synth_sample_count(sy) * ses->n_nodes;
+	swl_sample *s = malloc((size_t)cap * sizeof *s);
+	swl_quat *tq = malloc((size_t)cap * sizeof *tq);
+	long n = 0;
+	while (n < cap && swl_synth_next(sy, &s[n], &tq[n]) == 1)
+		n++;
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_run(ses, s, (size_t)n, NULL, &a), 0);
+	ck_assert_int_eq(a->n_swings, 2);
+	for (int k = 0; k < a->n_nodes; k++) {
+		size_t j = 0;
+		for (long i = 0; i < n; i++)
+			if (s[i].node == a->nodes[k].info.id)
+				a->nodes[k].q[j++] = tq[i];
+	}
+	swl_track tr[SWL_MAX_NODES];
+	for (int k = 0; k < a->n_nodes; k++)
+		swl_analysis_track(a, k, &tr[k]);
+	for (int i = 0; i < a->n_swings; i++) {
+		swl_swing_metrics m;
+		ck_assert_int_eq(swl_metrics_compute(&a->swings[i].ev, tr, a->n_nodes, NULL, &m), 0);
+		ck_assert_double_eq_tol(m.hinge_address_deg, 0.0, 1e-9);
+		ck_assert_double_eq_tol(m.hinge_top_deg, p.hinge_top_deg, 0.5);
+		ck_assert_double_eq_tol(m.hinge_impact_deg, 0.0, 1.5); /* square at impact */
+		ck_assert(m.release_t > m.ev.top && m.release_t < m.ev.impact);
+	}
+	swl_analysis_free(a);
+	swl_synth_free(sy);
+	free(s);
+	free(tq);
+}
+END_TEST
+
 static Suite *analysis_suite(void)
 {
 	Suite *s = suite_create("analysis");
@@ -412,6 +457,7 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, synth_wrist_only);
 	tcase_add_test(ts, synth_long_session_no_false_swings);
 	tcase_add_test(ts, synth_walking_cadence);
+	tcase_add_test(ts, synth_hinge_on_truth_orientations);
 	suite_add_tcase(s, ts);
 	return s;
 }
