@@ -295,13 +295,15 @@ static int roots(double t, const double *y, double *g, void *user)
 {
 	swl_pend *pd = user;
 	dyn_out d;
-	dynamics(pd, t, y, &d);
 	int p1 = pd->phase == 1;
+	int maxspeed = pd->c->criterion != SWL_PEND_IMPACT_VERTICAL;
+	if ((p1 && pd->hold_root) || maxspeed)
+		dynamics(pd, t, y, &d); /* only the roots that need accelerations pay for them */
 	g[ROOT_HOLD] = p1 && pd->hold_root ? d.q2hold - pd->hold_target : 1.0;
 	g[ROOT_ANGLE] = p1 && pd->angle_root ? y[0] - pd->th1r : -1.0;
 	g[ROOT_ONSET] = !p1 && pd->onset_pending ? y[0] - pd->th_on : -1.0;
 	g[ROOT_OFFSET] = !p1 && pd->torque_on && pd->offset_pending ? y[0] - pd->th_off : -1.0;
-	if (pd->c->criterion == SWL_PEND_IMPACT_VERTICAL)
+	if (!maxspeed)
 		g[ROOT_IMPACT] = y[0] + y[1] - 1.5 * M_PI;
 	else
 		g[ROOT_IMPACT] = head_ax(&pd->c->p, y, &d);
@@ -440,6 +442,37 @@ static int emit(swl_pend *pd, swl_pend_sample_fn fn, void *user, double t, const
 	return fn(&s, user);
 }
 
+/* d v_x/dt at (t, y) in the current phase and torque state. */
+static double ax_now(swl_pend *pd, double t, const double *y)
+{
+	dyn_out d;
+	dynamics(pd, t, y, &d);
+	return head_ax(&pd->c->p, y, &d);
+}
+
+static int finish_impact(swl_pend *pd, swl_pend_result *res, double t, const double *y, double residual,
+			 swl_pend_sample_fn fn, void *user)
+{
+	dyn_out d;
+	dynamics(pd, t, y, &d);
+	fill_sample(pd, t, y, &res->impact);
+	res->impact_residual = residual;
+	res->steps = pd->acc_steps + swl_ode_num_steps(pd->ode);
+	res->rhs = pd->acc_rhs + swl_ode_num_rhs(pd->ode);
+	if (pd->phase == 1)
+		res->hold_min = fmin(res->hold_min, d.q2hold);
+	return emit(pd, fn, user, t, y);
+}
+
+/* Max-speed criterion at a torque switch: d v_x/dt jumps from > 0 (axb,
+ * before) to <= 0 (after), so v_x peaks exactly at the switch, where no
+ * root function can cross zero. */
+static int kink_max(swl_pend *pd, double t, const double *y, double axb)
+{
+	return pd->c->criterion == SWL_PEND_IMPACT_MAX_SPEED && axb > 0 && ax_now(pd, t, y) <= 0 &&
+	       head_vx(&pd->c->p, y) > 0;
+}
+
 /* The run from (t0, state of `from`) or from the top (from NULL). */
 static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
 		    swl_pend_result *res, swl_pend_sample_fn fn, double dt, void *user)
@@ -529,6 +562,17 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 	if ((rc = restart(pd, t, y)) < 0)
 		return rc;
 	pd->acc_steps = pd->acc_rhs = 0; /* the previous run's work */
+	if (from && from->phase == 2 && !pd->torque_on && !isnan(pd->th_off) && y[0] >= pd->th_off - 1e-12 &&
+	    (c->wrist == SWL_PEND_WRIST_ACTIVE || c->wrist == SWL_PEND_WRIST_DELAYED_ACTIVE)) {
+		/* continued at the offset: the torque was on until now */
+		res->offset_t = t;
+		res->offset_th1 = y[0];
+		pd->torque_on = 1;
+		double axb = ax_now(pd, t, y);
+		pd->torque_on = 0;
+		if (kink_max(pd, t, y, axb))
+			return finish_impact(pd, res, t, y, 0.0, fn, user);
+	}
 	if ((rc = emit(pd, fn, user, t, y)) != 0)
 		return rc;
 
@@ -568,19 +612,11 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			int ok = 1;
 			if (c->criterion == SWL_PEND_IMPACT_MAX_SPEED)
 				ok = head_vx(p, y) > 0;
-			if (ok) {
-				dyn_out d;
-				dynamics(pd, t, y, &d);
-				fill_sample(pd, t, y, &res->impact);
-				res->impact_residual = c->criterion == SWL_PEND_IMPACT_VERTICAL
-							       ? y[0] + y[1] - 1.5 * M_PI
-							       : head_ax(p, y, &d);
-				res->steps = pd->acc_steps + swl_ode_num_steps(pd->ode);
-				res->rhs = pd->acc_rhs + swl_ode_num_rhs(pd->ode);
-				if (pd->phase == 1)
-					res->hold_min = fmin(res->hold_min, d.q2hold);
-				return emit(pd, fn, user, t, y);
-			}
+			if (ok)
+				return finish_impact(pd, res, t, y,
+						     c->criterion == SWL_PEND_IMPACT_VERTICAL ? y[0] + y[1] - 1.5 * M_PI
+											      : ax_now(pd, t, y),
+						     fn, user);
 		}
 		if (found[ROOT_REVERSE]) {
 			emit(pd, fn, user, t, y);
@@ -608,11 +644,14 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			fill_sample(pd, t, y, &res->release);
 			if ((rc = emit(pd, fn, user, t, y)) != 0)
 				return rc;
+			double axb = ax_now(pd, t, y);
 			enter_phase2(pd, y[0]);
 			if (pd->torque_on) {
 				res->onset_t = t;
 				res->onset_th1 = y[0];
 			}
+			if (kink_max(pd, t, y, axb))
+				return finish_impact(pd, res, t, y, 0.0, fn, user);
 			if ((rc = restart(pd, t, y)) < 0)
 				return rc;
 			if ((rc = emit(pd, fn, user, t, y)) != 0)
@@ -620,9 +659,12 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			continue;
 		}
 		if (pd->phase == 2 && found[ROOT_ONSET] && pd->onset_pending) {
+			double axb = ax_now(pd, t, y);
 			torque_start(pd, y[0]);
 			res->onset_t = t;
 			res->onset_th1 = y[0];
+			if (kink_max(pd, t, y, axb))
+				return finish_impact(pd, res, t, y, 0.0, fn, user);
 			if ((rc = restart(pd, t, y)) < 0)
 				return rc;
 			if ((rc = emit(pd, fn, user, t, y)) != 0)
@@ -630,10 +672,13 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			continue;
 		}
 		if (pd->phase == 2 && found[ROOT_OFFSET] && pd->torque_on && pd->offset_pending) {
+			double axb = ax_now(pd, t, y);
 			pd->torque_on = 0;
 			pd->offset_pending = 0;
 			res->offset_t = t;
 			res->offset_th1 = y[0];
+			if (kink_max(pd, t, y, axb))
+				return finish_impact(pd, res, t, y, 0.0, fn, user);
 			if ((rc = restart(pd, t, y)) < 0)
 				return rc;
 			if ((rc = emit(pd, fn, user, t, y)) != 0)

@@ -62,7 +62,8 @@ enum swl_pend_wrist {
 
 enum swl_pend_criterion {
 	SWL_PEND_IMPACT_VERTICAL = 0,  /* th1 + th2 = 270 deg (eq 3.35) */
-	SWL_PEND_IMPACT_MAX_SPEED = 1, /* d v_x / dt = 0 with v_x > 0 (eqs 3.29-3.30) */
+	SWL_PEND_IMPACT_MAX_SPEED = 1, /* d v_x / dt = 0 with v_x > 0 (eqs 3.29-3.30), or the
+					* instant of a torque switch where d v_x/dt jumps from > 0 to <= 0 */
 };
 
 enum swl_pend_release_cause {

@@ -306,6 +306,17 @@ START_TEST(event_residuals_and_every_action)
 	ck_assert_double_le(v.max_vx_before, r.impact.head_vx + 1e-9);
 	ck_assert_double_eq_tol(r.impact.head_vx, r.impact.head_speed, 0.05 * r.impact.head_speed);
 
+	/* max-speed with the torque switched off near the peak: v_x peaks at the switch */
+	c.wrist = SWL_PEND_WRIST_ACTIVE;
+	c.onset_deg = 185;
+	c.offset_deg = 273;
+	run_ok(pd, &c, &r);
+	ck_assert_double_eq_tol(r.impact.t, r.offset_t, 1e-15);
+	ck_assert_double_lt(r.impact.th1, 2 * M_PI);
+	ck_assert_double_gt(r.impact.head_vx, 40);
+	c.onset_deg = c.offset_deg = NAN;
+	c.wrist = SWL_PEND_WRIST_NATURAL;
+
 	/* a hold limit never reached: impact with the wrist locked */
 	swl_pend_config_default(&c);
 	c.wrist = SWL_PEND_WRIST_DELAYED;
@@ -431,6 +442,16 @@ START_TEST(wrist_sweeps)
 	c.offset_deg = NAN;
 	run_ok(pd, &c, &r);
 	ck_assert_double_eq_tol(r.impact.head_speed, sw.delayed_active.head_speed, 1e-7);
+	/* max-speed criterion: every best run is a first peak of v_x, not the club coming round again */
+	swl_pend_config_default(&c);
+	c.criterion = SWL_PEND_IMPACT_MAX_SPEED;
+	ck_assert_int_eq(swl_pend_sweep_wrist(pd, &c, &sw), 0);
+	const swl_pend_best *b[3] = {&sw.delayed, &sw.active, &sw.delayed_active};
+	for (int i = 0; i < 3; i++) {
+		ck_assert_double_lt(b[i]->impact_t, 0.35);
+		ck_assert_double_ge(b[i]->score, sw.natural_score);
+		ck_assert_double_lt(b[i]->score, 1.3 * sw.natural_score);
+	}
 	swl_pend_free(pd);
 }
 END_TEST

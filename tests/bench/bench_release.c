@@ -1,0 +1,233 @@
+/*
+ * bench_release: the speed of the chapter 3 downswing (core/pendulum).
+ *
+ *   1. one simulated downswing (Table 3.1, natural release found by root
+ *      finding, vertical-shaft impact found by root finding, rtol 1e-9),
+ *      with Adams + fixed point (the default of `simulate release`) and
+ *      BDF + Newton/dense;
+ *   2. the full wrist-action sweep of eqs 3.32-3.34 (1 deg steps);
+ *   3. side by side, in the same run: tests/bench/release_scipy.py, the
+ *      same model in SciPy solve_ivp with terminal events (rtol 1e-9).
+ * Prints a markdown table of medians (wall clock and this thread's CPU
+ * time: the machine may be shared) and the machine.
+ *
+ * usage: bench_release [--python PY] [--script FILE] [--repeat N] [--method DOP853|RK45|LSODA]
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/utsname.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/pendulum.h"
+
+#ifndef SRCDIR
+#define SRCDIR "."
+#endif
+
+typedef struct clockpair {
+	double wall, cpu;
+} clockpair;
+
+static clockpair now(void)
+{
+	struct timespec a, b;
+	clock_gettime(CLOCK_MONOTONIC, &a);
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+	clockpair c = {(double)a.tv_sec + a.tv_nsec * 1e-9, (double)b.tv_sec + b.tv_nsec * 1e-9};
+	return c;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof *v, cmp_double);
+	return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+#define BATCHES 15
+#define PER_BATCH 200
+
+/* Median over batches of the mean time per downswing, in seconds. */
+static int time_downswing(int adams, double *wall, double *cpu, swl_pend_result *r)
+{
+	swl_ode_opts o;
+	swl_ode_opts_default(&o);
+	o.adams = o.fixed_point = adams;
+	swl_pend *pd = swl_pend_new(0, &o);
+	if (!pd)
+		return -1;
+	swl_pend_config c;
+	swl_pend_config_default(&c);
+	double w[BATCHES], u[BATCHES];
+	if (swl_pend_run(pd, &c, r, NULL, 0, NULL) != 0) {
+		fprintf(stderr, "bench_release: %s\n", swl_pend_error(pd));
+		swl_pend_free(pd);
+		return -1;
+	}
+	for (int b = 0; b < BATCHES; b++) {
+		clockpair t0 = now();
+		for (int i = 0; i < PER_BATCH; i++)
+			swl_pend_run(pd, &c, r, NULL, 0, NULL);
+		clockpair t1 = now();
+		w[b] = (t1.wall - t0.wall) / PER_BATCH;
+		u[b] = (t1.cpu - t0.cpu) / PER_BATCH;
+	}
+	*wall = median(w, BATCHES);
+	*cpu = median(u, BATCHES);
+	swl_pend_free(pd);
+	return 0;
+}
+
+#define SWEEPS 5
+
+static int time_sweep(double *wall, double *cpu, swl_pend_sweep *sw)
+{
+	swl_ode_opts o;
+	swl_ode_opts_default(&o);
+	o.adams = o.fixed_point = 1;
+	swl_pend *pd = swl_pend_new(0, &o);
+	if (!pd)
+		return -1;
+	swl_pend_config c;
+	swl_pend_config_default(&c);
+	double w[SWEEPS], u[SWEEPS];
+	for (int k = 0; k < SWEEPS; k++) {
+		clockpair t0 = now();
+		int rc = swl_pend_sweep_wrist(pd, &c, sw);
+		clockpair t1 = now();
+		if (rc < 0) {
+			fprintf(stderr, "bench_release: sweep: %s\n", swl_pend_error(pd));
+			swl_pend_free(pd);
+			return -1;
+		}
+		w[k] = t1.wall - t0.wall;
+		u[k] = t1.cpu - t0.cpu;
+	}
+	*wall = median(w, SWEEPS);
+	*cpu = median(u, SWEEPS);
+	swl_pend_free(pd);
+	return 0;
+}
+
+/* The value of "key": in a one-line JSON object (numbers only). */
+static double json_field(const char *js, const char *key)
+{
+	char pat[64];
+	snprintf(pat, sizeof pat, "\"%s\":", key);
+	const char *p = strstr(js, pat);
+	return p ? strtod(p + strlen(pat), NULL) : NAN;
+}
+
+static void cpu_model(char *buf, size_t n)
+{
+	snprintf(buf, n, "unknown CPU");
+	FILE *fp = fopen("/proc/cpuinfo", "r");
+	if (!fp)
+		return;
+	char line[512];
+	while (fgets(line, sizeof line, fp)) {
+		if (strncmp(line, "model name", 10) == 0) {
+			const char *c = strchr(line, ':');
+			if (c) {
+				snprintf(buf, n, "%s", c + 2);
+				buf[strcspn(buf, "\n")] = '\0';
+			}
+			break;
+		}
+	}
+	fclose(fp);
+}
+
+int main(int argc, char **argv)
+{
+	const char *python = getenv("SWL_SCIPY_PYTHON");
+	const char *script = SRCDIR "/tests/bench/release_scipy.py";
+	const char *method = "DOP853";
+	int repeat = 30;
+	for (int i = 1; i + 1 < argc; i += 2) {
+		if (strcmp(argv[i], "--python") == 0)
+			python = argv[i + 1];
+		else if (strcmp(argv[i], "--script") == 0)
+			script = argv[i + 1];
+		else if (strcmp(argv[i], "--repeat") == 0)
+			repeat = atoi(argv[i + 1]);
+		else if (strcmp(argv[i], "--method") == 0)
+			method = argv[i + 1];
+		else {
+			fprintf(stderr, "usage: bench_release [--python PY] [--script FILE] [--repeat N] [--method M]\n");
+			return 2;
+		}
+	}
+	if (!python)
+		python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+
+	swl_pend_result ra, rb;
+	double wa, ca, wb, cb;
+	if (time_downswing(1, &wa, &ca, &ra) < 0 || time_downswing(0, &wb, &cb, &rb) < 0)
+		return 1;
+	swl_pend_sweep sw;
+	double ws, cs;
+	if (time_sweep(&ws, &cs, &sw) < 0)
+		return 1;
+	long sweep_runs = 2 + sw.delayed.runs + sw.active.runs + sw.delayed_active.runs;
+
+	/* SciPy, same run */
+	char cmd[2048], out[4096] = "";
+	snprintf(cmd, sizeof cmd, "'%s' '%s' --repeat %d --method '%s' 2>&1", python, script, repeat, method);
+	FILE *pp = popen(cmd, "r");
+	size_t got = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
+	out[got] = '\0';
+	int prc = pp ? pclose(pp) : -1;
+	double sp = json_field(out, "median_s");
+	double sp_head = json_field(out, "head_speed_mps"), sp_rel = json_field(out, "release_time_s");
+	double sp_imp = json_field(out, "impact_time_s");
+
+	struct utsname un;
+	uname(&un);
+	char cpu[256];
+	cpu_model(cpu, sizeof cpu);
+	double load[3] = {NAN, NAN, NAN};
+	FILE *lf = fopen("/proc/loadavg", "r");
+	if (lf) {
+		if (fscanf(lf, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3)
+			load[0] = NAN;
+		fclose(lf);
+	}
+
+	printf("### simulate release: speed (bench_release)\n\n");
+	printf("Machine: %s, %ld cores online, %s %s %s, load average %.2f at the end.\n\n", cpu,
+	       sysconf(_SC_NPROCESSORS_ONLN), un.sysname, un.release, un.machine, load[0]);
+	printf("| what | median wall | median CPU | work | target |\n|---|---|---|---|---|\n");
+	printf("| one downswing, Adams + fixed point (default), rtol 1e-9 | %.1f us | %.1f us | %ld steps, %ld f evals | <= 40 us |\n",
+	       wa * 1e6, ca * 1e6, ra.steps, ra.rhs);
+	printf("| one downswing, BDF + Newton/dense, rtol 1e-9 | %.1f us | %.1f us | %ld steps, %ld f evals | |\n",
+	       wb * 1e6, cb * 1e6, rb.steps, rb.rhs);
+	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams) | %.3f s | %.3f s | %ld downswings | <= 1 s |\n", ws, cs,
+	       sweep_runs);
+	if (prc == 0 && isfinite(sp)) {
+		printf("| SciPy solve_ivp %s, terminal events, rtol 1e-9 (same run) | %.2f ms | | %d repeats | |\n", method,
+		       sp * 1e3, repeat);
+		printf("| **ratio SciPy / swinglab (wall, Adams)** | **%.1fx** | | | >= 100x |\n\n", sp / wa);
+		printf("Results agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
+		       ra.release_t, sp_rel, ra.impact.t, sp_imp, ra.impact.head_speed, sp_head);
+	} else {
+		printf("| SciPy solve_ivp (%s) | not run: %s | | | |\n\n", python, out[0] ? out : "no output");
+	}
+	printf("Sweep best: delayed %.2f m/s (release %.0f deg), active %.2f m/s (onset %.0f, offset %s), "
+	       "delayed-active %.2f m/s (release %.0f, onset %.0f); natural %.2f m/s.\n",
+	       sw.delayed.head_speed, sw.delayed.release_deg, sw.active.head_speed, sw.active.onset_deg,
+	       isnan(sw.active.offset_deg) ? "impact" : "set", sw.delayed_active.head_speed,
+	       sw.delayed_active.release_deg, sw.delayed_active.onset_deg, sw.natural_score);
+	return 0;
+}
