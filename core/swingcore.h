@@ -16,5 +16,6 @@
 #include "core/rng.h"
 #include "core/ode.h"
 #include "core/synth.h"
+#include "core/fusion.h"
 
 #endif

@@ -1,0 +1,953 @@
+#include <config.h>
+
+/*
+ * Orientation fusion per node: see core/fusion.h for the design. The
+ * structure (strapdown integration into an almost inertial frame,
+ * inclination from the accelerometer low-passed in that frame, bias Kalman
+ * filter, separate heading correction with disturbance rejection) follows
+ * VQF (D. Laidig, T. Seel, "VQF: Highly accurate IMU orientation estimation
+ * with bias estimation and magnetic disturbance rejection", Information
+ * Fusion 91, 2023); the code is written from the paper's equations. The
+ * saturation bridging, the recovery after it and the forward-backward
+ * offline fusion are swinglab's.
+ */
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/fusion.h"
+
+#define DEG (M_PI / 180.0)
+#define HIST 64 /* per-axis history of unclipped gyroscope samples */
+
+/* 2nd-order Butterworth low-pass, direct form II transposed, with the
+ * first tau seconds averaged to start without a transient. */
+typedef struct lp2 {
+	double b0, b1, b2, a1, a2;
+	double tau, ts;
+	long count;     /* samples averaged so far; -1 once running */
+	int n;          /* channels */
+	double st[9][2];
+	double sum[9];
+} lp2;
+
+static void lp2_coeffs(lp2 *f, double tau, double ts)
+{
+	double fc = (M_SQRT2 / (2.0 * M_PI)) / tau;
+	double c = tan(M_PI * fc * ts);
+	double d = c * c + M_SQRT2 * c + 1.0;
+	f->b0 = c * c / d;
+	f->b1 = 2.0 * f->b0;
+	f->b2 = f->b0;
+	f->a1 = 2.0 * (c * c - 1.0) / d;
+	f->a2 = (1.0 - M_SQRT2 * c + c * c) / d;
+	f->tau = tau;
+	f->ts = ts;
+}
+
+static void lp2_init(lp2 *f, int n, double tau, double ts)
+{
+	memset(f, 0, sizeof *f);
+	f->n = n;
+	lp2_coeffs(f, tau, ts);
+}
+
+/* Set the state so that a constant input x0 gives the output x0. */
+static void lp2_steady(lp2 *f, int i, double x0)
+{
+	f->st[i][0] = x0 * (1.0 - f->b0);
+	f->st[i][1] = x0 * (f->b2 - f->a2);
+}
+
+static void lp2_step(lp2 *f, const double *x, double *y)
+{
+	if (f->count >= 0) {
+		f->count++;
+		for (int i = 0; i < f->n; i++) {
+			f->sum[i] += x[i];
+			y[i] = f->sum[i] / (double)f->count;
+		}
+		if ((double)f->count * f->ts >= f->tau) {
+			for (int i = 0; i < f->n; i++)
+				lp2_steady(f, i, y[i]);
+			f->count = -1;
+		}
+		return;
+	}
+	for (int i = 0; i < f->n; i++) {
+		double yi = f->b0 * x[i] + f->st[i][0];
+		f->st[i][0] = f->b1 * x[i] - f->a1 * yi + f->st[i][1];
+		f->st[i][1] = f->b2 * x[i] - f->a2 * yi;
+		y[i] = yi;
+	}
+}
+
+/* End the start-up averaging now, continuing from the current mean y. */
+static void lp2_finish_init(lp2 *f, const double *y)
+{
+	if (f->count <= 0)
+		return;
+	for (int i = 0; i < f->n; i++)
+		lp2_steady(f, i, y[i]);
+	f->count = -1;
+}
+
+/* Change the time constant keeping the current output y (steady state). */
+static void lp2_retune(lp2 *f, double tau, const double *y)
+{
+	lp2_coeffs(f, tau, f->ts);
+	if (f->count >= 0)
+		return; /* still averaging: it ends at the new tau */
+	for (int i = 0; i < f->n; i++)
+		lp2_steady(f, i, y[i]);
+}
+
+struct swl_fusion {
+	swl_fusion_params p;
+	double ts, gyro_range;
+	double ts_blk;          /* blk_m * ts: period of bias and heading steps */
+	int blk_m, blk_k, blk_n;
+	double blk_ai[3];       /* sum of the block's accelerations in I */
+	double blk_gyr[3], blk_acc[3]; /* sums of the raw readings */
+	int blk_moved;          /* a rest threshold was exceeded in the block */
+	int rest_init;          /* the rest low-passes have an output */
+	double rest_th_gyr2, rest_th_acc2;
+	double mag_buf[3];      /* last field of the block */
+	int mag_have;
+	/* coefficients */
+	double k_mag, k_mag_ref;
+	double bias_p0, bias_v, bias_motion_w, bias_vertical_w, bias_rest_w;
+	int fit_m;
+	/* state */
+	swl_quat q_gyr, q_inc;
+	double delta;
+	swl_quat q_head;        /* rotation about z by delta */
+	double bias[3];
+	double bias_p[9];
+	lp2 acc_lp, rest_gyr_lp, rest_acc_lp, mag_lp, mbias_r_lp, mbias_b_lp;
+	double acc_i_lp[3];
+	double rest_gyr[3], rest_acc[3];
+	double rest_t;
+	int rest;
+	double mag_norm_dip[2];
+	double mag_ref_norm, mag_ref_dip, mag_cand_norm, mag_cand_dip;
+	double mag_cand_t, mag_undist_t, mag_reject_t;
+	int mag_dist;
+	double k_mag_init;
+	int used_mag;
+	double gyr_norm;        /* |bias-corrected rate| of the last sample */
+	double w_last[3];       /* bias-corrected rate of the last sample */
+	/* saturation */
+	double hist[3][HIST];
+	int hist_head;          /* index of the newest entry */
+	int hist_n[3];          /* consecutive unclipped samples stored */
+	int sat_active[3];
+	double sat_v0[3], sat_s[3], sat_c[3]; /* trend at the clip's start */
+	long sat_k[3];          /* samples since the clip started */
+	double sat_used[3];     /* rad integrated over the clip so far */
+	int sat_pending[3];     /* clip ended: samples seen after it */
+	double sat_ve[3];       /* first rate after the clip */
+	double sat_vm[3];       /* rate fit_m samples after it */
+	long sat_len[3];        /* clipped samples of the finished clip */
+	double since_sat;       /* s since the last saturated sample (large: none) */
+	int recovering;
+	swl_fusion_stats stats;
+};
+
+void swl_fusion_params_default(swl_fusion_params *p)
+{
+	p->tau_acc = 3.0;
+	p->tau_mag = 30.0;
+	p->use_mag = 1;
+	p->motion_bias = 1;
+	p->rest_bias = 1;
+	p->mag_reject = 1;
+	p->bias_sigma_init = 0.5;
+	p->bias_forget_s = 100.0;
+	p->bias_clip = 2.0;
+	p->bias_sigma_motion = 0.1;
+	p->bias_vertical_forget = 1e-4;
+	p->bias_sigma_rest = 0.03;
+	p->rest_min_s = 1.5;
+	p->rest_tau = 0.5;
+	p->rest_th_gyr = 2.0;
+	p->rest_th_acc = 0.5;
+	p->mag_current_tau = 0.05;
+	p->mag_ref_tau = 20.0;
+	p->mag_norm_th = 0.1;
+	p->mag_dip_th = 10.0;
+	p->mag_new_s = 20.0;
+	p->mag_new_first_s = 5.0;
+	p->mag_new_min_gyr = 20.0;
+	p->mag_min_undisturbed_s = 0.5;
+	p->mag_max_reject_s = 60.0;
+	p->mag_reject_factor = 2.0;
+	p->mag_gyr_ref = 0.0;
+	p->mag_delay_s = 0.0;
+	p->mag_init_s = 3.0;
+	p->block_hz = 100.0;
+	p->sat_fit_s = 0.01;
+	p->sat_max_factor = 2.0;
+	p->tau_acc_recover = 0.5;
+	p->recover_s = 1.5;
+}
+
+static double gain_from_tau(double tau, double ts)
+{
+	if (tau < 0.0)
+		return 0.0;
+	if (tau == 0.0)
+		return 1.0;
+	return 1.0 - exp(-ts / tau);
+}
+
+void swl_fusion_reset(swl_fusion *f)
+{
+	const swl_fusion_params *p = &f->p;
+	f->q_gyr = SWL_QUAT_IDENTITY;
+	f->q_head = SWL_QUAT_IDENTITY;
+	f->q_inc = SWL_QUAT_IDENTITY;
+	f->delta = 0.0;
+	memset(f->bias, 0, sizeof f->bias);
+	memset(f->bias_p, 0, sizeof f->bias_p);
+	f->bias_p[0] = f->bias_p[4] = f->bias_p[8] = f->bias_p0;
+	lp2_init(&f->acc_lp, 3, p->tau_acc, f->ts_blk);
+	lp2_init(&f->rest_gyr_lp, 3, p->rest_tau, f->ts_blk);
+	lp2_init(&f->rest_acc_lp, 3, p->rest_tau, f->ts_blk);
+	lp2_init(&f->mag_lp, 2, p->mag_current_tau > 0 ? p->mag_current_tau : 1.0, f->ts_blk);
+	lp2_init(&f->mbias_r_lp, 9, p->tau_acc, f->ts_blk);
+	lp2_init(&f->mbias_b_lp, 2, p->tau_acc, f->ts_blk);
+	/* The first sample closes a block: the start uses it at once. */
+	f->blk_k = f->blk_m - 1;
+	f->blk_n = 0;
+	memset(f->blk_ai, 0, sizeof f->blk_ai);
+	memset(f->blk_gyr, 0, sizeof f->blk_gyr);
+	memset(f->blk_acc, 0, sizeof f->blk_acc);
+	f->blk_moved = 0;
+	f->rest_init = 0;
+	f->mag_have = 0;
+	memset(f->acc_i_lp, 0, sizeof f->acc_i_lp);
+	memset(f->rest_gyr, 0, sizeof f->rest_gyr);
+	memset(f->rest_acc, 0, sizeof f->rest_acc);
+	f->rest_t = 0.0;
+	f->rest = 0;
+	f->mag_norm_dip[0] = f->mag_norm_dip[1] = 0.0;
+	f->mag_ref_norm = f->mag_ref_dip = 0.0;
+	f->mag_cand_norm = -1.0;
+	f->mag_cand_dip = 0.0;
+	f->mag_cand_t = f->mag_undist_t = 0.0;
+	/* Until a reference field is learnt the field counts as disturbed but
+	 * is used with reduced gain (the full-rejection time is used up). */
+	f->mag_reject_t = p->mag_max_reject_s;
+	f->mag_dist = 1;
+	f->k_mag_init = 1.0;
+	f->used_mag = 0;
+	memset(f->hist, 0, sizeof f->hist);
+	f->hist_head = 0;
+	memset(f->hist_n, 0, sizeof f->hist_n);
+	memset(f->sat_active, 0, sizeof f->sat_active);
+	memset(f->sat_pending, 0, sizeof f->sat_pending);
+	f->since_sat = 1e30;
+	f->recovering = 0;
+	memset(&f->stats, 0, sizeof f->stats);
+}
+
+static int params_ok(const swl_fusion_params *p)
+{
+	return p->tau_acc > 0.0 && p->tau_mag >= 0.0 && p->rest_tau > 0.0 &&
+	       p->bias_forget_s > 0.0 && p->bias_sigma_init > 0.0 &&
+	       p->bias_sigma_motion > 0.0 && p->bias_sigma_rest > 0.0 &&
+	       p->mag_ref_tau > 0.0 && p->sat_fit_s >= 0.0 && p->sat_max_factor >= 1.0 &&
+	       p->tau_acc_recover > 0.0 && p->recover_s >= 0.0 && p->block_hz > 0.0;
+}
+
+int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
+		   swl_fusion **out)
+{
+	swl_fusion_params def;
+	if (!out || !(rate_hz > 0.0) || !isfinite(rate_hz))
+		return SWL_ERR_ARG;
+	if (!p) {
+		swl_fusion_params_default(&def);
+		p = &def;
+	}
+	if (!params_ok(p))
+		return SWL_ERR_ARG;
+	swl_fusion *f = calloc(1, sizeof *f);
+	if (!f)
+		return SWL_ERR_MEM;
+	f->p = *p;
+	f->ts = 1.0 / rate_hz;
+	f->gyro_range = (gyro_range_dps > 0.0 ? gyro_range_dps : SWL_DEFAULT_GYRO_RANGE_DPS) * DEG;
+	/* Bias and heading steps run at about 100 Hz whatever the rate. */
+	f->blk_m = (int)floor(rate_hz / p->block_hz);
+	if (f->blk_m < 1)
+		f->blk_m = 1;
+	f->ts_blk = f->blk_m * f->ts;
+	f->k_mag = gain_from_tau(p->tau_mag, f->ts_blk);
+	f->k_mag_ref = gain_from_tau(p->mag_ref_tau, f->ts_blk);
+	/* Bias covariances in units of (0.01 deg/s)^2, as in VQF. */
+	f->bias_p0 = pow(p->bias_sigma_init * 100.0, 2);
+	f->bias_v = pow(0.1 * 100.0, 2) * f->ts_blk / p->bias_forget_s;
+	f->rest_th_gyr2 = pow(p->rest_th_gyr * DEG, 2);
+	f->rest_th_acc2 = p->rest_th_acc * p->rest_th_acc;
+	double pm = pow(p->bias_sigma_motion * 100.0, 2);
+	f->bias_motion_w = pm * pm / f->bias_v + pm;
+	f->bias_vertical_w = f->bias_motion_w / fmax(p->bias_vertical_forget, 1e-10);
+	double pr = pow(p->bias_sigma_rest * 100.0, 2);
+	f->bias_rest_w = pr * pr / f->bias_v + pr;
+	int m = (int)lround(p->sat_fit_s * rate_hz);
+	if (m < 1)
+		m = 1;
+	if (2 * m >= HIST)
+		m = (HIST - 1) / 2;
+	f->fit_m = m;
+	swl_fusion_reset(f);
+	*out = f;
+	return 0;
+}
+
+void swl_fusion_free(swl_fusion *f)
+{
+	free(f);
+}
+
+/* ---- small fixed-size algebra ------------------------------------------- */
+
+static inline void qrot(swl_quat q, const double v[3], double o[3])
+{
+	/* v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z). */
+	double tx = 2.0 * (q.y * v[2] - q.z * v[1]);
+	double ty = 2.0 * (q.z * v[0] - q.x * v[2]);
+	double tz = 2.0 * (q.x * v[1] - q.y * v[0]);
+	o[0] = v[0] + q.w * tx + (q.y * tz - q.z * ty);
+	o[1] = v[1] + q.w * ty + (q.z * tx - q.x * tz);
+	o[2] = v[2] + q.w * tz + (q.x * ty - q.y * tx);
+}
+
+static inline swl_quat qnorm(swl_quat q)
+{
+	double n = sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+	if (!(n > 0.0))
+		return SWL_QUAT_IDENTITY;
+	double k = 1.0 / n;
+	return (swl_quat){q.w * k, q.x * k, q.y * k, q.z * k};
+}
+
+static void mat3_mul(const double a[9], const double b[9], double o[9])
+{
+	double t[9];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			t[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+	memcpy(o, t, sizeof t);
+}
+
+/* o = a * b^T */
+static void mat3_mul_bt(const double a[9], const double b[9], double o[9])
+{
+	double t[9];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			t[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
+	memcpy(o, t, sizeof t);
+}
+
+/* o = a^T * b */
+static void mat3_mul_at(const double a[9], const double b[9], double o[9])
+{
+	double t[9];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			t[3 * i + j] = a[i] * b[j] + a[3 + i] * b[3 + j] + a[6 + i] * b[6 + j];
+	memcpy(o, t, sizeof t);
+}
+
+static int mat3_inv(const double m[9], double o[9])
+{
+	double a = m[4] * m[8] - m[5] * m[7];
+	double b = m[5] * m[6] - m[3] * m[8];
+	double c = m[3] * m[7] - m[4] * m[6];
+	double det = m[0] * a + m[1] * b + m[2] * c;
+	if (!(fabs(det) > 1e-300))
+		return -1;
+	double k = 1.0 / det;
+	double t[9] = {
+		a * k, (m[2] * m[7] - m[1] * m[8]) * k, (m[1] * m[5] - m[2] * m[4]) * k,
+		b * k, (m[0] * m[8] - m[2] * m[6]) * k, (m[2] * m[3] - m[0] * m[5]) * k,
+		c * k, (m[1] * m[6] - m[0] * m[7]) * k, (m[0] * m[4] - m[1] * m[3]) * k,
+	};
+	memcpy(o, t, sizeof t);
+	return 0;
+}
+
+static inline double clampd(double v, double lo, double hi)
+{
+	return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* ---- saturation --------------------------------------------------------- */
+
+/* Rate of a clipped axis i from the pre-clip trend. A swing's rate peak
+ * is bell-shaped, so the trend is fitted in the log domain: ln|w| as a
+ * quadratic through three unclipped samples fit_m apart (exact for a
+ * Gaussian peak), never growing faster than it did entering the clip,
+ * and the rate is kept within [1, sat_max_factor] x full scale. */
+static double bridge_rate(swl_fusion *f, int i, double measured)
+{
+	double range = f->gyro_range;
+	double sg = measured >= 0.0 ? 1.0 : -1.0;
+	if (!f->sat_active[i]) {
+		int m = f->fit_m, n = f->hist_n[i];
+		int h = f->hist_head;
+		double v0 = n > 0 ? sg * f->hist[i][h] : range;
+		double s = 0.0, c = 0.0, mt = m * f->ts;
+		if (v0 < 0.5 * range)
+			v0 = range; /* no usable trend: a jump into the clip */
+		double l0 = log(v0);
+		if (n > 2 * m) {
+			double v1 = sg * f->hist[i][(h - m + HIST) % HIST];
+			double v2 = sg * f->hist[i][(h - 2 * m + HIST) % HIST];
+			if (v1 > 1e-3 * range && v2 > 1e-3 * range) {
+				double l1 = log(v1), l2 = log(v2);
+				s = (3.0 * l0 - 4.0 * l1 + l2) / (2.0 * mt);
+				c = (l0 - 2.0 * l1 + l2) / (mt * mt);
+			}
+		} else if (n > m) {
+			double v1 = sg * f->hist[i][(h - m + HIST) % HIST];
+			if (v1 > 1e-3 * range)
+				s = (l0 - log(v1)) / mt;
+		}
+		if (s < 0.0)
+			s = 0.0; /* entering the clip the magnitude grows */
+		if (c > 0.0)
+			c = 0.0; /* never assume it keeps accelerating */
+		f->sat_active[i] = 1;
+		f->sat_v0[i] = v0; /* magnitude */
+		f->sat_s[i] = s;   /* d ln|w| / dt */
+		f->sat_c[i] = c;
+		f->sat_k[i] = 0;
+		f->sat_used[i] = 0.0;
+		f->sat_pending[i] = 0;
+	}
+	f->sat_k[i]++;
+	double tau = (double)f->sat_k[i] * f->ts;
+	double l = f->sat_s[i] * tau + 0.5 * f->sat_c[i] * tau * tau;
+	double w = f->sat_v0[i] * exp(fmin(l, 5.0));
+	w = sg * clampd(w, range, f->p.sat_max_factor * range);
+	f->sat_used[i] += w * f->ts;
+	return w;
+}
+
+/* After a clip on axis i has ended and 2 fit_m unclipped samples have been
+ * seen, the whole gap is known: its length, the rate and the slope of
+ * ln|w| entering and leaving it. The cubic Hermite of ln|w| through them
+ * (exact for a Gaussian peak; every sample kept within [1,
+ * sat_max_factor] x full scale) replaces the causal extrapolation: the
+ * difference of the integrated angle is applied about that sensor axis.
+ * Returns that angle (rad). */
+static double bridge_close(swl_fusion *f, int i, double v_now)
+{
+	double ts = f->ts, range = f->gyro_range;
+	double sg = (f->sat_used[i] >= 0.0) ? 1.0 : -1.0;
+	double v0 = f->sat_v0[i], ve = sg * f->sat_ve[i], vn = sg * v_now;
+	if (ve < 0.5 * range)
+		ve = range;
+	double p0 = log(v0), p1 = log(ve);
+	double m0 = f->sat_s[i];
+	double vm = sg * f->sat_vm[i], m1 = 0.0;
+	if (vn > 1e-3 * range && vm > 1e-3 * range) /* 3-point forward difference */
+		m1 = (-3.0 * p1 + 4.0 * log(vm) - log(vn)) / (2.0 * (double)f->fit_m * ts);
+	if (m1 > 0.0)
+		m1 = 0.0; /* leaving the clip the magnitude falls */
+	long k = f->sat_len[i];
+	double len = (double)(k + 1) * ts, area = 0.0;
+	if (k > 100000)
+		k = 100000; /* a stuck axis: bound the work */
+	for (long j = 1; j <= k; j++) {
+		double u = (double)j * ts / len, u2 = u * u, u3 = u2 * u;
+		double hv = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * len * m0 +
+			    (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * len * m1;
+		area += clampd(exp(hv), range, f->p.sat_max_factor * range) * ts;
+	}
+	return sg * area - f->sat_used[i];
+}
+
+/* ---- the filter --------------------------------------------------------- */
+
+/* Per sample: strapdown integration of the bias-corrected rate, the
+ * sample's contribution to the block means, and the rest checks (against
+ * the rest low-passes of the last block). */
+static void sample_step(swl_fusion *f, const double gyr[3], const double acc[3])
+{
+	const swl_fusion_params *p = &f->p;
+	double w[3] = {gyr[0] - f->bias[0], gyr[1] - f->bias[1], gyr[2] - f->bias[2]};
+	double n = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+	f->gyr_norm = n;
+	memcpy(f->w_last, w, sizeof w);
+	if (n > 1e-12) {
+		double ang = 0.5 * n * f->ts, c, s;
+		if (ang < 0.02) {
+			/* Taylor series, error below 1e-13 */
+			double a2 = ang * ang;
+			c = 1.0 - a2 * (0.5 - a2 / 24.0);
+			s = 0.5 * f->ts * (1.0 - a2 * (1.0 / 6.0 - a2 / 120.0));
+		} else {
+			c = cos(ang);
+			s = sin(ang) / n;
+		}
+		swl_quat dq = {c, s * w[0], s * w[1], s * w[2]};
+		f->q_gyr = qnorm(swl_quat_mul(f->q_gyr, dq));
+	}
+	if (p->rest_bias || p->mag_reject) {
+		if (f->rest_init) {
+			double d0 = gyr[0] - f->rest_gyr[0], d1 = gyr[1] - f->rest_gyr[1],
+			       d2 = gyr[2] - f->rest_gyr[2];
+			double e0 = acc[0] - f->rest_acc[0], e1 = acc[1] - f->rest_acc[1],
+			       e2 = acc[2] - f->rest_acc[2];
+			if (d0 * d0 + d1 * d1 + d2 * d2 >= f->rest_th_gyr2 ||
+			    e0 * e0 + e1 * e1 + e2 * e2 >= f->rest_th_acc2) {
+				f->blk_moved = 1;
+				f->rest = 0;
+				f->rest_t = 0.0;
+			}
+		}
+		for (int i = 0; i < 3; i++) {
+			f->blk_gyr[i] += gyr[i];
+			f->blk_acc[i] += acc[i];
+		}
+	}
+	double ai[3];
+	qrot(f->q_gyr, acc, ai);
+	f->blk_ai[0] += ai[0];
+	f->blk_ai[1] += ai[1];
+	f->blk_ai[2] += ai[2];
+	f->blk_n++;
+}
+
+/* Once per block (about 100 Hz): rest detection, the inclination
+ * correction from the block's mean acceleration in I, low-passed there,
+ * and the bias Kalman filter. */
+static void block_step(swl_fusion *f, int bias_frozen)
+{
+	const swl_fusion_params *p = &f->p;
+	if (f->blk_n == 0)
+		return;
+	double kn = 1.0 / (double)f->blk_n;
+	if (p->rest_bias || p->mag_reject) {
+		double g[3], a[3];
+		for (int i = 0; i < 3; i++) {
+			g[i] = f->blk_gyr[i] * kn;
+			a[i] = f->blk_acc[i] * kn;
+			f->blk_gyr[i] = f->blk_acc[i] = 0.0;
+		}
+		lp2_step(&f->rest_gyr_lp, g, f->rest_gyr);
+		lp2_step(&f->rest_acc_lp, a, f->rest_acc);
+		f->rest_init = 1;
+		double clip = p->bias_clip * DEG;
+		/* The start averages the acceleration while at rest; motion ends
+		 * that (the mean of a swing's accelerations is no gravity). */
+		if (f->blk_moved)
+			lp2_finish_init(&f->acc_lp, f->acc_i_lp);
+		if (f->blk_moved || fabs(f->rest_gyr[0]) > clip || fabs(f->rest_gyr[1]) > clip ||
+		    fabs(f->rest_gyr[2]) > clip) {
+			f->rest_t = 0.0;
+			f->rest = 0;
+		} else if (p->rest_bias) {
+			f->rest_t += f->ts_blk;
+			if (f->rest_t >= p->rest_min_s)
+				f->rest = 1;
+		}
+		f->blk_moved = 0;
+	}
+	double ai[3] = {f->blk_ai[0] * kn, f->blk_ai[1] * kn, f->blk_ai[2] * kn};
+	f->blk_ai[0] = f->blk_ai[1] = f->blk_ai[2] = 0.0;
+	f->blk_n = 0;
+	double ae[3];
+	lp2_step(&f->acc_lp, ai, f->acc_i_lp);
+	qrot(f->q_inc, f->acc_i_lp, ae);
+	double an = sqrt(ae[0] * ae[0] + ae[1] * ae[1] + ae[2] * ae[2]);
+	if (!(an > 0.0))
+		return;
+	ae[0] /= an;
+	ae[1] /= an;
+	ae[2] /= an;
+	/* Rotate the 6D earth frame so that the filtered acc points up. */
+	swl_quat corr;
+	double qw = sqrt(0.5 * (ae[2] + 1.0));
+	if (qw > 1e-6)
+		corr = (swl_quat){qw, 0.5 * ae[1] / qw, -0.5 * ae[0] / qw, 0.0};
+	else
+		corr = (swl_quat){0.0, 1.0, 0.0, 0.0};
+	f->q_inc = qnorm(swl_quat_mul(corr, f->q_inc));
+	if (!(p->motion_bias || p->rest_bias))
+		return;
+	double clip = p->bias_clip * DEG;
+	swl_quat q6 = swl_quat_mul(f->q_inc, f->q_gyr);
+	double r[9], blp[2];
+	swl_quat_to_matrix(q6, r);
+	blp[0] = r[0] * f->bias[0] + r[1] * f->bias[1] + r[2] * f->bias[2];
+	blp[1] = r[3] * f->bias[0] + r[4] * f->bias[1] + r[5] * f->bias[2];
+	lp2_step(&f->mbias_r_lp, r, r);
+	lp2_step(&f->mbias_b_lp, blp, blp);
+	if (bias_frozen)
+		return;
+	double e[3], wv[3];
+	int update = 1;
+	if (f->rest && p->rest_bias) {
+		for (int i = 0; i < 3; i++)
+			e[i] = f->rest_gyr[i] - f->bias[i];
+		memset(r, 0, sizeof r);
+		r[0] = r[4] = r[8] = 1.0;
+		wv[0] = wv[1] = wv[2] = f->bias_rest_w;
+	} else if (p->motion_bias) {
+		e[0] = -ae[1] / f->ts_blk + blp[0] - (r[0] * f->bias[0] + r[1] * f->bias[1] + r[2] * f->bias[2]);
+		e[1] = ae[0] / f->ts_blk + blp[1] - (r[3] * f->bias[0] + r[4] * f->bias[1] + r[5] * f->bias[2]);
+		e[2] = -(r[6] * f->bias[0] + r[7] * f->bias[1] + r[8] * f->bias[2]);
+		wv[0] = wv[1] = f->bias_motion_w;
+		wv[2] = f->bias_vertical_w;
+	} else {
+		update = 0;
+	}
+	for (int i = 0; i < 3; i++)
+		if (f->bias_p[4 * i] < f->bias_p0)
+			f->bias_p[4 * i] += f->bias_v;
+	if (!update)
+		return;
+	for (int i = 0; i < 3; i++)
+		e[i] = clampd(e[i], -clip, clip);
+	double k[9], s[9];
+	mat3_mul_bt(f->bias_p, r, k);   /* P R^T */
+	mat3_mul(r, k, s);              /* R P R^T */
+	s[0] += wv[0];
+	s[4] += wv[1];
+	s[8] += wv[2];
+	if (mat3_inv(s, s) != 0)
+		return;
+	mat3_mul_at(r, s, s);           /* R^T S^-1 */
+	mat3_mul(f->bias_p, s, k);      /* K = P R^T S^-1 */
+	for (int i = 0; i < 3; i++)
+		f->bias[i] += k[3 * i] * e[0] + k[3 * i + 1] * e[1] + k[3 * i + 2] * e[2];
+	mat3_mul(k, r, s);
+	mat3_mul(s, f->bias_p, s);      /* K R P */
+	for (int i = 0; i < 9; i++)
+		f->bias_p[i] -= s[i];
+	for (int i = 0; i < 3; i++)
+		f->bias[i] = clampd(f->bias[i], -clip, clip);
+}
+
+static double wrap_pi(double a)
+{
+	if (a > M_PI)
+		a -= 2.0 * M_PI;
+	else if (a < -M_PI)
+		a += 2.0 * M_PI;
+	return a;
+}
+
+static void mag_step(swl_fusion *f, const double mag[3])
+{
+	const swl_fusion_params *p = &f->p;
+	if (mag[0] == 0.0 && mag[1] == 0.0 && mag[2] == 0.0)
+		return;
+	double me[3], mc[3] = {mag[0], mag[1], mag[2]};
+	if (p->mag_delay_s > 0.0) {
+		/* The field was sensed mag_delay_s ago: carry it into the current
+		 * sensor frame, m_now = m - L (w x m) to first order. */
+		const double *w = f->w_last, L = p->mag_delay_s;
+		mc[0] -= L * (w[1] * mag[2] - w[2] * mag[1]);
+		mc[1] -= L * (w[2] * mag[0] - w[0] * mag[2]);
+		mc[2] -= L * (w[0] * mag[1] - w[1] * mag[0]);
+	}
+	qrot(swl_quat_mul(f->q_inc, f->q_gyr), mc, me);
+	f->stats.mag_used++;
+	f->used_mag = 1;
+	if (p->mag_reject) {
+		double nd[2];
+		nd[0] = sqrt(me[0] * me[0] + me[1] * me[1] + me[2] * me[2]);
+		if (!(nd[0] > 0.0))
+			return;
+		nd[1] = -asin(clampd(me[2] / nd[0], -1.0, 1.0));
+		if (p->mag_current_tau > 0.0)
+			lp2_step(&f->mag_lp, nd, f->mag_norm_dip);
+		else
+			memcpy(f->mag_norm_dip, nd, sizeof nd);
+		double mn = f->mag_norm_dip[0], md = f->mag_norm_dip[1];
+		double dip_th = p->mag_dip_th * DEG;
+		if (fabs(mn - f->mag_ref_norm) < p->mag_norm_th * f->mag_ref_norm &&
+		    fabs(md - f->mag_ref_dip) < dip_th) {
+			f->mag_undist_t += f->ts_blk;
+			if (f->mag_undist_t >= p->mag_min_undisturbed_s) {
+				f->mag_dist = 0;
+				f->mag_ref_norm += f->k_mag_ref * (mn - f->mag_ref_norm);
+				f->mag_ref_dip += f->k_mag_ref * (md - f->mag_ref_dip);
+			}
+		} else {
+			f->mag_undist_t = 0.0;
+			f->mag_dist = 1;
+		}
+		if (fabs(mn - f->mag_cand_norm) < p->mag_norm_th * f->mag_cand_norm &&
+		    fabs(md - f->mag_cand_dip) < dip_th) {
+			double g2 = f->rest_gyr[0] * f->rest_gyr[0] + f->rest_gyr[1] * f->rest_gyr[1] +
+				    f->rest_gyr[2] * f->rest_gyr[2];
+			if (sqrt(g2) >= p->mag_new_min_gyr * DEG)
+				f->mag_cand_t += f->ts_blk;
+			f->mag_cand_norm += f->k_mag_ref * (mn - f->mag_cand_norm);
+			f->mag_cand_dip += f->k_mag_ref * (md - f->mag_cand_dip);
+			if (f->mag_dist && (f->mag_cand_t >= p->mag_new_s ||
+					    (f->mag_ref_norm == 0.0 && f->mag_cand_t >= p->mag_new_first_s))) {
+				f->mag_ref_norm = f->mag_cand_norm;
+				f->mag_ref_dip = f->mag_cand_dip;
+				f->mag_dist = 0;
+				f->mag_undist_t = p->mag_min_undisturbed_s;
+			}
+		} else {
+			f->mag_cand_t = 0.0;
+			f->mag_cand_norm = mn;
+			f->mag_cand_dip = md;
+		}
+	}
+	double dis = wrap_pi(atan2(me[0], me[1]) - f->delta);
+	double k = f->k_mag;
+	if (p->mag_gyr_ref > 0.0) {
+		/* Fast rotation: the field reading lags and distorts; lean on the
+		 * gyroscope for heading while the rate is high. */
+		double r = f->gyr_norm / (p->mag_gyr_ref * DEG);
+		k /= 1.0 + r * r;
+	}
+	if (p->mag_reject) {
+		if (f->mag_dist) {
+			f->stats.mag_disturbed++;
+			if (f->mag_reject_t <= p->mag_max_reject_s) {
+				f->mag_reject_t += f->ts_blk;
+				k = 0.0;
+			} else {
+				k /= p->mag_reject_factor;
+			}
+		} else {
+			f->mag_reject_t = fmax(f->mag_reject_t - p->mag_reject_factor * f->ts_blk, 0.0);
+		}
+	}
+	if (f->k_mag_init != 0.0) {
+		/* Average the first samples (gain 1/N) for a clean start. */
+		if (k < f->k_mag_init)
+			k = f->k_mag_init;
+		f->k_mag_init = f->k_mag_init / (f->k_mag_init + 1.0);
+		if (f->k_mag_init * p->mag_init_s < f->ts_blk)
+			f->k_mag_init = 0.0;
+	}
+	f->delta = wrap_pi(f->delta + k * dis);
+	f->q_head = swl_quat_from_yaw(f->delta);
+}
+
+void swl_fusion_update_raw(swl_fusion *f, const double acc[3], const double gyro[3],
+			   const double mag[3], unsigned sat)
+{
+	double g[3];
+	int any_sat = 0;
+	for (int i = 0; i < 3; i++) {
+		if ((sat & (1u << i)) || fabs(gyro[i]) >= 0.999 * f->gyro_range) {
+			g[i] = bridge_rate(f, i, gyro[i]);
+			any_sat = 1;
+		} else {
+			g[i] = gyro[i];
+			if (f->sat_active[i]) {
+				f->sat_active[i] = 0;
+				f->sat_pending[i] = 1;
+				f->sat_len[i] = f->sat_k[i];
+				f->sat_ve[i] = gyro[i];
+			} else if (f->sat_pending[i] && ++f->sat_pending[i] == f->fit_m + 1) {
+				f->sat_vm[i] = gyro[i];
+			} else if (f->sat_pending[i] > 2 * f->fit_m) {
+				double ang = bridge_close(f, i, gyro[i]);
+				double rv[3] = {0.0, 0.0, 0.0};
+				rv[i] = ang;
+				f->q_gyr = qnorm(swl_quat_mul(f->q_gyr,
+					swl_quat_from_rotvec(swl_vec3_from(rv))));
+				f->sat_pending[i] = 0;
+			}
+		}
+	}
+	/* History of unclipped samples per axis. */
+	f->hist_head = (f->hist_head + 1) % HIST;
+	for (int i = 0; i < 3; i++) {
+		if (f->sat_active[i]) {
+			f->hist_n[i] = 0;
+		} else {
+			f->hist[i][f->hist_head] = gyro[i];
+			if (f->hist_n[i] < HIST)
+				f->hist_n[i]++;
+		}
+	}
+	if (any_sat) {
+		f->stats.gyro_saturated++;
+		f->since_sat = 0.0;
+		if (!f->recovering && f->p.tau_acc_recover != f->p.tau_acc) {
+			lp2_retune(&f->acc_lp, f->p.tau_acc_recover, f->acc_i_lp);
+			f->recovering = 1;
+		}
+	} else {
+		f->since_sat += f->ts;
+		if (f->recovering && f->since_sat >= f->p.recover_s) {
+			lp2_retune(&f->acc_lp, f->p.tau_acc, f->acc_i_lp);
+			f->recovering = 0;
+		}
+	}
+	int bias_frozen = f->since_sat < f->p.recover_s + f->p.tau_acc;
+	sample_step(f, g, acc);
+	if (mag && f->p.use_mag) {
+		memcpy(f->mag_buf, mag, sizeof f->mag_buf);
+		f->mag_have = 1;
+	}
+	if (++f->blk_k >= f->blk_m) {
+		f->blk_k = 0;
+		block_step(f, bias_frozen);
+		if (f->mag_have) {
+			mag_step(f, f->mag_buf);
+			f->mag_have = 0;
+		}
+	}
+	f->stats.fed++;
+	if (f->rest)
+		f->stats.rest++;
+}
+
+int swl_fusion_update(swl_fusion *f, const swl_sample *s)
+{
+	if (s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING)) {
+		f->stats.missing++;
+		return 0;
+	}
+	unsigned sat = 0;
+	for (int i = 0; i < 3; i++)
+		if (s->flags & SWL_FLAG_GYRO_SAT(i))
+			sat |= 1u << i;
+	const double *mag = (s->flags & SWL_FLAG_MAG_MISSING) ? NULL : s->mag;
+	if (mag && !(isfinite(mag[0]) && isfinite(mag[1]) && isfinite(mag[2])))
+		mag = NULL;
+	swl_fusion_update_raw(f, s->acc, s->gyro, mag, sat);
+	return 1;
+}
+
+swl_quat swl_fusion_get_quat6d(const swl_fusion *f)
+{
+	return qnorm(swl_quat_mul(f->q_inc, f->q_gyr));
+}
+
+swl_quat swl_fusion_get_quat(const swl_fusion *f)
+{
+	swl_quat q6 = swl_fusion_get_quat6d(f);
+	if (!f->used_mag)
+		return q6;
+	return swl_quat_mul(f->q_head, q6);
+}
+
+void swl_fusion_get_bias(const swl_fusion *f, double bias[3])
+{
+	memcpy(bias, f->bias, sizeof f->bias);
+}
+
+void swl_fusion_set_bias(swl_fusion *f, const double bias[3])
+{
+	memcpy(f->bias, bias, sizeof f->bias);
+}
+
+int swl_fusion_get_rest(const swl_fusion *f)
+{
+	return f->rest;
+}
+
+int swl_fusion_get_mag_disturbed(const swl_fusion *f)
+{
+	return f->mag_dist;
+}
+
+const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f)
+{
+	return &f->stats;
+}
+
+/* ---- offline forward-backward ------------------------------------------- */
+
+/* Run one pass; w[i] gets the pass' confidence at sample i (0..1), from
+ * the time since its start and since its last saturation gap. */
+static int run_pass(swl_fusion *f, const swl_sample *s, size_t n, int backward,
+		    swl_quat *q, double *w)
+{
+	const swl_fusion_params *p = &f->p;
+	swl_quat last = SWL_QUAT_IDENTITY;
+	double t_run = 0.0, t_sat = 1e30;
+	for (size_t k = 0; k < n; k++) {
+		size_t i = backward ? n - 1 - k : k;
+		swl_sample x = s[i];
+		if (backward) {
+			x.gyro[0] = -x.gyro[0];
+			x.gyro[1] = -x.gyro[1];
+			x.gyro[2] = -x.gyro[2];
+		}
+		if (swl_fusion_update(f, &x)) {
+			last = swl_fusion_get_quat(f);
+			t_run += f->ts;
+			t_sat = (x.flags & SWL_FLAG_GYRO_SAT_ANY) ? 0.0 : t_sat + f->ts;
+		}
+		q[i] = last;
+		double a = 1.0 - exp(-t_run / p->tau_acc);
+		double b = 1.0 - 0.9 * exp(-t_sat / p->tau_acc);
+		w[i] = fmax(a * b, 1e-6);
+	}
+	return 0;
+}
+
+int swl_fusion_smooth(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
+		      const swl_sample *s, size_t n, swl_quat *out, swl_fusion_stats *st)
+{
+	swl_fusion *f = NULL;
+	if (!s || !out)
+		return SWL_ERR_ARG;
+	int rc = swl_fusion_new(p, rate_hz, gyro_range_dps, &f);
+	if (rc != 0)
+		return rc;
+	if (n == 0) {
+		swl_fusion_free(f);
+		return 0;
+	}
+	swl_quat *qb = malloc(n * sizeof *qb);
+	double *wf = malloc(n * sizeof *wf);
+	double *wb = malloc(n * sizeof *wb);
+	if (!qb || !wf || !wb) {
+		free(qb);
+		free(wf);
+		free(wb);
+		swl_fusion_free(f);
+		return SWL_ERR_MEM;
+	}
+	run_pass(f, s, n, 0, out, wf);
+	int used_mag = f->used_mag;
+	if (st)
+		*st = f->stats;
+	swl_fusion_reset(f);
+	run_pass(f, s, n, 1, qb, wb);
+	if (!used_mag || !f->used_mag) {
+		/* 6D: align the backward heading with one constant offset. */
+		double cs = 0.0, sn = 0.0;
+		for (size_t i = 0; i < n; i++) {
+			swl_quat e = swl_quat_mul(out[i], swl_quat_conj(qb[i]));
+			double yaw = 2.0 * atan2(e.z, e.w);
+			double ww = wf[i] * wb[i];
+			cs += ww * cos(yaw);
+			sn += ww * sin(yaw);
+		}
+		swl_quat rz = swl_quat_from_yaw(atan2(sn, cs));
+		for (size_t i = 0; i < n; i++)
+			qb[i] = swl_quat_mul(rz, qb[i]);
+	}
+	for (size_t i = 0; i < n; i++)
+		out[i] = swl_quat_slerp(out[i], qb[i], wb[i] / (wf[i] + wb[i]));
+	free(qb);
+	free(wf);
+	free(wb);
+	swl_fusion_free(f);
+	return 0;
+}

@@ -1,0 +1,162 @@
+/*
+ * swinglab core: orientation fusion per node (gyroscope + accelerometer +
+ * magnetometer), with gyroscope bias estimation, rest detection, magnetic
+ * disturbance rejection and gyroscope-saturation bridging.
+ *
+ * Owner: the "fusion" module (core/fusion.c). Thesis section 6.3.3: the
+ * disagreement between the gyroscope-integrated inclination and the
+ * accelerometer's inclination drives an estimate of the orientation error
+ * and of the gyroscope offset. The design here does that in the manner of
+ * VQF (Laidig & Seel 2023), the best open filter on BROAD:
+ *
+ *  - strapdown integration of the bias-corrected gyroscope into an
+ *    "almost inertial" frame I (q_gyr: sensor -> I);
+ *  - the accelerometer, rotated into I and low-passed there (2nd-order
+ *    Butterworth, time constant tau_acc), is almost free of motion
+ *    acceleration (a swing's several g average out in I) and gives the
+ *    inclination correction q_inc (I -> 6D earth frame);
+ *  - a 3-state Kalman filter estimates the gyroscope bias from the
+ *    correction during motion and, much faster, from the low-passed
+ *    gyroscope during detected rest;
+ *  - the magnetometer, brought into the 6D earth frame, corrects only the
+ *    heading offset delta (first-order filter, tau_mag); its norm and dip
+ *    angle are checked against a learnt reference and disturbed samples
+ *    are rejected (for at most mag_max_reject_s, then with reduced gain);
+ *    a new stable field is accepted after mag_new_s of motion.
+ *  - a gyroscope axis flagged saturated (SWL_FLAG_GYRO_SAT) is not
+ *    integrated as measured: its rate is extrapolated from the pre-clip
+ *    trend (quadratic fit to the last unclipped samples, never below the
+ *    full scale, never accelerating further), the bias estimate is frozen
+ *    during the gap and for a while after it, and the accelerometer
+ *    correction is sped up (tau_acc_recover) to re-converge.
+ *
+ * Orientation convention: scalar-first Hamilton quaternions, sensor frame
+ * to ENU world (core/quat.h). With the magnetometer (9D) the heading is
+ * magnetic north; without it (6D) heading is relative and starts at zero.
+ *
+ * All time constants are in seconds: one parameter set serves every rate.
+ * Ownership: swl_fusion objects are created by swl_fusion_new and owned by
+ * the caller until swl_fusion_free. No function allocates except _new and
+ * swl_fusion_smooth; nothing blocks; an object is not thread-safe, but
+ * separate objects may be used from separate threads.
+ */
+#ifndef SWL_FUSION_H
+#define SWL_FUSION_H
+
+#include <stddef.h>
+
+#include "core/quat.h"
+#include "core/sample.h"
+
+typedef struct swl_fusion_params {
+	double tau_acc;          /* s, accelerometer low-pass in I (default 3) */
+	double tau_mag;          /* s, heading correction (default 30) */
+	int use_mag;             /* 1: 9D when magnetometer samples come; 0: 6D */
+	int motion_bias;         /* 1: estimate bias during motion (default 1) */
+	int rest_bias;           /* 1: estimate bias at rest (default 1) */
+	int mag_reject;          /* 1: magnetic disturbance rejection (default 1) */
+	double bias_sigma_init;  /* deg/s, initial bias std deviation (0.5) */
+	double bias_forget_s;    /* s, bias forgetting time (100) */
+	double bias_clip;        /* deg/s, bias clip (2) */
+	double bias_sigma_motion;/* deg/s, motion bias measurement std (0.1) */
+	double bias_vertical_forget; /* factor for the vertical axis (1e-4) */
+	double bias_sigma_rest;  /* deg/s, rest bias measurement std (0.03) */
+	double rest_min_s;       /* s, rest must last this long (1.5) */
+	double rest_tau;         /* s, rest detection low-pass (0.5) */
+	double rest_th_gyr;      /* deg/s, rest threshold, gyroscope (2) */
+	double rest_th_acc;      /* m/s^2, rest threshold, accelerometer (0.5) */
+	double mag_current_tau;  /* s, low-pass of the field norm/dip (0.05) */
+	double mag_ref_tau;      /* s, reference norm/dip learning (20) */
+	double mag_norm_th;      /* relative norm threshold (0.1) */
+	double mag_dip_th;       /* deg, dip threshold (10) */
+	double mag_new_s;        /* s, accept a new field after (20) */
+	double mag_new_first_s;  /* s, first field accepted after (5) */
+	double mag_new_min_gyr;  /* deg/s, motion needed to accept a field (20) */
+	double mag_min_undisturbed_s; /* s (0.5) */
+	double mag_max_reject_s; /* s, longest full rejection (60) */
+	double mag_reject_factor;/* gain divisor after that (2) */
+	double mag_gyr_ref;      /* deg/s: heading gain / (1 + (|w|/ref)^2); 0 off */
+	double mag_delay_s;      /* s, latency of the magnetometer, compensated */
+	double mag_init_s;       /* s, heading = mean field heading at the start (3) */
+	double block_hz;         /* Hz, rate of the correction steps (100) */
+	double sat_fit_s;        /* s, spacing of the pre-clip trend fit (0.01) */
+	double sat_max_factor;   /* bridged rate at most this x full scale (2) */
+	double tau_acc_recover;  /* s, tau_acc right after saturation (0.5) */
+	double recover_s;        /* s, how long the faster tau is used (1.5) */
+} swl_fusion_params;
+
+typedef struct swl_fusion_stats {
+	long fed;              /* samples integrated */
+	long missing;          /* samples not fed: acc or gyro missing */
+	long gyro_saturated;   /* fed samples with a bridged (saturated) axis */
+	long mag_used;         /* magnetometer samples used */
+	long mag_disturbed;    /* magnetometer samples judged disturbed */
+	long rest;             /* samples during detected rest */
+} swl_fusion_stats;
+
+typedef struct swl_fusion swl_fusion;
+
+/* Fill *p with the default (and only benchmarked) parameter set. */
+void swl_fusion_params_default(swl_fusion_params *p);
+
+/* Create a filter for one node sampled at rate_hz (> 0) whose gyroscope
+ * full scale is gyro_range_dps (<= 0: SWL_DEFAULT_GYRO_RANGE_DPS). p may be
+ * NULL for the defaults. Returns 0 and *out, SWL_ERR_ARG for a bad rate or
+ * parameter, SWL_ERR_MEM. The caller frees *out with swl_fusion_free. */
+int swl_fusion_new(const swl_fusion_params *p, double rate_hz,
+		   double gyro_range_dps, swl_fusion **out);
+
+/* Free a filter (NULL is fine). */
+void swl_fusion_free(swl_fusion *f);
+
+/* Forget all state (orientation, bias, references); keeps parameters. */
+void swl_fusion_reset(swl_fusion *f);
+
+/* Feed one sample (units of core/sample.h). Samples with SWL_FLAG_ACC_MISSING
+ * or SWL_FLAG_GYRO_MISSING are not fed but counted (returns 0); otherwise
+ * returns 1. The magnetometer is used when use_mag is set and the sample
+ * has no SWL_FLAG_MAG_MISSING. Saturated gyroscope axes are recognised from
+ * SWL_FLAG_GYRO_SAT(axis) and, as a fallback, from |rate| >= 0.999 x full
+ * scale. Constant time, no allocation. */
+int swl_fusion_update(swl_fusion *f, const swl_sample *s);
+
+/* Raw update without a swl_sample: acc (m/s^2), gyro (rad/s), mag (uT or
+ * NULL for none), sat = bit mask of saturated gyro axes (bit i = axis i). */
+void swl_fusion_update_raw(swl_fusion *f, const double acc[3], const double gyro[3],
+			   const double mag[3], unsigned sat);
+
+/* Current orientation, sensor -> ENU: 9D when a magnetometer has been
+ * used, else 6D (relative heading). */
+swl_quat swl_fusion_get_quat(const swl_fusion *f);
+
+/* Orientation without the magnetometer's heading correction. */
+swl_quat swl_fusion_get_quat6d(const swl_fusion *f);
+
+/* Estimated gyroscope bias, rad/s, sensor frame. */
+void swl_fusion_get_bias(const swl_fusion *f, double bias[3]);
+
+/* Set the bias estimate (rad/s), e.g. from a previous session. */
+void swl_fusion_set_bias(swl_fusion *f, const double bias[3]);
+
+/* 1 while rest is detected / while the magnetic field is judged disturbed. */
+int swl_fusion_get_rest(const swl_fusion *f);
+int swl_fusion_get_mag_disturbed(const swl_fusion *f);
+
+/* Counters since creation or the last reset. */
+const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f);
+
+/* Offline forward-backward fusion of one node's samples s[0..n-1] (all of
+ * the same node, in time order): the filter runs forward, and again on the
+ * time-reversed sequence (gyroscope negated), and the two estimates are
+ * blended by a weighted slerp, weights following each pass' settling
+ * (a pass is trusted little in its first tau_acc seconds, and each weight
+ * is lowered after a saturation gap until that pass has re-converged).
+ * In 6D the backward heading is first aligned to the forward one (one
+ * constant offset). out[i] gets the orientation of s[i]; missing samples
+ * get the previous estimate. st (may be NULL) gets the forward pass'
+ * counters. Allocates O(n) temporary memory. Returns 0, SWL_ERR_ARG or
+ * SWL_ERR_MEM. */
+int swl_fusion_smooth(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
+		      const swl_sample *s, size_t n, swl_quat *out, swl_fusion_stats *st);
+
+#endif

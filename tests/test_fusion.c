@@ -1,0 +1,490 @@
+#include <config.h>
+
+/* Unit tests of core/fusion on signals generated here from analytic
+ * motions: the truth orientation is integrated exactly from a known body
+ * rate, and the sensors read that rate, the specific force and the earth's
+ * field in the sensor frame (with seeded noise from core/rng). */
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "core/error.h"
+#include "core/fusion.h"
+#include "core/quat.h"
+#include "core/rng.h"
+#include "core/sample.h"
+
+#define DEG (M_PI / 180.0)
+#define RATE 200.0
+
+/* Earth field in ENU: 20 uT north, 45 uT down (dip ~66 deg). */
+static const swl_vec3 B_EARTH = {0.0, 20.0, -45.0};
+
+typedef swl_vec3 (*rate_fn)(double t, void *ctx);     /* body rate, rad/s */
+typedef swl_vec3 (*accel_fn)(double t, swl_quat q, void *ctx); /* world accel */
+
+typedef struct sim {
+	swl_quat q;          /* truth */
+	double t;
+	swl_rng rng;
+	double gyro_noise;   /* rad/s std */
+	double acc_noise;    /* m/s^2 std */
+	double mag_noise;    /* uT std */
+	swl_vec3 bias;       /* rad/s */
+	swl_vec3 mag_dist;   /* world-fixed disturbance added to B, uT */
+	double range_dps;    /* gyro full scale; clip and flag above it (0: none) */
+} sim;
+
+static void sim_init(sim *s, swl_quat q0, uint64_t seed)
+{
+	memset(s, 0, sizeof *s);
+	s->q = q0;
+	swl_rng_seed(&s->rng, seed);
+	s->gyro_noise = 0.002;
+	s->acc_noise = 0.02;
+	s->mag_noise = 0.2;
+}
+
+/* Advance the truth by one sample and fill the measured sample. */
+static void sim_step(sim *s, rate_fn wf, accel_fn af, void *ctx, swl_sample *out)
+{
+	double ts = 1.0 / RATE;
+	swl_vec3 w = wf(s->t + 0.5 * ts, ctx);
+	s->q = swl_quat_integrate(s->q, w, ts);
+	s->t += ts;
+	swl_vec3 aw = af ? af(s->t, s->q, ctx) : swl_vec3_make(0, 0, 0);
+	aw.z += SWL_GRAVITY;
+	swl_vec3 fs = swl_quat_rotate_inv(s->q, aw);
+	swl_vec3 bw = swl_vec3_add(B_EARTH, s->mag_dist);
+	swl_vec3 ms = swl_quat_rotate_inv(s->q, bw);
+	memset(out, 0, sizeof *out);
+	out->t = s->t;
+	out->node = 1;
+	double wv[3] = {w.x + s->bias.x, w.y + s->bias.y, w.z + s->bias.z};
+	double fv[3] = {fs.x, fs.y, fs.z};
+	double mv[3] = {ms.x, ms.y, ms.z};
+	for (int i = 0; i < 3; i++) {
+		out->gyro[i] = wv[i] + s->gyro_noise * swl_rng_normal(&s->rng);
+		out->acc[i] = fv[i] + s->acc_noise * swl_rng_normal(&s->rng);
+		out->mag[i] = mv[i] + s->mag_noise * swl_rng_normal(&s->rng);
+		if (s->range_dps > 0.0 && fabs(out->gyro[i]) > s->range_dps * DEG) {
+			out->gyro[i] = copysign(s->range_dps * DEG, out->gyro[i]);
+			out->flags |= SWL_FLAG_GYRO_SAT(i);
+		}
+	}
+}
+
+static swl_vec3 rate_zero(double t, void *ctx)
+{
+	(void)t;
+	(void)ctx;
+	return swl_vec3_make(0, 0, 0);
+}
+
+/* Inclination error (deg): angle between the true and estimated up axes. */
+static double incl_err(swl_quat est, swl_quat truth)
+{
+	swl_quat e = swl_quat_mul(est, swl_quat_conj(truth));
+	double v = sqrt(e.w * e.w + e.z * e.z);
+	if (v > 1.0)
+		v = 1.0;
+	return 2.0 * acos(v) / DEG;
+}
+
+/* Heading error (deg) about world z. */
+static double head_err(swl_quat est, swl_quat truth)
+{
+	swl_quat e = swl_quat_mul(est, swl_quat_conj(truth));
+	return fabs(2.0 * atan(e.z / e.w)) / DEG;
+}
+
+static swl_fusion *make(int use_mag, double range_dps)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = use_mag;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, range_dps, &f), 0);
+	return f;
+}
+
+START_TEST(test_static_gravity_field)
+{
+	/* Tilted and turned: 30 deg roll, -20 deg pitch, 130 deg heading. */
+	int seq[3] = {2, 1, 0};
+	double a[3] = {130 * DEG, -20 * DEG, 30 * DEG};
+	swl_quat q0 = swl_quat_from_euler(seq, a);
+	sim s;
+	sim_init(&s, q0, 1);
+	swl_fusion *f = make(1, 2000);
+	swl_sample x;
+	for (int k = 0; k < (int)(2 * RATE); k++) {
+		sim_step(&s, rate_zero, NULL, NULL, &x);
+		ck_assert_int_eq(swl_fusion_update(f, &x), 1);
+		if (k == 0) {
+			/* A clean start: the very first sample sets the orientation. */
+			ck_assert_double_lt(swl_quat_angle_between(swl_fusion_get_quat(f), s.q) / DEG, 2.0);
+		}
+	}
+	double err = swl_quat_angle_between(swl_fusion_get_quat(f), s.q) / DEG;
+	ck_assert_double_lt(err, 0.5);
+	/* 6D: inclination equally good, heading relative. */
+	swl_quat q6 = swl_fusion_get_quat6d(f);
+	ck_assert_double_lt(incl_err(q6, s.q), 0.5);
+	ck_assert_int_eq(swl_fusion_get_stats(f)->fed, (long)(2 * RATE));
+	swl_fusion_free(f);
+}
+END_TEST
+
+static swl_vec3 rate_const(double t, void *ctx)
+{
+	(void)t;
+	(void)ctx;
+	/* 90 deg/s about a tilted axis. */
+	swl_vec3 ax = swl_vec3_normalize(swl_vec3_make(0.3, -0.5, 0.8));
+	return swl_vec3_scale(ax, 90 * DEG);
+}
+
+START_TEST(test_constant_rate)
+{
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 2);
+	swl_fusion *f = make(1, 2000);
+	swl_sample x;
+	double worst = 0.0, sum2 = 0.0;
+	int n = 0;
+	for (int k = 0; k < (int)(20 * RATE); k++) {
+		sim_step(&s, rate_const, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		if (s.t > 1.0) {
+			double e = swl_quat_angle_between(swl_fusion_get_quat(f), s.q) / DEG;
+			if (e > worst)
+				worst = e;
+			sum2 += e * e;
+			n++;
+		}
+	}
+	double rms = sqrt(sum2 / n);
+	ck_assert_double_lt(rms, 0.5);
+	ck_assert_double_lt(worst, 1.5);
+	swl_fusion_free(f);
+}
+END_TEST
+
+START_TEST(test_bias_at_rest)
+{
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 3);
+	s.bias = swl_vec3_make(1.0 * DEG, -0.7 * DEG, 0.5 * DEG);
+	swl_fusion *f = make(1, 2000);
+	swl_sample x;
+	int rest_seen = 0;
+	for (int k = 0; k < (int)(5 * RATE); k++) {
+		sim_step(&s, rate_zero, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		rest_seen |= swl_fusion_get_rest(f);
+	}
+	ck_assert_int_eq(rest_seen, 1);
+	double b[3];
+	swl_fusion_get_bias(f, b);
+	ck_assert_double_eq_tol(b[0] / DEG, 1.0, 0.05);
+	ck_assert_double_eq_tol(b[1] / DEG, -0.7, 0.05);
+	ck_assert_double_eq_tol(b[2] / DEG, 0.5, 0.05);
+	swl_fusion_free(f);
+
+	/* Without bias estimation the heading walks off by ~0.5 deg/s. */
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = 0;
+	p.rest_bias = 0;
+	p.motion_bias = 0;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim_init(&s, SWL_QUAT_IDENTITY, 3);
+	s.bias = swl_vec3_make(1.0 * DEG, -0.7 * DEG, 0.5 * DEG);
+	for (int k = 0; k < (int)(5 * RATE); k++) {
+		sim_step(&s, rate_zero, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+	}
+	ck_assert_double_gt(head_err(swl_fusion_get_quat(f), s.q), 2.0);
+	swl_fusion_free(f);
+}
+END_TEST
+
+/* A pendulum-like swing about a horizontal axis through a pivot 0.35 m
+ * from the sensor: 2 s period, +-120 deg, up to ~3 g of motion
+ * acceleration, plus a slow turn about the vertical. */
+/* Golf-like swings about a horizontal axis through a pivot r from the
+ * sensor: every `period` s from t0 a `dur` s swing theta = A (1 - cos)/2
+ * out to A and back, at rest in between. */
+typedef struct swing { double amp, dur, period, r, t0; } swing;
+
+static double swing_angle(const swing *w, double t, double *rate, double *accel)
+{
+	t -= w->t0;
+	double u = t < 0.0 ? -1.0 : fmod(t, w->period);
+	if (u < 0.0 || u > w->dur) {
+		*rate = *accel = 0.0;
+		return 0.0;
+	}
+	double om = 2.0 * M_PI / w->dur;
+	*rate = 0.5 * w->amp * om * sin(om * u);
+	*accel = 0.5 * w->amp * om * om * cos(om * u);
+	return 0.5 * w->amp * (1.0 - cos(om * u));
+}
+
+static swl_vec3 rate_swing(double t, void *ctx)
+{
+	double r, a;
+	swing_angle(ctx, t, &r, &a);
+	return swl_vec3_make(r, 0.0, 0.0); /* about the sensor x axis */
+}
+
+static swl_vec3 acc_swing(double t, swl_quat q, void *ctx)
+{
+	const swing *w = ctx;
+	double r, a;
+	swing_angle(w, t, &r, &a);
+	/* The pivot is 0.8 m along the sensor's +z: tangential acceleration
+	 * along its y, centripetal towards the pivot (+z). */
+	swl_vec3 as = swl_vec3_make(0.0, a * w->r, r * r * w->r);
+	return swl_quat_rotate(q, as);
+}
+
+START_TEST(test_tilt_under_swing)
+{
+	/* 2 s at rest, then a 150 deg, 1.2 s swing every 5 s for 30 s. */
+	swing w = {150 * DEG, 1.2, 5.0, 0.8, 2.0};
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 4);
+	s.bias = swl_vec3_make(0.3 * DEG, 0.2 * DEG, -0.3 * DEG);
+	swl_fusion *f = make(0, 2000);
+	swl_sample x;
+	double sum2 = 0.0, worst = 0.0, maxacc = 0.0, acc_worst = 0.0;
+	int n = 0;
+	for (int k = 0; k < (int)(32 * RATE); k++) {
+		sim_step(&s, rate_swing, acc_swing, &w, &x);
+		swl_fusion_update(f, &x);
+		double an = swl_vec3_norm(acc_swing(s.t, s.q, &w)) / SWL_GRAVITY;
+		if (an > maxacc)
+			maxacc = an;
+		if (s.t < w.t0)
+			continue;
+		swl_vec3 up = swl_vec3_normalize(swl_vec3_from(x.acc));
+		swl_vec3 up_true = swl_quat_rotate_inv(s.q, swl_vec3_make(0, 0, 1));
+		double ea = acos(fmin(1.0, swl_vec3_dot(up, up_true))) / DEG;
+		if (ea > acc_worst)
+			acc_worst = ea;
+		double e = incl_err(swl_fusion_get_quat(f), s.q);
+		sum2 += e * e;
+		if (e > worst)
+			worst = e;
+		n++;
+	}
+	ck_assert_double_gt(maxacc, 2.5); /* the motion really reaches several g */
+	double rms = sqrt(sum2 / n);
+	ck_assert_double_lt(rms, 1.0);
+	ck_assert_double_lt(worst, 3.0);
+	/* The accelerometer alone is tens of degrees off during the swings. */
+	ck_assert_double_gt(acc_worst, 20.0);
+	swl_fusion_free(f);
+}
+END_TEST
+
+static swl_vec3 rate_turn(double t, void *ctx)
+{
+	(void)ctx;
+	/* Slow wobble: heading and tilt change all the time. */
+	return swl_vec3_make(0.3 * sin(0.7 * t), 0.25 * cos(0.5 * t), 0.4 * sin(0.3 * t));
+}
+
+static double run_disturbance(int reject, double *during, double *after)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.mag_reject = reject;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 5);
+	swl_sample x;
+	double worst_d = 0.0, worst_a = 0.0;
+	int dist_seen = 0;
+	for (int k = 0; k < (int)(60 * RATE); k++) {
+		/* A magnet near the path from 20 s to 35 s: 25 uT eastwards. */
+		s.mag_dist = (s.t > 20.0 && s.t < 35.0) ? swl_vec3_make(25.0, 0, 0) : swl_vec3_make(0, 0, 0);
+		sim_step(&s, rate_turn, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		double e = head_err(swl_fusion_get_quat(f), s.q);
+		if (s.t > 20.0 && s.t < 35.0) {
+			if (e > worst_d)
+				worst_d = e;
+			dist_seen |= swl_fusion_get_mag_disturbed(f);
+		} else if (s.t > 35.0 && e > worst_a) {
+			worst_a = e;
+		}
+	}
+	*during = worst_d;
+	*after = worst_a;
+	swl_fusion_free(f);
+	return dist_seen;
+}
+
+START_TEST(test_mag_disturbance)
+{
+	double d1, a1, d0, a0;
+	int seen = (int)run_disturbance(1, &d1, &a1);
+	run_disturbance(0, &d0, &a0);
+	ck_assert_int_eq(seen, 1);
+	ck_assert_double_lt(d1, 2.0);  /* heading held through the disturbance */
+	ck_assert_double_lt(a1, 2.0);
+	ck_assert_double_gt(d0, 10.0); /* without rejection it is pulled away */
+}
+END_TEST
+
+/* A swing-like burst about the sensor z axis peaking at 2600 deg/s
+ * (Gaussian, sigma 40 ms) with a smaller x component; the gyroscope clips
+ * at 2000 deg/s for ~60 ms. */
+static swl_vec3 rate_burst(double t, void *ctx)
+{
+	(void)ctx;
+	double g = exp(-0.5 * pow((t - 3.0) / 0.04, 2));
+	return swl_vec3_make(300 * DEG * g, 0.0, 2600 * DEG * g);
+}
+
+/* The same burst with a raised-cosine shape (not the Gaussian the bridge
+ * models): 2600 deg/s peak, 250 ms wide, clipped for ~80 ms. */
+static swl_vec3 rate_burst_cos(double t, void *ctx)
+{
+	(void)ctx;
+	double u = (t - 3.0) / 0.25;
+	double g = fabs(u) < 0.5 ? pow(cos(M_PI * u), 2) : 0.0;
+	return swl_vec3_make(300 * DEG * g, 0.0, 2600 * DEG * g);
+}
+
+static double run_burst(int flag_sat, long *n_sat, rate_fn fn)
+{
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 6);
+	s.range_dps = 2000.0;
+	/* range 1e6: the filter itself does not recognise the clip */
+	swl_fusion *f = make(0, flag_sat ? 2000.0 : 1e6);
+	swl_sample x;
+	double worst = 0.0;
+	for (int k = 0; k < (int)(3.5 * RATE); k++) {
+		sim_step(&s, fn, NULL, NULL, &x);
+		if (!flag_sat)
+			x.flags = 0;
+		swl_fusion_update(f, &x);
+		if (s.t > 3.2) {
+			double e = swl_quat_angle_between(swl_fusion_get_quat6d(f), s.q) / DEG;
+			if (e > worst)
+				worst = e;
+		}
+	}
+	*n_sat = swl_fusion_get_stats(f)->gyro_saturated;
+	swl_fusion_free(f);
+	return worst;
+}
+
+START_TEST(test_saturation_bridge)
+{
+	long n_sat = 0, n_naive = 0;
+	double bridged = run_burst(1, &n_sat, rate_burst);
+	double naive = run_burst(0, &n_naive, rate_burst);
+	/* ~60 ms clipped at 200 Hz */
+	ck_assert_int_ge(n_sat, 8);
+	ck_assert_int_le(n_sat, 16);
+	ck_assert_int_eq(n_naive, 0);
+	ck_assert_double_gt(naive, 15.0);  /* clipped integration loses ~20 deg */
+	ck_assert_double_lt(bridged, 1.0);
+
+	/* A shape the bridge does not model exactly: still far better. */
+	bridged = run_burst(1, &n_sat, rate_burst_cos);
+	naive = run_burst(0, &n_naive, rate_burst_cos);
+	ck_assert_double_gt(naive, 15.0);
+	ck_assert_double_lt(bridged, 4.0); /* measured 3.1 vs 31 deg naive */
+}
+END_TEST
+
+START_TEST(test_missing_and_args)
+{
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(NULL, 0.0, 2000, &f), SWL_ERR_ARG);
+	ck_assert_int_eq(swl_fusion_new(NULL, 100.0, 2000, &f), 0);
+	swl_sample x = {0};
+	x.acc[2] = SWL_GRAVITY;
+	x.flags = SWL_FLAG_GYRO_MISSING;
+	ck_assert_int_eq(swl_fusion_update(f, &x), 0);
+	x.flags = SWL_FLAG_ACC_MISSING | SWL_FLAG_MAG_MISSING;
+	ck_assert_int_eq(swl_fusion_update(f, &x), 0);
+	ck_assert_int_eq(swl_fusion_get_stats(f)->missing, 2);
+	ck_assert_int_eq(swl_fusion_get_stats(f)->fed, 0);
+	x.flags = SWL_FLAG_MAG_MISSING;
+	ck_assert_int_eq(swl_fusion_update(f, &x), 1);
+	swl_fusion_free(f);
+}
+END_TEST
+
+START_TEST(test_smooth_forward_backward)
+{
+	/* Start in motion with a wrong guess of the bias: the forward filter
+	 * needs seconds to settle, the smoother is good from the start. */
+	int n = (int)(20 * RATE);
+	swl_sample *xs = malloc(n * sizeof *xs);
+	swl_quat *qt = malloc(n * sizeof *qt);
+	swl_quat *qs = malloc(n * sizeof *qs);
+	ck_assert_ptr_nonnull(xs);
+	ck_assert_ptr_nonnull(qt);
+	ck_assert_ptr_nonnull(qs);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 7);
+	s.bias = swl_vec3_make(0.8 * DEG, -0.8 * DEG, 0.6 * DEG);
+	for (int k = 0; k < n; k++) {
+		sim_step(&s, rate_turn, NULL, NULL, &xs[k]);
+		xs[k].flags |= SWL_FLAG_MAG_MISSING;
+		qt[k] = s.q;
+	}
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = 0;
+	ck_assert_int_eq(swl_fusion_smooth(&p, RATE, 2000, xs, n, qs, NULL), 0);
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	double se_f = 0.0, se_s = 0.0;
+	for (int k = 0; k < n; k++) {
+		swl_fusion_update(f, &xs[k]);
+		double ef = incl_err(swl_fusion_get_quat(f), qt[k]);
+		double es = incl_err(qs[k], qt[k]);
+		se_f += ef * ef;
+		se_s += es * es;
+	}
+	double rf = sqrt(se_f / n), rs = sqrt(se_s / n);
+	ck_assert_double_lt(rs, 1.5);
+	ck_assert_double_lt(rs, 0.75 * rf);
+	swl_fusion_free(f);
+	free(xs);
+	free(qt);
+	free(qs);
+}
+END_TEST
+
+static Suite *fusion_suite(void)
+{
+	Suite *s = suite_create("fusion");
+	TCase *tc = tcase_create("filter");
+	tcase_add_test(tc, test_static_gravity_field);
+	tcase_add_test(tc, test_constant_rate);
+	tcase_add_test(tc, test_bias_at_rest);
+	tcase_add_test(tc, test_tilt_under_swing);
+	tcase_add_test(tc, test_mag_disturbance);
+	tcase_add_test(tc, test_saturation_bridge);
+	tcase_add_test(tc, test_missing_and_args);
+	tcase_add_test(tc, test_smooth_forward_backward);
+	suite_add_tcase(s, tc);
+	return s;
+}
+
+SWL_TEST_MAIN(fusion_suite)
