@@ -19,7 +19,8 @@ diag "CLI head speed: $v100 m/s at 100 N m, $v150 m/s at 150 N m"
 
 tui_start "$SWINGLAB --recordings $scratch/none"
 screen_is "Simulate: release point" >/dev/null
-keys Enter
+# From the last item (Help): Settings, robot, release.
+keys End Up Up Up Enter
 if screen_is "Release point: double pendulum" "r runs the model" && screen_re "Shoulder torque +100 N m"; then
 	ok "the release form opens with the thesis' defaults"
 else fail "the release form opens with the thesis' defaults"; fi
@@ -48,7 +49,7 @@ if screen_is "sweep cancelled after 0 of 29 downswings"; then ok "x cancels a sw
 keys w
 if screen_is "sweep done: 29 downswings"; then ok "w sweeps the shoulder torque to the end, screen live"; else fail "w sweeps the shoulder torque to the end, screen live"; fi
 
-keys q Down Enter
+keys q End Up Up Enter
 screen_is "Swing robot (chapter 5)" >/dev/null
 keys r
 if screen_is "Energy target E*" "Energy at impact" "Peak shoulder torque" && pane_lacks "failed"; then

@@ -30,7 +30,7 @@ else fail "start screen lists the recordings with their headers, no hardware nee
 if screen_is "broken" "not readable"; then ok "an unreadable recording is listed as such"; else fail "an unreadable recording is listed as such"; fi
 
 keys '?'
-if screen_is "Help" "Everywhere" "this help" "Start" "look for recordings again" "Replay" "play / pause"; then
+if screen_is "Help" "Everywhere" "this help" "Start" "look for ports and recordings again" "Replay" "play / pause"; then
 	ok "? shows the help generated from the key table"
 else fail "? shows the help generated from the key table"; fi
 keys q

@@ -571,6 +571,7 @@ int app_run(const app_opts *opt)
 	a->screens[APP_SCREEN_HELP] = &screen_help;
 	a->screens[APP_SCREEN_SETTINGS] = &screen_settings;
 	a->screens[APP_SCREEN_SIMULATE] = &screen_simulate;
+	a->screens[APP_SCREEN_LIVE] = &screen_live;
 	int status = 1;
 	for (int i = 0; i < APP_SCREEN_COUNT; i++) {
 		a->state[i] = calloc(1, a->screens[i]->state_size ? a->screens[i]->state_size : 1);
@@ -612,6 +613,11 @@ int app_run(const app_opts *opt)
 	status = 0;
 	if (a->opt.replay && app_push(a, APP_SCREEN_REPLAY, a->opt.replay) != 0)
 		status = 1; /* the message is printed after the terminal is back */
+	if (a->opt.demo || a->opt.port) {
+		app_live_arg la = {a->opt.port, a->opt.demo};
+		if (app_push(a, APP_SCREEN_LIVE, &la) != 0)
+			status = 1;
+	}
 	if (status == 0) {
 		loop(a);
 		status = a->exit_status;

@@ -38,6 +38,7 @@ enum app_screen_id {
 	APP_SCREEN_HELP,
 	APP_SCREEN_SETTINGS,
 	APP_SCREEN_SIMULATE,
+	APP_SCREEN_LIVE,
 	APP_SCREEN_COUNT
 };
 
@@ -74,6 +75,8 @@ typedef struct app_opts {
 	int ascii;             /* ASCII only, no braille or box characters */
 	int color;             /* 0 for --no-color */
 	const char *replay;    /* open this recording at start (NULL: none) */
+	const char *demo;      /* start the demo on this recording (NULL: no) */
+	const char *port;      /* start live on this port (NULL: no) */
 	const char *dirs[APP_MAX_DIRS]; /* recordings folders to list */
 	int n_dirs;
 	const char *out_dir;   /* where exports go (the user's folder) */
@@ -84,6 +87,12 @@ enum app_angle_unit { APP_DEG = 0, APP_RAD };
 enum app_speed_unit { APP_MPS = 0, APP_MPH };
 /* The models of the simulate screen (its enter() argument). */
 enum app_sim_model { APP_SIM_RELEASE = 0, APP_SIM_ROBOT };
+/* The live screen's enter() argument: a port, or the demo recording
+ * played by a simulated node. */
+typedef struct app_live_arg {
+	const char *port;   /* "tty:/dev/pts/3", "/dev/ttyUSB0", ... */
+	const char *demo;   /* a recording for the simulated node, or NULL */
+} app_live_arg;
 typedef struct app_settings {
 	int angle_unit;   /* enum app_angle_unit for angles and rates */
 	int speed_unit;   /* enum app_speed_unit for club-head speeds */
@@ -128,6 +137,7 @@ extern const app_screen screen_replay;
 extern const app_screen screen_help;
 extern const app_screen screen_settings;
 extern const app_screen screen_simulate;
+extern const app_screen screen_live;
 
 /* Set up the terminal and the screens, run the loop until quit, restore
  * the terminal. Blocks until the user quits. Returns the exit status (0,

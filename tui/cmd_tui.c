@@ -19,20 +19,31 @@ struct dirs {
 	char user[PATH_MAX];   /* the user's folder: exports go there */
 };
 
+enum mode { MODE_TUI, MODE_REPLAY, MODE_DEMO };
+
 static void usage(FILE *fp, const char *cmd)
 {
-	if (strcmp(cmd, "replay") == 0)
+	if (strcmp(cmd, "demo") == 0)
+		fprintf(fp, "usage: swinglab demo [OPTIONS]\n\n"
+			    "The live interface fed by a simulated node that plays the bundled\n"
+			    "recordings/demo.swrec as protocol v1 frames over a pseudo-terminal,\n"
+			    "through the same transport and frame parser as hardware (--speed X plays\n"
+			    "it X times faster). The session is recorded to the user's folder.\n\n");
+	else if (strcmp(cmd, "replay") == 0)
 		fprintf(fp, "usage: swinglab replay FILE [OPTIONS]\n\n"
 			    "The interface opened on the recording FILE (.swrec).\n\n");
 	else
 		fprintf(fp, "usage: swinglab [tui] [OPTIONS]\n\n"
-			    "The terminal interface: the recordings, replay, settings.\n\n");
+			    "The terminal interface: ports and recordings, live view, replay,\n"
+			    "simulations, settings.\n\n");
 	fprintf(fp, "options:\n"
 		    "  --recordings DIR  list the recordings in DIR (repeatable; replaces the\n"
 		    "                    default folders: recordings/ next to the program and\n"
 		    "                    $XDG_DATA_HOME/swinglab, else ~/.local/share/swinglab,\n"
 		    "                    the user's folder, where CSV exports are written)\n"
-		    "  --speed X         replay speed at start, 0.01..1000 (default 1)\n"
+		    "  --port PORT       open the live view on PORT (/dev/ttyUSB0, serial:NAME,\n"
+		    "                    tty:PATH for pseudo-terminals)\n"
+		    "  --speed X         replay and demo speed at start, 0.01..1000 (default 1)\n"
 		    "  --frames N        exit after N redraws (for tests and timing)\n"
 		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
 		    "  --no-color        no colours (also when NO_COLOR is set)\n"
@@ -90,9 +101,22 @@ static void default_dirs(struct dirs *d)
 }
 
 
-static int run(int argc, char **argv, int replay)
+/* demo.swrec in the first recordings folder that has one. */
+static int find_demo(const struct dirs *d, char *out, size_t len)
 {
-	const char *cmd = replay ? "replay" : "tui";
+	for (int i = 0; i < d->n; i++) {
+		snprintf(out, len, "%s/demo.swrec", d->buf[i]);
+		if (access(out, R_OK) == 0)
+			return 0;
+	}
+	return -1;
+}
+
+static int run(int argc, char **argv, int mode)
+{
+	int replay = mode == MODE_REPLAY;
+	const char *cmd = mode == MODE_DEMO ? "demo" : replay ? "replay" : "tui";
+	char demo[PATH_MAX];
 	app_opts opt;
 	memset(&opt, 0, sizeof opt);
 	opt.speed = 1.0;
@@ -115,7 +139,7 @@ static int run(int argc, char **argv, int replay)
 		} else if (strcmp(a, "--no-color") == 0 || strcmp(a, "--no-colour") == 0) {
 			opt.color = 0;
 		} else if (strcmp(a, "--speed") == 0 || strcmp(a, "--frames") == 0 ||
-			   strcmp(a, "--recordings") == 0) {
+			   strcmp(a, "--recordings") == 0 || strcmp(a, "--port") == 0) {
 			if (!val) {
 				opts_usage_error(cmd, "%s needs a value", a);
 				usage(stderr, cmd);
@@ -125,6 +149,8 @@ static int run(int argc, char **argv, int replay)
 			if (strcmp(a, "--speed") == 0) {
 				if (opts_double(cmd, a, val, 0.01, 1000, &opt.speed) != 0)
 					goto out;
+			} else if (strcmp(a, "--port") == 0) {
+				opt.port = val;
 			} else if (strcmp(a, "--frames") == 0) {
 				if (opts_long(cmd, a, val, 1, 1000000000L, &opt.frames) != 0)
 					goto out;
@@ -162,6 +188,15 @@ static int run(int argc, char **argv, int replay)
 	for (int i = 0; i < d->n; i++)
 		opt.dirs[i] = d->buf[i];
 	opt.n_dirs = d->n;
+	if (mode == MODE_DEMO) {
+		if (find_demo(d, demo, sizeof demo) != 0) {
+			fprintf(stderr, "swinglab demo: no demo.swrec in the recordings folders%s%s\n",
+				d->n ? ", first " : "", d->n ? d->buf[0] : "");
+			status = 1;
+			goto out;
+		}
+		opt.demo = demo;
+	}
 	user_dir(d);
 	opt.out_dir = d->user[0] ? d->user : NULL;
 	status = app_run(&opt);
@@ -172,10 +207,15 @@ out:
 
 int cmd_tui(int argc, char **argv)
 {
-	return run(argc, argv, 0);
+	return run(argc, argv, MODE_TUI);
 }
 
 int cmd_replay(int argc, char **argv)
 {
-	return run(argc, argv, 1);
+	return run(argc, argv, MODE_REPLAY);
+}
+
+int cmd_demo(int argc, char **argv)
+{
+	return run(argc, argv, MODE_DEMO);
 }

@@ -14,6 +14,7 @@
 #define SE KEYS_CTX_SETTINGS
 #define C KEYS_CTX_CONFIRM
 #define SI KEYS_CTX_SIMULATE
+#define LV KEYS_CTX_LIVE
 
 /* Screen rows first, then shared lists, then global keys: keys_lookup
  * takes the first match, so a screen may rebind a global key. */
@@ -25,7 +26,7 @@ static const keys_binding table[] = {
 	{'q', "q", C, KEYS_NO, "no"},
 	{'x', "x", SI, KEYS_CANCEL, "cancel a running sweep"},
 
-	{'r', "r", ST, KEYS_RESCAN, "look for recordings again"},
+	{'r', "r", ST, KEYS_RESCAN, "look for ports and recordings again"},
 
 	{' ', "Space", R, KEYS_PLAY, "play / pause"},
 	{KEY_RIGHT, "Right", R, KEYS_STEP_FWD, "one sample forward (pauses)"},
@@ -52,6 +53,12 @@ static const keys_binding table[] = {
 	{'Z', "Z", R, KEYS_ZOOM_OUT, "longer plot window (zoom out)"},
 	{'c', "c", R, KEYS_CHANNEL, "plot angular speed / acceleration / field"},
 	{'\t', "Tab", R, KEYS_NEXT_NODE, "next node in the readout"},
+
+	{'b', "b", LV, KEYS_BELL_TOGGLE, "bell at impact and flash when a check fails, on/off"},
+	{'z', "z", LV, KEYS_ZOOM_IN, "shorter plot window"},
+	{'Z', "Z", LV, KEYS_ZOOM_OUT, "longer plot window"},
+	{'q', "q", LV, KEYS_QUIT, "stop recording (asks first) and go back"},
+	{27, "Esc", LV, KEYS_QUIT, "stop recording (asks first) and go back"},
 
 	{'r', "r", SI, KEYS_RUN, "run the model with the values of the form"},
 	{KEY_F(5), "F5", SI, KEYS_RUN, "run the model with the values of the form"},

@@ -12,12 +12,13 @@
 #include <sys/stat.h>
 
 #include "io/recording.h"
+#include "io/transport.h"
 #include "tui/app.h"
 #include "tui/keys.h"
 
 #define START_MAX_ITEMS 400
 
-enum item_kind { ITEM_RECORDING, ITEM_SIM_RELEASE, ITEM_SIM_ROBOT, ITEM_SETTINGS, ITEM_HELP };
+enum item_kind { ITEM_RECORDING, ITEM_DEMO, ITEM_PORT, ITEM_SIM_RELEASE, ITEM_SIM_ROBOT, ITEM_SETTINGS, ITEM_HELP };
 
 struct item {
 	int kind;
@@ -31,6 +32,7 @@ struct start_state {
 	struct item *items;
 	int n_items;
 	int n_recordings;
+	int n_ports;
 	int dir_count[APP_MAX_DIRS];
 	int sel, top, page;
 	int scanned;
@@ -114,6 +116,35 @@ static void scan(app *a, struct start_state *s)
 		scan_dir(s, d, a->opt.dirs[d]);
 	qsort(s->items, (size_t)s->n_items, sizeof s->items[0], cmp_item);
 	s->n_recordings = s->n_items;
+	/* The demo, when a demo.swrec is among the recordings. */
+	for (int i = 0; i < s->n_recordings; i++)
+		if (strcmp(s->items[i].name, "demo") == 0) {
+			struct item *f = &s->items[s->n_items++];
+			memset(f, 0, sizeof *f);
+			f->kind = ITEM_DEMO;
+			snprintf(f->path, sizeof f->path, "%s", s->items[i].path);
+			snprintf(f->name, sizeof f->name, "Demo: live view");
+			snprintf(f->detail, sizeof f->detail, "a simulated node plays demo.swrec");
+			break;
+		}
+	/* Serial ports libserialport knows. */
+	transport_port_info *ports = NULL;
+	char perr[TRANSPORT_MSG_LEN];
+	int np = transport_list_ports(&ports, perr, sizeof perr);
+	s->n_ports = np > 0 ? np : 0;
+	for (int i = 0; i < np && s->n_items < START_MAX_ITEMS - 4; i++) {
+		struct item *f = &s->items[s->n_items++];
+		memset(f, 0, sizeof *f);
+		f->kind = ITEM_PORT;
+		snprintf(f->path, sizeof f->path, "%s", ports[i].name);
+		snprintf(f->name, sizeof f->name, "Port %.56s", ports[i].name);
+		if (ports[i].usb_vid >= 0)
+			snprintf(f->detail, sizeof f->detail, "%.60s %04x:%04x", ports[i].description,
+				 ports[i].usb_vid, ports[i].usb_pid);
+		else
+			snprintf(f->detail, sizeof f->detail, "%.90s", ports[i].description);
+	}
+	free(ports);
 	static const struct {
 		int kind;
 		const char *name, *detail;
@@ -225,7 +256,10 @@ static void start_draw(app *a, void *state, plot_grid *g)
 			  m == s->sel ? role : it->kind == ITEM_RECORDING ? THEME_NORMAL : THEME_DIM);
 	}
 	char st[160];
-	if (s->n_recordings == 0)
+	if (s->n_ports == 0 && s->n_recordings > 0)
+		snprintf(st, sizeof st, "%d recording%s; no serial ports found (plug a node in, then r)",
+			 s->n_recordings, s->n_recordings == 1 ? "" : "s");
+	else if (s->n_recordings == 0)
 		snprintf(st, sizeof st, "No recordings found; put .swrec files in %s",
 			 a->opt.n_dirs > 0 ? a->opt.dirs[a->opt.n_dirs - 1] : "a recordings folder");
 	else
@@ -254,7 +288,8 @@ static int start_key(app *a, void *state, int action, int ch)
 	case KEYS_LAST: s->sel = s->n_items - 1; break;
 	case KEYS_RESCAN:
 		scan(a, s);
-		app_message(a, "found %d recording%s", s->n_recordings, s->n_recordings == 1 ? "" : "s");
+		app_message(a, "found %d recording%s and %d port%s", s->n_recordings,
+			    s->n_recordings == 1 ? "" : "s", s->n_ports, s->n_ports == 1 ? "" : "s");
 		break;
 	case KEYS_OPEN:
 		if (s->sel < 0 || s->sel >= s->n_items)
@@ -263,6 +298,14 @@ static int start_key(app *a, void *state, int action, int ch)
 		case ITEM_RECORDING:
 			app_push(a, APP_SCREEN_REPLAY, s->items[s->sel].path);
 			break;
+		case ITEM_DEMO:
+		case ITEM_PORT: {
+			const struct item *it = &s->items[s->sel];
+			app_live_arg la = {it->kind == ITEM_PORT ? it->path : NULL,
+					   it->kind == ITEM_DEMO ? it->path : NULL};
+			app_push(a, APP_SCREEN_LIVE, &la);
+			break;
+		}
 		case ITEM_SIM_RELEASE:
 		case ITEM_SIM_ROBOT: {
 			int model = s->items[s->sel].kind == ITEM_SIM_ROBOT ? APP_SIM_ROBOT : APP_SIM_RELEASE;

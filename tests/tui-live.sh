@@ -1,0 +1,54 @@
+#!/bin/sh
+# The live screen in tmux: the demo (a simulated node on a pseudo-terminal,
+# through the transport and the frame parser) shows its nodes, records the
+# session, and shows a detected swing's card; q asks before it stops the
+# recording, which then analyses like any recording; a port that goes away
+# shows so and comes back.
+. "$top_srcdir/tests/lib.sh"
+. "$top_srcdir/tests/tuilib.sh"
+plan 7
+
+demo="$top_srcdir/recordings/demo.swrec"
+if [ ! -f "$demo" ]; then
+	for i in 1 2 3 4 5 6 7; do skip "no recordings/demo.swrec"; done
+	exit 0
+fi
+
+tui_start "$SWINGLAB demo --recordings $top_srcdir/recordings"
+if screen_is "Live" "demo: demo.swrec" "connected" "nodes 5" "node 1 lead_wrist" "node 4 pelvis" &&
+	screen_re "recording [0-9]+ samples to $scratch/xdg/swinglab/live-"; then
+	ok "the demo streams 5 nodes through the port into a session file"
+else fail "the demo streams 5 nodes through the port into a session file"; fi
+if screen_re "frames [1-9][0-9]*  CRC errors 0  lost samples 0"; then ok "the status line counts frames, CRC errors, lost samples"; else fail "the status line counts frames, CRC errors, lost samples"; fi
+if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "PASS shoulder_turn_90" "swings 1"; then
+	ok "the demo shows a detected swing's card with its checks"
+else fail "the demo shows a detected swing's card with its checks"; pane | sed 's/^/# | /'; fi
+
+# Record a little past the swing (the analysis wants its finish settled).
+wait_for 20 pane_matches "connected t (9|[1-9][0-9])\.[0-9] s" >/dev/null
+keys q
+if screen_is "Stop recording and leave the live view?"; then ok "q asks before it stops the recording"; else fail "q asks before it stops the recording"; fi
+keys y
+if screen_is "Start" "Recordings in"; then
+	f=$(ls "$scratch"/xdg/swinglab/live-*.swrec | head -n 1)
+	if [ -n "$f" ] && grep -q '^# event impact ' "$f" && "$SWINGLAB" analyze "$f" > "$scratch/an.txt" 2>&1 &&
+		grep -Eq '^[1-9][0-9]* swings?' "$scratch/an.txt"; then
+		ok "the session file has the impact events and analyses to swings"
+	else fail "the session file has the impact events and analyses to swings"; cat "$scratch/an.txt" | sed 's/^/# /'; fi
+else fail "the session file has the impact events and analyses to swings"; fi
+keys q
+
+# A port that goes away: a node-sim behind a symlink, killed and replaced.
+link="$scratch/node"
+"$SWINGLAB" node-sim "$demo" --loop --link "$link" > "$scratch/ns1.out" 2>/dev/null &
+ns=$!
+wait_for 10 test -e "$link"
+tui_start "$SWINGLAB --recordings $scratch --port tty:$link"
+screen_is "connected" "nodes 5" >/dev/null
+kill $ns; wait $ns 2>/dev/null
+if screen_is "GONE, reconnecting"; then ok "a port that goes away shows so"; else fail "a port that goes away shows so"; fi
+rm -f "$link"
+"$SWINGLAB" node-sim "$demo" --loop --link "$link" > "$scratch/ns2.out" 2>/dev/null &
+ns=$!
+if screen_is "reconnects 1" && screen_re "tty:$link connected"; then ok "and reconnects when it is back"; else fail "and reconnects when it is back"; fi
+kill $ns 2>/dev/null; wait $ns 2>/dev/null

@@ -1,0 +1,630 @@
+/*
+ * swinglab tui: the live screen. A live source (io/live.h: a port through
+ * the transport table and the node protocol parser) is polled by the one
+ * loop; every sample goes through the node's fusion filter (core/fusion.h),
+ * the driver node's samples through the swing detector (core/phase.h),
+ * and everything into the session file (io/recording.h writer). When a
+ * swing is complete its card (core/metrics.h) shows, checks green or red.
+ *
+ * The demo is the same path fed by a simulated node (io/nodesim.h) that
+ * plays a bundled recording as protocol v1 frames on a pseudo-terminal,
+ * from a worker thread: the screen only sees the port.
+ *
+ * Memory is fixed at enter(): per node a history of LIVE_HIST samples
+ * (contiguous, compacted by halves so that the last swing is always one
+ * span for the metrics), nothing allocated per sample.
+ */
+#include <config.h>
+
+#include <curses.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "core/fusion.h"
+#include "core/metrics.h"
+#include "core/phase.h"
+#include "io/live.h"
+#include "io/nodesim.h"
+#include "io/recording.h"
+#include "tui/app.h"
+#include "tui/keys.h"
+
+#define LIVE_NODES 8
+#define LIVE_HIST 16384      /* samples of history per node */
+#define LIVE_PANELS 4
+#define LIVE_RATE_PROBE 64   /* samples to estimate an unknown rate */
+#define RAD2DEG (180.0 / M_PI)
+
+struct live_node {
+	int used;
+	uint8_t id;
+	swl_fusion *fu;
+	double rate;           /* Hz, from the session or estimated */
+	long count;            /* samples seen */
+	double t_first;
+	size_t n;              /* history length */
+	double *t, *speed;     /* s (session time), |w| rad/s */
+	swl_quat *q;
+	swl_vec3 *gyro, *acc;
+	uint32_t *flags;
+	long saturated;
+	int declared;          /* its INFO went into the session file */
+};
+
+struct live_view {
+	live *src;
+	int fd;                /* registered with the loop, -1 none */
+	/* the demo's node */
+	recording *demo_rec;
+	nodesim *ns;
+	pthread_t ns_thread;
+	int ns_running;
+	atomic_int ns_stop;
+	double known_rate;     /* rate of the demo recording, 0 unknown */
+	/* nodes and analysis */
+	struct live_node node[LIVE_NODES];
+	int n_nodes;
+	int driver;            /* index into node[] of the detector's node, -1 */
+	swl_phase *ph;
+	int phase;             /* enum swl_phase_state */
+	int have_card;
+	swl_swing_metrics card;
+	int n_swings, n_rejected;
+	double t0;             /* host time of the first sample */
+	double t_last;
+	/* recording */
+	recording_writer *w;
+	char file[1024];
+	char werr[320];
+	long written;
+	/* options */
+	int bell;
+	double window;
+	char title[96];
+	char port[160];
+};
+
+static void *demo_thread(void *arg)
+{
+	struct live_view *s = arg;
+	nodesim_run(s->ns, &s->ns_stop);
+	return NULL;
+}
+
+static void free_nodes(struct live_view *s)
+{
+	for (int i = 0; i < LIVE_NODES; i++) {
+		struct live_node *nd = &s->node[i];
+		swl_fusion_free(nd->fu);
+		free(nd->t);
+		free(nd->speed);
+		free(nd->q);
+		free(nd->gyro);
+		free(nd->acc);
+		free(nd->flags);
+		memset(nd, 0, sizeof *nd);
+	}
+	s->n_nodes = 0;
+}
+
+static void live_leave(app *a, void *state)
+{
+	struct live_view *s = state;
+	if (s->fd >= 0)
+		app_fd_remove(a, s->fd);
+	s->fd = -1;
+	live_free(s->src);
+	s->src = NULL;
+	if (s->ns_running) {
+		atomic_store(&s->ns_stop, 1);
+		pthread_join(s->ns_thread, NULL);
+		s->ns_running = 0;
+	}
+	nodesim_free(s->ns);
+	s->ns = NULL;
+	recording_free(s->demo_rec);
+	s->demo_rec = NULL;
+	if (s->w && recording_writer_close(s->w) != 0)
+		app_message(a, "%s: could not be closed cleanly", s->file);
+	s->w = NULL;
+	swl_phase_free(s->ph);
+	s->ph = NULL;
+	free_nodes(s);
+}
+
+static int alloc_node(struct live_node *nd)
+{
+	nd->t = malloc(LIVE_HIST * sizeof *nd->t);
+	nd->speed = malloc(LIVE_HIST * sizeof *nd->speed);
+	nd->q = malloc(LIVE_HIST * sizeof *nd->q);
+	nd->gyro = malloc(LIVE_HIST * sizeof *nd->gyro);
+	nd->acc = malloc(LIVE_HIST * sizeof *nd->acc);
+	nd->flags = malloc(LIVE_HIST * sizeof *nd->flags);
+	return nd->t && nd->speed && nd->q && nd->gyro && nd->acc && nd->flags ? 0 : -1;
+}
+
+/* Open the session file in the user's folder. */
+static void open_writer(app *a, struct live_view *s)
+{
+	char stamp[32];
+	time_t now = time(NULL);
+	struct tm tm;
+	localtime_r(&now, &tm);
+	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+	if (!a->opt.out_dir) {
+		snprintf(s->werr, sizeof s->werr, "no user folder: not recording");
+		return;
+	}
+	char dir[900];
+	snprintf(dir, sizeof dir, "%s", a->opt.out_dir);
+	for (char *p = dir + 1; *p; p++)
+		if (*p == '/') {
+			*p = '\0';
+			mkdir(dir, 0755);
+			*p = '/';
+		}
+	mkdir(dir, 0755);
+	snprintf(s->file, sizeof s->file, "%s/live-%s.swrec", dir, stamp);
+	swl_session ses;
+	swl_session_init(&ses);
+	ses.rate_hz = s->known_rate;
+	ses.handedness = s->demo_rec ? s->demo_rec->session.handedness : SWL_RIGHT_HANDED;
+	char err[RECORDING_MSG_LEN];
+	if (recording_writer_open(s->file, &ses, s->demo_rec ? "live: swinglab demo" : "live", &s->w, err,
+				  sizeof err) != 0) {
+		snprintf(s->werr, sizeof s->werr, "%s", err);
+		s->w = NULL;
+	}
+}
+
+static int live_enter(app *a, void *state, const void *arg)
+{
+	struct live_view *s = state;
+	const app_live_arg *la = arg;
+	memset(s, 0, sizeof *s);
+	s->fd = -1;
+	s->driver = -1;
+	s->window = 4;
+	char err[LIVE_MSG_LEN];
+	const char *port = la->port;
+	if (la->demo) {
+		char rerr[RECORDING_MSG_LEN];
+		if (recording_load(la->demo, &s->demo_rec, rerr, sizeof rerr) != 0) {
+			app_message(a, "%s", rerr);
+			return -1;
+		}
+		nodesim_opts o;
+		nodesim_opts_default(&o);
+		o.speed = a->opt.speed > 0 ? a->opt.speed : 1;
+		/* Played X times faster, the node looks like an X times faster
+		 * node: that is the rate of what arrives (and is recorded). */
+		s->known_rate = s->demo_rec->session.rate_hz * o.speed;
+		o.loop = 1;
+		if (nodesim_new(s->demo_rec, &o, &s->ns, err, sizeof err) != 0) {
+			app_message(a, "demo: %s", err);
+			live_leave(a, s);
+			return -1;
+		}
+		snprintf(s->port, sizeof s->port, "tty:%s", nodesim_path(s->ns));
+		port = s->port;
+		atomic_store(&s->ns_stop, 0);
+		if (pthread_create(&s->ns_thread, NULL, demo_thread, s) != 0) {
+			app_message(a, "demo: cannot start the simulated node");
+			live_leave(a, s);
+			return -1;
+		}
+		s->ns_running = 1;
+		const char *base = strrchr(la->demo, '/');
+		snprintf(s->title, sizeof s->title, "demo: %s", base ? base + 1 : la->demo);
+	} else {
+		snprintf(s->port, sizeof s->port, "%s", port);
+		snprintf(s->title, sizeof s->title, "%s", port);
+	}
+	if (live_open(port, 0, 0, &s->src, err, sizeof err) != 0) {
+		app_message(a, "%s", err);
+		live_leave(a, s);
+		return -1;
+	}
+	open_writer(a, s);
+	app_want_ticks(a, 1);
+	return 0;
+}
+
+static int node_index(struct live_view *s, uint8_t id)
+{
+	for (int i = 0; i < s->n_nodes; i++)
+		if (s->node[i].id == id)
+			return i;
+	if (s->n_nodes >= LIVE_NODES)
+		return -1;
+	struct live_node *nd = &s->node[s->n_nodes];
+	memset(nd, 0, sizeof *nd);
+	if (alloc_node(nd) != 0)
+		return -1;
+	nd->used = 1;
+	nd->id = id;
+	nd->rate = s->known_rate;
+	return s->n_nodes++;
+}
+
+static int node_placement(const struct live_view *s, uint8_t id)
+{
+	const protocol_node *pn = live_node(s->src, id);
+	return pn ? pn->info.placement : SWL_PLACE_UNKNOWN;
+}
+
+/* The detector follows the node core/phase.h prefers, once the nodes
+ * have told their placements. */
+static void pick_driver(struct live_view *s)
+{
+	if (s->driver >= 0)
+		return;
+	swl_session ses;
+	swl_session_init(&ses);
+	for (int i = 0; i < s->n_nodes; i++) {
+		const protocol_node *pn = live_node(s->src, s->node[i].id);
+		if (!pn || !pn->info_seen || !s->node[i].fu)
+			return; /* wait until every node is known */
+		swl_session_set_node(&ses, &pn->info);
+	}
+	int k = swl_phase_driver_node(&ses);
+	if (k < 0)
+		return;
+	for (int i = 0; i < s->n_nodes; i++)
+		if (s->node[i].id == ses.nodes[k].id) {
+			s->ph = swl_phase_new(s->node[i].rate, NULL);
+			if (s->ph)
+				s->driver = i;
+		}
+}
+
+static void swing_card(app *a, struct live_view *s, const swl_swing *sw)
+{
+	swl_track tr[LIVE_NODES];
+	int n = 0;
+	for (int i = 0; i < s->n_nodes; i++) {
+		struct live_node *nd = &s->node[i];
+		if (!nd->fu || nd->n == 0)
+			continue;
+		const protocol_node *pn = live_node(s->src, nd->id);
+		tr[n].placement = node_placement(s, nd->id);
+		tr[n].n = nd->n;
+		tr[n].t = nd->t;
+		tr[n].q = nd->q;
+		tr[n].gyro = nd->gyro;
+		tr[n].acc = nd->acc;
+		tr[n].flags = nd->flags;
+		tr[n].gyro_range = pn ? pn->info.gyro_range_dps / RAD2DEG : 0;
+		n++;
+	}
+	swl_metrics_opts o;
+	swl_metrics_opts_default(&o);
+	o.level = a->set.level;
+	if (s->demo_rec && s->demo_rec->session.club_length_m > 0)
+		o.club_length_m = s->demo_rec->session.club_length_m;
+	if (swl_metrics_compute(sw, tr, n, &o, &s->card) == 0) {
+		s->have_card = 1;
+		int failed = 0;
+		for (int c = 0; c < s->card.n_checks; c++)
+			failed += !s->card.checks[c].pass;
+		if (s->bell && failed)
+			flash();
+	}
+}
+
+static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev, int n)
+{
+	for (int i = 0; i < n; i++) {
+		const swl_phase_event *e = &ev[i];
+		if (e->type <= SWL_EVENT_FINISH && s->w)
+			recording_writer_event(s->w, swl_event_name(e->type), e->t);
+		if (e->type == SWL_EVENT_IMPACT && s->bell)
+			beep();
+		if (e->type == SWL_EVENT_SWING) {
+			s->n_swings++;
+			swing_card(a, s, &e->swing);
+		} else if (e->type == SWL_EVENT_REJECTED) {
+			s->n_rejected++;
+		}
+	}
+}
+
+/* One sample: history, fusion, detector, file. */
+static void take(app *a, struct live_view *s, swl_sample *smp)
+{
+	if (s->t0 == 0)
+		s->t0 = smp->t;
+	smp->t -= s->t0; /* the session's time axis starts at its first sample */
+	s->t_last = smp->t;
+	int k = node_index(s, smp->node);
+	if (k < 0)
+		return;
+	struct live_node *nd = &s->node[k];
+	if (nd->count++ == 0)
+		nd->t_first = smp->t;
+	if (!nd->fu) {
+		if (nd->rate <= 0 && nd->count >= LIVE_RATE_PROBE && smp->t > nd->t_first)
+			nd->rate = (nd->count - 1) / (smp->t - nd->t_first);
+		const protocol_node *pn = live_node(s->src, nd->id);
+		if (nd->rate > 0 && swl_fusion_new(NULL, nd->rate, pn ? pn->info.gyro_range_dps : 0, &nd->fu) != 0)
+			nd->fu = NULL;
+	}
+	swl_quat q = {1, 0, 0, 0};
+	if (nd->fu) {
+		swl_fusion_update(nd->fu, smp);
+		q = swl_fusion_get_quat(nd->fu);
+	}
+	if (nd->n == LIVE_HIST) {
+		/* Keep the newer half; a swing is much shorter than that. */
+		size_t h = LIVE_HIST / 2;
+		memmove(nd->t, nd->t + h, h * sizeof *nd->t);
+		memmove(nd->speed, nd->speed + h, h * sizeof *nd->speed);
+		memmove(nd->q, nd->q + h, h * sizeof *nd->q);
+		memmove(nd->gyro, nd->gyro + h, h * sizeof *nd->gyro);
+		memmove(nd->acc, nd->acc + h, h * sizeof *nd->acc);
+		memmove(nd->flags, nd->flags + h, h * sizeof *nd->flags);
+		nd->n = h;
+	}
+	size_t j = nd->n++;
+	nd->t[j] = smp->t;
+	nd->q[j] = q;
+	nd->gyro[j] = swl_vec3_make(smp->gyro[0], smp->gyro[1], smp->gyro[2]);
+	nd->acc[j] = swl_vec3_make(smp->acc[0], smp->acc[1], smp->acc[2]);
+	nd->flags[j] = smp->flags;
+	nd->speed[j] = smp->flags & SWL_FLAG_GYRO_MISSING ? NAN :
+		sqrt(smp->gyro[0] * smp->gyro[0] + smp->gyro[1] * smp->gyro[1] + smp->gyro[2] * smp->gyro[2]);
+	if (smp->flags & SWL_FLAG_SAT_ANY)
+		nd->saturated++;
+	if (s->w && !nd->declared) {
+		/* Placement and ranges come with INFO, which may follow the
+		 * first samples: declare (again) as soon as it is known. */
+		const protocol_node *pn = live_node(s->src, nd->id);
+		if (pn && pn->info_seen && recording_writer_node(s->w, &pn->info) == 0)
+			nd->declared = 1;
+	}
+	if (s->w) {
+		if (recording_writer_add(s->w, smp) == 0) {
+			s->written++;
+		} else {
+			snprintf(s->werr, sizeof s->werr, "%s", recording_writer_error(s->w));
+			recording_writer_close(s->w);
+			s->w = NULL;
+		}
+	}
+	pick_driver(s);
+	if (s->ph && k == s->driver && nd->fu) {
+		swl_phase_event ev[8];
+		int n = swl_phase_add(s->ph, smp, q, ev, 8);
+		s->phase = swl_phase_get_state(s->ph);
+		phase_events(a, s, ev, n);
+	}
+}
+
+static void live_fd_ready(app *a, void *user, short revents);
+
+static void service(app *a, struct live_view *s)
+{
+	double now = live_now();
+	unsigned evs = live_service(s->src, now);
+	if (evs & LIVE_EV_GONE)
+		app_message(a, "%s", live_message(s->src));
+	if (evs & LIVE_EV_BACK)
+		app_message(a, "%s: back", live_port(s->src));
+	swl_sample smp;
+	int got = 0;
+	while (live_next(s->src, now, 0, &smp, NULL) == 1) {
+		take(a, s, &smp);
+		got = 1;
+	}
+	if (got || evs)
+		app_dirty(a);
+	/* The descriptor changes when the port is reopened. */
+	int fd = live_fd(s->src);
+	if (fd != s->fd) {
+		if (s->fd >= 0)
+			app_fd_remove(a, s->fd);
+		s->fd = -1;
+		if (fd >= 0 && app_fd_add(a, fd, POLLIN, live_fd_ready, s) == 0)
+			s->fd = fd;
+	}
+}
+
+static void live_fd_ready(app *a, void *user, short revents)
+{
+	(void)revents;
+	service(a, user);
+}
+
+static void live_tick(app *a, void *state, double now)
+{
+	(void)now;
+	/* Held samples and reconnects are due without input. */
+	service(a, state);
+}
+
+/* ---- drawing ------------------------------------------------------------ */
+
+static void big_phase(plot_grid *g, int x, int y, int w, int phase)
+{
+	char name[40];
+	const char *p = swl_phase_state_name(phase);
+	size_t o = 0;
+	for (; *p && o + 3 < sizeof name; p++) {
+		name[o++] = (char)(*p >= 'a' && *p <= 'z' ? *p - 32 : *p);
+		name[o++] = ' ';
+	}
+	name[o] = '\0';
+	for (int j = 0; j < 3; j++)
+		for (int i = 0; i < w; i++)
+			plot_text(g, x + i, y + j, 1, " ", THEME_SELECT);
+	int len = (int)strlen(name);
+	plot_text(g, x + (w - len) / 2, y + 1, w, name, THEME_SELECT);
+}
+
+static void draw_card(app *a, struct live_view *s, plot_grid *g, int x, int y, int w, int y_end)
+{
+	const swl_swing_metrics *m = &s->card;
+	app_printf(g, x, y++, w, THEME_HEADING, "Swing %d  (%s)", s->n_swings, swl_level_name(a->set.level));
+	struct {
+		const char *label;
+		double v;
+		int dec;
+		const char *unit;
+	} rows[] = {
+		{"tempo", m->tempo_ratio, 2, ": 1"},
+		{"backswing", m->backswing_s, 3, "s"},
+		{"downswing", m->downswing_s, 3, "s"},
+		{"shoulder turn", m->shoulder_turn_deg, 1, "deg"},
+		{"hip turn", m->hip_turn_deg, 1, "deg"},
+		{"thigh turn", m->thigh_turn_deg, 1, "deg"},
+		{"turn ratio", m->turn_ratio, 2, ""},
+		{"hinge top", m->hinge_top_deg, 1, "deg"},
+		{"hinge impact", m->hinge_impact_deg, 1, "deg"},
+	};
+	for (size_t i = 0; i < sizeof rows / sizeof rows[0] && y < y_end; i++) {
+		char buf[32];
+		if (isfinite(rows[i].v))
+			snprintf(buf, sizeof buf, "%.*f", rows[i].dec, rows[i].v);
+		else
+			snprintf(buf, sizeof buf, "--");
+		app_printf(g, x, y++, w, THEME_NORMAL, "%-13s%7s %s", rows[i].label, buf, rows[i].unit);
+	}
+	if (y < y_end)
+		app_printf(g, x, y++, w, m->sequence_ok == 1 ? THEME_GOOD : m->sequence_ok == 0 ? THEME_BAD : THEME_DIM,
+			   "%-13s%s", "sequence", m->sequence_ok == 1 ? "proximal->distal" :
+			   m->sequence_ok == 0 ? "out of order" : "unknown");
+	for (int c = 0; c < m->n_checks && y < y_end; c++) {
+		const swl_check *ck = &m->checks[c];
+		int cx = x + app_printf(g, x, y, 6, ck->pass ? THEME_GOOD : THEME_BAD, "%s", ck->pass ? "PASS" : "FAIL") + 1;
+		app_printf(g, cx, y++, w - (cx - x), THEME_NORMAL, "%s %.4g", ck->id, ck->value);
+	}
+}
+
+static void live_draw(app *a, void *state, plot_grid *g)
+{
+	struct live_view *s = state;
+	int W = g->w, H = g->h;
+	int card_w = 34;
+	const protocol_counters *pc = live_counters(s->src);
+	int gone = live_state(s->src) == LIVE_GONE;
+	int x = app_printf(g, 1, 1, 0, gone ? THEME_BAD : THEME_GOOD, "%s %s", live_port(s->src),
+			   gone ? "GONE, reconnecting" : "connected");
+	app_printf(g, x + 2, 1, W - x - 3, THEME_DIM, "t %.1f s   nodes %d   swings %d   rejected %d", s->t_last,
+		   s->n_nodes, s->n_swings, s->n_rejected);
+	big_phase(g, W - card_w + 1, 2, card_w - 2, s->phase);
+	/* Per node: placement, fused orientation, speed plot. */
+	int np = s->n_nodes < LIVE_PANELS ? s->n_nodes : LIVE_PANELS;
+	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 3};
+	plot_rect pr[LIVE_PANELS];
+	np = plot_layout_rows(area, np, 0, pr);
+	double t1 = s->t_last, t0 = t1 - s->window;
+	double as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+	for (int k = 0; k < np; k++) {
+		struct live_node *nd = &s->node[k];
+		int role = THEME_TRACE1 + k % 4;
+		double e[3] = {NAN, NAN, NAN};
+		static const int zyx[3] = {2, 1, 0};
+		if (nd->n > 0 && nd->fu)
+			swl_quat_to_euler(nd->q[nd->n - 1], zyx, e);
+		app_printf(g, pr[k].x, pr[k].y, pr[k].w, role,
+			   "node %d %-12s roll %6.1f pitch %6.1f heading %6.1f %s  |w| %.0f %s", nd->id,
+			   swl_placement_name(node_placement(s, nd->id)), e[2] * as, e[1] * as, e[0] * as,
+			   as == 1.0 ? "rad" : "deg", nd->n ? nd->speed[nd->n - 1] * as : 0.0,
+			   as == 1.0 ? "rad/s" : "deg/s");
+		/* Scale to the window's peak (at least 500 deg/s: still nodes
+		 * do not magnify their noise). */
+		double peak = 500.0 / RAD2DEG, lo;
+		for (size_t i = nd->n; i > 0 && nd->t[i - 1] >= t0; i--)
+			if (nd->speed[i - 1] > peak)
+				peak = nd->speed[i - 1];
+		double hi;
+		plot_nice_range(0, peak * as, &lo, &hi);
+		hi /= as;
+		plot_axes ax = {{pr[k].x + 7, pr[k].y + 1, pr[k].w - 7, pr[k].h - 1}, t0, t1, 0, hi};
+		app_printf(g, pr[k].x, ax.r.y, 6, THEME_DIM, "%6.0f", hi * as);
+		app_printf(g, pr[k].x, ax.r.y + ax.r.h - 1, 6, THEME_DIM, "%6d", 0);
+		if (ax.r.h >= 1 && nd->n > 0)
+			plot_trace(g, &ax, nd->t, nd->speed, nd->n, role);
+	}
+	if (s->have_card)
+		draw_card(a, s, g, W - card_w + 1, 6, card_w - 2, H - 3);
+	else
+		plot_text(g, W - card_w + 1, 6, card_w - 2, "the card of each swing shows here", THEME_DIM);
+	/* Status line: counters and the file. */
+	long lost = pc ? (long)pc->lost_samples : 0, sat = 0;
+	for (int k = 0; k < s->n_nodes; k++)
+		sat += s->node[k].saturated;
+	app_printf(g, 1, H - 3, W - 2, lost ? THEME_WARN : THEME_NORMAL,
+		   "frames %llu  CRC errors %llu  lost samples %ld  saturated %ld  reconnects %ld",
+		   pc ? (unsigned long long)pc->frames_ok : 0ULL, pc ? (unsigned long long)pc->crc_errors : 0ULL,
+		   lost, sat, live_reconnects(s->src));
+	if (s->w)
+		app_printf(g, 1, H - 2, W - 2, THEME_NORMAL, "recording %ld samples to %s", s->written, s->file);
+	else
+		app_printf(g, 1, H - 2, W - 2, THEME_BAD, "not recording: %s", s->werr);
+	app_fill_row(g, H - 1, THEME_STATUS);
+	x = 1;
+	x = app_hint(g, x, H - 1, "b", s->bell ? "bell on" : "bell off");
+	x = app_hint(g, x, H - 1, "z/Z", "window");
+	x = app_hint(g, x, H - 1, "?", "help");
+	app_hint(g, x, H - 1, "q", "stop and back");
+}
+
+static void stop_and_back(app *a)
+{
+	app_pop(a);
+}
+
+static int live_key(app *a, void *state, int action, int ch)
+{
+	(void)ch;
+	struct live_view *s = state;
+	switch (action) {
+	case KEYS_QUIT:
+		if (s->w) {
+			app_ask(a, "Stop recording and leave the live view?", stop_and_back);
+			return 1;
+		}
+		return 0;
+	case KEYS_BELL_TOGGLE:
+		s->bell = !s->bell;
+		break;
+	case KEYS_ZOOM_IN:
+		if (s->window > 1)
+			s->window /= 2;
+		break;
+	case KEYS_ZOOM_OUT:
+		if (s->window < 32)
+			s->window *= 2;
+		break;
+	default:
+		return 0;
+	}
+	app_dirty(a);
+	return 1;
+}
+
+static const char *live_title_right(app *a, void *state)
+{
+	(void)a;
+	struct live_view *s = state;
+	return s->title;
+}
+
+const app_screen screen_live = {
+	.title = "Live",
+	.keys = KEYS_CTX_LIVE,
+	.state_size = sizeof(struct live_view),
+	.enter = live_enter,
+	.leave = live_leave,
+	.draw = live_draw,
+	.key = live_key,
+	.tick = live_tick,
+	.title_right = live_title_right,
+};
