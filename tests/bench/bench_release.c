@@ -11,7 +11,8 @@
  * Prints a markdown table of medians (wall clock and this thread's CPU
  * time: the machine may be shared) and the machine.
  *
- * usage: bench_release [--python PY] [--script FILE] [--repeat N] [--method DOP853|RK45|LSODA]
+ * usage: bench_release [--python PY] [--script FILE] [--repeat N] [--method M]
+ *   (SciPy methods: RK45 and DOP853 unless --method names one)
  */
 #include <config.h>
 
@@ -153,7 +154,7 @@ int main(int argc, char **argv)
 {
 	const char *python = getenv("SWL_SCIPY_PYTHON");
 	const char *script = SRCDIR "/tests/bench/release_scipy.py";
-	const char *method = "DOP853";
+	const char *method = NULL; /* NULL: RK45 and DOP853 */
 	int repeat = 30;
 	for (int i = 1; i + 1 < argc; i += 2) {
 		if (strcmp(argv[i], "--python") == 0)
@@ -182,16 +183,27 @@ int main(int argc, char **argv)
 		return 1;
 	long sweep_runs = 2 + sw.delayed.runs + sw.active.runs + sw.delayed_active.runs;
 
-	/* SciPy, same run */
-	char cmd[2048], out[4096] = "";
-	snprintf(cmd, sizeof cmd, "'%s' '%s' --repeat %d --method '%s' 2>&1", python, script, repeat, method);
-	FILE *pp = popen(cmd, "r");
-	size_t got = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
-	out[got] = '\0';
-	int prc = pp ? pclose(pp) : -1;
-	double sp = json_field(out, "median_s");
-	double sp_head = json_field(out, "head_speed_mps"), sp_rel = json_field(out, "release_time_s");
-	double sp_imp = json_field(out, "impact_time_s");
+	/* SciPy, same run: the default method of solve_ivp (RK45) and the high-order DOP853 */
+	const char *methods[2] = {"RK45", "DOP853"};
+	if (method)
+		methods[0] = method, methods[1] = NULL;
+	double sp[2] = {NAN, NAN}, spc[2] = {NAN, NAN}, sp_head = NAN, sp_rel = NAN, sp_imp = NAN;
+	char out[4096] = "";
+	for (int m = 0; m < 2 && methods[m]; m++) {
+		char cmd[2048];
+		snprintf(cmd, sizeof cmd, "'%s' '%s' --repeat %d --method '%s' 2>&1", python, script, repeat, methods[m]);
+		FILE *pp = popen(cmd, "r");
+		size_t got = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
+		out[got] = '\0';
+		int prc = pp ? pclose(pp) : -1;
+		if (prc != 0)
+			break;
+		sp[m] = json_field(out, "median_s");
+		spc[m] = json_field(out, "median_cpu_s");
+		sp_head = json_field(out, "head_speed_mps");
+		sp_rel = json_field(out, "release_time_s");
+		sp_imp = json_field(out, "impact_time_s");
+	}
 
 	struct utsname un;
 	uname(&un);
@@ -215,11 +227,16 @@ int main(int argc, char **argv)
 	       wb * 1e6, cb * 1e6, rb.steps, rb.rhs);
 	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams) | %.3f s | %.3f s | %ld downswings | <= 1 s |\n", ws, cs,
 	       sweep_runs);
-	if (prc == 0 && isfinite(sp)) {
-		printf("| SciPy solve_ivp %s, terminal events, rtol 1e-9 (same run) | %.2f ms | | %d repeats | |\n", method,
-		       sp * 1e3, repeat);
-		printf("| **ratio SciPy / swinglab (wall, Adams)** | **%.1fx** | | | >= 100x |\n\n", sp / wa);
-		printf("Results agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
+	if (isfinite(sp[0])) {
+		for (int m = 0; m < 2 && methods[m]; m++) {
+			if (!isfinite(sp[m]))
+				continue;
+			printf("| SciPy solve_ivp %s, terminal events, rtol 1e-9 (same run) | %.2f ms | %.2f ms | %d repeats | |\n",
+			       methods[m], sp[m] * 1e3, spc[m] * 1e3, repeat);
+			printf("| **ratio SciPy %s / swinglab (Adams)** | **%.1fx** | **%.1fx** | | >= 100x |\n", methods[m],
+			       sp[m] / wa, spc[m] / ca);
+		}
+		printf("\nResults agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
 		       ra.release_t, sp_rel, ra.impact.t, sp_imp, ra.impact.head_speed, sp_head);
 	} else {
 		printf("| SciPy solve_ivp (%s) | not run: %s | | | |\n\n", python, out[0] ? out : "no output");

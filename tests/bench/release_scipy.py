@@ -4,7 +4,7 @@ release, vertical-shaft impact) in SciPy, the way a researcher would write it:
 solve_ivp with terminal event functions, rtol 1e-9, atol 1e-11, phase 1
 (wrist locked, event: holding torque falls through zero) then phase 2 (free
 wrist, event: th1 + th2 = 270 deg). Prints one JSON line: the results (to
-cross-check the C model) and the median time per downswing.
+cross-check the C model) and the median wall and CPU time per downswing.
 
 usage: release_scipy.py [--repeat N] [--method DOP853|RK45|LSODA|Radau|BDF]
 """
@@ -93,12 +93,14 @@ def main():
     ap.add_argument("--method", default="DOP853")
     a = ap.parse_args()
     res = downswing(a.method)  # warm-up (imports, caches)
-    times = []
+    times, cpu = [], []
     for _ in range(max(1, a.repeat)):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         downswing(a.method)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
     res.update({"method": a.method, "repeat": len(times), "median_s": statistics.median(times),
+                "median_cpu_s": statistics.median(cpu),
                 "numpy": np.__version__, "scipy": __import__("scipy").__version__})
     print(json.dumps(res))
 
