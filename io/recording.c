@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -131,6 +132,13 @@ static void note_bad(parse_ctx *c, const char *cause)
 	}
 }
 
+/* Messages are formatted for the first bad line only: a file of ten
+ * million bad lines must not pay a snprintf for each. */
+static int need_msg(const parse_ctx *c)
+{
+	return c->first_bad_local == 0;
+}
+
 static int add_event(parse_ctx *c, const char *name, size_t nlen, double t)
 {
 	if (c->n_ev >= MAX_LIST)
@@ -215,7 +223,8 @@ static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, cha
 	if (nt < 2 || swl_parse_long(tb[1], te[1], &id) < 0 || id < 1 || id > 255) {
 		char s[40];
 		shown(s, sizeof s, nt >= 2 ? tb[1] : "", nt >= 2 ? te[1] : "");
-		snprintf(why, wlen, "bad node line: id \"%s\" is not 1..255", s);
+		if (need_msg(c))
+			snprintf(why, wlen, "bad node line: id \"%s\" is not 1..255", s);
 		return 1;
 	}
 	swl_node_info ni;
@@ -260,7 +269,8 @@ static int comment_line(parse_ctx *c, const char *p, const char *e, int in_heade
 	if (tok_is(tb[0], te[0], "event")) {
 		double t;
 		if (nt != 3 || swl_parse_double(tb[2], te[2], &t) < 0 || !isfinite(t)) {
-			snprintf(why, wlen, "bad event line: expected \"# event NAME T\"");
+			if (need_msg(c))
+				snprintf(why, wlen, "bad event line: expected \"# event NAME T\"");
 			return 1;
 		}
 		return add_event(c, tb[1], (size_t)(te[1] - tb[1]), t);
@@ -268,7 +278,8 @@ static int comment_line(parse_ctx *c, const char *p, const char *e, int in_heade
 	if (tok_is(tb[0], te[0], "metric")) {
 		double v;
 		if (nt != 3 || swl_parse_double(tb[2], te[2], &v) < 0) {
-			snprintf(why, wlen, "bad metric line: expected \"# metric NAME VALUE\"");
+			if (need_msg(c))
+				snprintf(why, wlen, "bad metric line: expected \"# metric NAME VALUE\"");
 			return 1;
 		}
 		return add_metric(c, tb[1], (size_t)(te[1] - tb[1]), v);
@@ -286,7 +297,8 @@ static int comment_line(parse_ctx *c, const char *p, const char *e, int in_heade
 		if (nt >= 2 && swl_parse_double(tb[1], te[1], &v) == 0 && isfinite(v) && v > 0)
 			c->session.rate_hz = v;
 		else {
-			snprintf(why, wlen, "bad rate_hz line: expected a positive number");
+			if (need_msg(c))
+				snprintf(why, wlen, "bad rate_hz line: expected a positive number");
 			return 1;
 		}
 	} else if (tok_is(tb[0], te[0], "handedness")) {
@@ -295,7 +307,8 @@ static int comment_line(parse_ctx *c, const char *p, const char *e, int in_heade
 		else if (nt >= 2 && tok_is(tb[1], te[1], "right"))
 			c->session.handedness = SWL_RIGHT_HANDED;
 		else {
-			snprintf(why, wlen, "bad handedness line: expected right or left");
+			if (need_msg(c))
+				snprintf(why, wlen, "bad handedness line: expected right or left");
 			return 1;
 		}
 	} else if (tok_is(tb[0], te[0], "club") && nt >= 2) {
@@ -327,27 +340,34 @@ enum { LINE_SKIP = 0, LINE_DATA = 1, LINE_BAD = 2 };
 static const char *const rec_cols[11] = {"t_s", "node", "ax", "ay", "az", "gx", "gy", "gz", "mx", "my", "mz"};
 static const char *const truth_cols[6] = {"t_s", "node", "qw", "qx", "qy", "qz"};
 
+/* Field spans of a line; returns the field count (at most max kept). A
+ * plain loop: fields are a few bytes, too short for memchr to pay. */
 static int split_fields(const char *p, const char *e, const char **fb, const char **fe, int max)
 {
 	int n = 0;
-	for (;;) {
-		const char *comma = memchr(p, ',', (size_t)(e - p));
-		const char *fend = comma ? comma : e;
-		if (n < max) {
-			fb[n] = p;
-			fe[n] = fend;
+	const char *s = p;
+	for (; p < e; p++) {
+		if (*p == ',') {
+			if (n < max) {
+				fb[n] = s;
+				fe[n] = p;
+			}
+			n++;
+			s = p + 1;
 		}
-		n++;
-		if (!comma)
-			return n;
-		p = comma + 1;
 	}
+	if (n < max) {
+		fb[n] = s;
+		fe[n] = e;
+	}
+	return n + 1;
 }
 
 static int bad_value(parse_ctx *c, int field, const char *col, const char *b, const char *e, char *why, size_t wlen)
 {
-	(void)c;
 	char s[40];
+	if (!need_msg(c))
+		return LINE_BAD;
 	shown(s, sizeof s, b, e);
 	snprintf(why, wlen, "field %d (%s) is not a number: \"%s\"", field + 1, col, s);
 	return LINE_BAD;
@@ -360,21 +380,24 @@ static int data_line(parse_ctx *c, const char *p, const char *e, swl_sample *s, 
 	const char *fb[MAX_FIELDS], *fe[MAX_FIELDS];
 	int nf = split_fields(p, e, fb, fe, MAX_FIELDS);
 	if (nf != c->ncols) {
-		snprintf(why, wlen, "expected %d fields, found %d", c->ncols, nf);
+		if (need_msg(c))
+			snprintf(why, wlen, "expected %d fields, found %d", c->ncols, nf);
 		return LINE_BAD;
 	}
 	double t;
 	if (swl_parse_double(fb[0], fe[0], &t) < 0 || !isfinite(t)) {
 		char sh[40];
 		shown(sh, sizeof sh, fb[0], fe[0]);
-		snprintf(why, wlen, "field 1 (t_s) is not a time: \"%s\"", sh);
+		if (need_msg(c))
+			snprintf(why, wlen, "field 1 (t_s) is not a time: \"%s\"", sh);
 		return LINE_BAD;
 	}
 	long id;
 	if (swl_parse_long(fb[1], fe[1], &id) < 0 || id < 1 || id > 255) {
 		char sh[40];
 		shown(sh, sizeof sh, fb[1], fe[1]);
-		snprintf(why, wlen, "field 2 (node) is not a node id 1..255: \"%s\"", sh);
+		if (need_msg(c))
+			snprintf(why, wlen, "field 2 (node) is not a node id 1..255: \"%s\"", sh);
 		return LINE_BAD;
 	}
 	const int nbase = c->truth ? 6 : 11;
@@ -389,7 +412,8 @@ static int data_line(parse_ctx *c, const char *p, const char *e, swl_sample *s, 
 		s->node = (uint8_t)id;
 	} else {
 		if (!c->declared[id]) {
-			snprintf(why, wlen, "node %ld not declared in the header", id);
+			if (need_msg(c))
+				snprintf(why, wlen, "node %ld not declared in the header", id);
 			return LINE_BAD;
 		}
 		uint32_t flags = 0;
@@ -444,7 +468,7 @@ static int data_line(parse_ctx *c, const char *p, const char *e, swl_sample *s, 
  * filled), LINE_BAD (already counted) or SWL_ERR_MEM. */
 static int body_line(parse_ctx *c, const char *p, size_t n, swl_sample *s, double q[4])
 {
-	char why[200];
+	char why[200] = "";
 	const char *e = p + n;
 	if (n && e[-1] == '\r')
 		e--;
@@ -701,7 +725,7 @@ static int read_header(recording_reader *r)
 		if (e == line)
 			continue;
 		if (*line == '#') {
-			char why[200];
+			char why[200] = "";
 			int bad = comment_line(c, line, e, 1, why, sizeof why);
 			if (bad < 0) {
 				set_err(r->err, sizeof r->err, "%s: out of memory", r->name);
@@ -917,8 +941,26 @@ typedef struct chunk {
 	linesrc src;
 	swl_sample *s;
 	size_t n, cap;
+	off_t guess_bytes;     /* bytes whose samples the first array holds */
 	int rc;
 } chunk;
+
+/* Ask for transparent huge pages on a big sample array: a 2.6 GB file
+ * means ~30 M samples, and 4 KiB page faults would cost more than the
+ * parsing. Only a hint; mremap() (realloc of a big block) keeps it. */
+static void hint_huge(void *p, size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+	const uintptr_t huge = (uintptr_t)2 << 20;
+	uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+	uintptr_t e = ((uintptr_t)p + bytes) & ~(huge - 1);
+	if (e > a)
+		madvise((void *)a, e - a, MADV_HUGEPAGE);
+#else
+	(void)p;
+	(void)bytes;
+#endif
+}
 
 static int chunk_push(chunk *k, const swl_sample *s)
 {
@@ -927,6 +969,7 @@ static int chunk_push(chunk *k, const swl_sample *s)
 		swl_sample *ns = realloc(k->s, cap * sizeof *ns);
 		if (!ns)
 			return SWL_ERR_MEM;
+		hint_huge(ns, cap * sizeof *ns);
 		k->s = ns;
 		k->cap = cap;
 	}
@@ -944,10 +987,13 @@ static void *chunk_run(void *arg)
 		k->rc = SWL_ERR_MEM;
 		return NULL;
 	}
-	/* A guess of the line count keeps reallocations few. */
-	size_t guess = (size_t)((k->src.limit - k->src.pos) / 80) + 16;
+	/* A guess of the line count keeps reallocations few; chunk 0 makes
+	 * room for the whole file, so the merge grows it in place. */
+	size_t guess = (size_t)(k->guess_bytes / 80) + 16;
 	k->s = malloc(guess * sizeof *k->s);
 	k->cap = k->s ? guess : 0;
+	if (k->s)
+		hint_huge(k->s, guess * sizeof *k->s);
 	int rc;
 	while ((rc = next_line(&k->c, &k->src, &s, q)) == 1) {
 		if (chunk_push(k, &s) < 0) {
@@ -1077,8 +1123,10 @@ static int load_chunks(recording_reader *r, int nthreads, recording *rec, char *
 		set_err(err, errlen, "%s: out of memory", r->name);
 		return SWL_ERR_MEM;
 	}
-	for (int i = 0; i < nch; i++)
+	for (int i = 0; i < nch; i++) {
 		chunk_setup(&ks[i], &r->c, fd, cut[i], cut[i + 1], -1);
+		ks[i].guess_bytes = i == 0 ? size - data_off : cut[i + 1] - cut[i];
+	}
 	for (int i = 1; i < nch; i++)
 		started[i] = pthread_create(&th[i], NULL, chunk_run, &ks[i]) == 0;
 	ks[0].c.line_base = r->c.lineno;
@@ -1105,6 +1153,7 @@ static int load_chunks(recording_reader *r, int nthreads, recording *rec, char *
 		if (i > 0 && changed) {
 			chunk_free(&ks[i]);
 			chunk_setup(&ks[i], &state, fd, cut[i], cut[i + 1], line_base);
+			ks[i].guess_bytes = cut[i + 1] - cut[i];
 			chunk_run(&ks[i]);
 		}
 		if (ks[i].rc < 0) {

@@ -14,6 +14,7 @@
 #include <locale.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -277,13 +278,65 @@ int recording_writer_open_truth(const char *path, const swl_session *s, recordin
 	return 0;
 }
 
-/* Acc/gyro value: fixed decimals, "nan" when missing. */
+/* Append v as printf("%.*f", dec, v) would in the C locale, without
+ * printf in the common case: scale to an integer and print its digits.
+ * The double product v * 10^dec is within 2 ulp of the exact value; when
+ * its fraction is not close to one half, rounding it gives the same digits
+ * as printf's exact rounding. Near a tie, and for large values, printf
+ * itself decides. */
+static void put_fixed(recording_writer *w, double v, int dec)
+{
+	static const double p10[8] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
+	double x = fabs(v) * p10[dec];
+	if (!(x < 1099511627776.0)) { /* 2^40, and nan */
+		put(w, "%.*f", dec, v);
+		return;
+	}
+	double fl = floor(x), fr = x - fl;
+	if (fabs(fr - 0.5) < 1e-3) {
+		put(w, "%.*f", dec, v);
+		return;
+	}
+	uint64_t r = (uint64_t)fl + (fr > 0.5);
+	char tmp[32];
+	int n = 0;
+	for (int d = 0; d < dec; d++) {
+		tmp[n++] = (char)('0' + r % 10);
+		r /= 10;
+	}
+	tmp[n++] = '.';
+	do {
+		tmp[n++] = (char)('0' + r % 10);
+		r /= 10;
+	} while (r);
+	if (signbit(v))
+		tmp[n++] = '-';
+	char *o = w->buf + w->len;
+	for (int i = 0; i < n; i++)
+		o[i] = tmp[n - 1 - i];
+	w->len += (size_t)n;
+}
+
+/* Acc/gyro value: ",", fixed decimals, "nan" when missing. */
 static void put_num(recording_writer *w, double v, int dec)
 {
+	w->buf[w->len++] = ',';
 	if (isfinite(v))
-		put(w, ",%.*f", dec, v);
+		put_fixed(w, v, dec);
 	else
-		put(w, ",nan");
+		put(w, "nan");
+}
+
+static void put_uint(recording_writer *w, unsigned v)
+{
+	char tmp[16];
+	int n = 0;
+	do {
+		tmp[n++] = (char)('0' + v % 10);
+		v /= 10;
+	} while (v);
+	while (n)
+		w->buf[w->len++] = tmp[--n];
 }
 
 int recording_writer_add(recording_writer *w, const swl_sample *s)
@@ -291,9 +344,10 @@ int recording_writer_add(recording_writer *w, const swl_sample *s)
 	int rc = wr_room(w);
 	if (rc < 0)
 		return rc;
-	if (w->truth || s->node == 0) {
+	if (w->truth || s->node == 0 || !isfinite(s->t)) {
 		snprintf(w->err, sizeof w->err, "%s: %s", w->path,
-			 w->truth ? "a truth file takes rows, not samples" : "node id 0 is not valid");
+			 w->truth ? "a truth file takes rows, not samples"
+			 : s->node == 0 ? "node id 0 is not valid" : "sample time is not finite");
 		return SWL_ERR_ARG;
 	}
 	if (!w->declared[s->node]) {
@@ -301,16 +355,22 @@ int recording_writer_add(recording_writer *w, const swl_sample *s)
 		swl_node_info_default(&ni, s->node);
 		put_node(w, &ni);
 	}
-	put(w, "%.6f,%u", s->t, (unsigned)s->node);
+	put_fixed(w, s->t, 6);
+	w->buf[w->len++] = ',';
+	put_uint(w, s->node);
 	for (int k = 0; k < 3; k++)
 		put_num(w, s->acc[k], 5);
 	for (int k = 0; k < 3; k++)
 		put_num(w, s->gyro[k], 6);
 	if ((s->flags & SWL_FLAG_MAG_MISSING) || !isfinite(s->mag[0]) || !isfinite(s->mag[1]) ||
-	    !isfinite(s->mag[2]))
-		put(w, ",,,\n");
-	else
-		put(w, ",%.3f,%.3f,%.3f\n", s->mag[0], s->mag[1], s->mag[2]);
+	    !isfinite(s->mag[2])) {
+		memcpy(w->buf + w->len, ",,,", 3);
+		w->len += 3;
+	} else {
+		for (int k = 0; k < 3; k++)
+			put_num(w, s->mag[k], 3);
+	}
+	w->buf[w->len++] = '\n';
 	return wr_maybe(w);
 }
 
@@ -374,20 +434,19 @@ int recording_writer_add_truth(recording_writer *w, double t, int node, const do
 	int rc = wr_room(w);
 	if (rc < 0)
 		return rc;
-	if (!w->truth || node < 1 || node > 255) {
+	if (!w->truth || node < 1 || node > 255 || !isfinite(t)) {
 		snprintf(w->err, sizeof w->err, "%s: %s", w->path,
-			 w->truth ? "node id must be 1..255" : "truth rows go to a truth file");
+			 !w->truth ? "truth rows go to a truth file"
+			 : !isfinite(t) ? "row time is not finite" : "node id must be 1..255");
 		return SWL_ERR_ARG;
 	}
 	truth_columns(w);
-	put(w, "%.6f,%d", t, node);
-	for (int k = 0; k < 4; k++) {
-		if (isfinite(q[k]))
-			put(w, ",%.7f", q[k]);
-		else
-			put(w, ",nan");
-	}
-	put(w, "\n");
+	put_fixed(w, t, 6);
+	w->buf[w->len++] = ',';
+	put_uint(w, (unsigned)node);
+	for (int k = 0; k < 4; k++)
+		put_num(w, q[k], 7);
+	w->buf[w->len++] = '\n';
 	return wr_maybe(w);
 }
 

@@ -915,6 +915,79 @@ START_TEST(writer_is_byte_deterministic)
 }
 END_TEST
 
+/* The writer's own number formatting gives exactly printf's digits, ties
+ * (exact binary halves), tiny negatives ("-0.00000"), -0 and large values
+ * included. */
+START_TEST(writer_formats_match_printf)
+{
+	enum { N = 20000 };
+	swl_session ses;
+	swl_session_init(&ses);
+	swl_node_info ni;
+	swl_node_info_default(&ni, 1);
+	swl_session_set_node(&ses, &ni);
+	const char *p = tmp_path("fmt.swrec");
+	recording_writer *w;
+	char err[512];
+	ck_assert_int_eq(recording_writer_open(p, &ses, NULL, &w, err, sizeof err), 0);
+	static swl_sample src[N];
+	swl_rng rng;
+	swl_rng_seed(&rng, 5);
+	for (int i = 0; i < N; i++) {
+		swl_sample *s = &src[i];
+		memset(s, 0, sizeof *s);
+		s->node = 1;
+		s->t = i < 10 ? (double[]){0, 1e-7, 0.0000005, 0.0000015, 1e6, 4e9, 3.5e-6, 86400.1234565, 7.0000005,
+					   1099511.6277765}[i]
+			      : swl_rng_uniform(&rng) * 5000;
+		for (int k = 0; k < 9; k++) {
+			double v;
+			switch ((i + k) % 6) {
+			case 0: v = swl_rng_normal(&rng) * 20; break;
+			case 1: v = (double)((int64_t)(swl_rng_next(&rng) % 2000001) - 1000000) / (1 << (swl_rng_next(&rng) % 24)); break;
+			case 2: v = -swl_rng_uniform(&rng) * 1e-6; break;
+			case 3: v = swl_rng_normal(&rng) * 1e9; break;
+			case 4: v = k % 2 ? -0.0 : 0.0; break;
+			default: v = round(swl_rng_normal(&rng) * 1e6) / 1e6 + 5e-7; break;
+			}
+			(k < 3 ? s->acc : k < 6 ? s->gyro : s->mag)[k % 3] = v;
+		}
+		ck_assert_int_eq(recording_writer_add(w, s), 0);
+	}
+	ck_assert_int_eq(recording_writer_close(w), 0);
+	size_t n;
+	char *text = read_all(p, &n);
+	char *line = strstr(text, RECORDING_COLUMNS "\n") + strlen(RECORDING_COLUMNS) + 1;
+	int mismatches = 0, first = -1;
+	for (int i = 0; i < N; i++) {
+		const swl_sample *s = &src[i];
+		char want[512];
+		int len = snprintf(want, sizeof want, "%.6f,1,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.3f,%.3f,%.3f\n", s->t,
+				   s->acc[0], s->acc[1], s->acc[2], s->gyro[0], s->gyro[1], s->gyro[2], s->mag[0],
+				   s->mag[1], s->mag[2]);
+		if (strncmp(line, want, (size_t)len) != 0) {
+			mismatches++;
+			if (first < 0)
+				first = i;
+		}
+		char *nl = strchr(line, '\n');
+		ck_assert_ptr_nonnull(nl);
+		line = nl + 1;
+	}
+	ck_assert_msg(mismatches == 0, "%d lines differ from printf, first %d", mismatches, first);
+	ck_assert_ptr_nonnull(strstr(text, "\n0.000000,1,"));
+	ck_assert_ptr_nonnull(strstr(text, ",-0.00000,"));
+	free(text);
+	/* A sample without a finite time is refused, and says why. */
+	ck_assert_int_eq(recording_writer_open(p, &ses, NULL, &w, err, sizeof err), 0);
+	swl_sample bad = src[20];
+	bad.t = NAN;
+	ck_assert_int_eq(recording_writer_add(w, &bad), SWL_ERR_ARG);
+	ck_assert_ptr_nonnull(strstr(recording_writer_error(w), "not finite"));
+	ck_assert_int_eq(recording_writer_close(w), 0);
+}
+END_TEST
+
 START_TEST(comma_locale)
 {
 	ck_assert_ptr_nonnull(setlocale(LC_NUMERIC, "de_DE.UTF-8"));
@@ -1248,6 +1321,7 @@ static Suite *recording_suite(void)
 	tcase_add_checked_fixture(tc, setup, teardown);
 	tcase_add_test(tc, writer_round_trip);
 	tcase_add_test(tc, writer_is_byte_deterministic);
+	tcase_add_test(tc, writer_formats_match_printf);
 	tcase_add_test(tc, comma_locale);
 	tcase_add_test(tc, writer_disk_full);
 	tcase_add_test(tc, writer_file_too_large);
