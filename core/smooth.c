@@ -9,12 +9,34 @@
 
 #define NSMAX (SWL_SMOOTH_MAX_ORDER + 1)
 
+#if defined(__GNUC__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
 /* ---- small dense linear algebra (row-major, n x n) ---------------------- */
+
+/* a . b over n, four partial sums (the hot loops of both smoothers) */
+static inline double dot(const double *a, const double *b, int n)
+{
+	double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+	int k = 0;
+	for (; k + 4 <= n; k += 4) {
+		s0 += a[k] * b[k];
+		s1 += a[k + 1] * b[k + 1];
+		s2 += a[k + 2] * b[k + 2];
+		s3 += a[k + 3] * b[k + 3];
+	}
+	for (; k < n; k++)
+		s0 += a[k] * b[k];
+	return (s0 + s1) + (s2 + s3);
+}
 
 /* In-place Cholesky of a symmetric positive definite matrix after diagonal
  * scaling: A <- L of D A D with D = diag(A)^-1/2 stored in dscale. Returns
  * 0 or SWL_ERR_DIVERGED. */
-static int chol_scaled(double *A, int n, double *dscale)
+static inline int chol_scaled(double *A, int n, double *dscale)
 {
 	for (int i = 0; i < n; i++) {
 		double d = A[i * n + i];
@@ -27,42 +49,36 @@ static int chol_scaled(double *A, int n, double *dscale)
 			A[i * n + j] *= dscale[i] * dscale[j];
 	for (int j = 0; j < n; j++) {
 		double *Lj = A + j * n;
-		double s = Lj[j];
-		for (int k = 0; k < j; k++)
-			s -= Lj[k] * Lj[k];
-		if (!(s > 1e-300))
+		double sj = Lj[j] - dot(Lj, Lj, j);
+		if (!(sj > 1e-300))
 			return SWL_ERR_DIVERGED;
-		double ljj = sqrt(s);
+		double ljj = sqrt(sj);
 		Lj[j] = ljj;
 		double inv = 1.0 / ljj;
 		for (int i = j + 1; i < n; i++) {
 			double *Li = A + i * n;
-			double t = Li[j];
-			for (int k = 0; k < j; k++)
-				t -= Li[k] * Lj[k];
-			Li[j] = t * inv;
+			Li[j] = (Li[j] - dot(Li, Lj, j)) * inv;
 		}
 	}
 	return 0;
 }
 
 /* Solve A y = b with the factor of chol_scaled; b is overwritten by y. */
-static void chol_solve(const double *L, int n, const double *dscale, double *b)
+static inline void chol_solve(const double *L, int n, const double *dscale, double *b)
 {
 	for (int i = 0; i < n; i++)
 		b[i] *= dscale[i];
 	for (int i = 0; i < n; i++) {
-		double s = b[i];
 		const double *Li = L + i * n;
-		for (int k = 0; k < i; k++)
-			s -= Li[k] * b[k];
-		b[i] = s / Li[i];
+		b[i] = (b[i] - dot(Li, b, i)) / Li[i];
 	}
+	/* L^T y = b by rows of L: b[i] is final once rows below are applied */
 	for (int i = n - 1; i >= 0; i--) {
-		double s = b[i];
-		for (int k = i + 1; k < n; k++)
-			s -= L[k * n + i] * b[k];
-		b[i] = s / L[i * n + i];
+		const double *Li = L + i * n;
+		double bi = b[i] / Li[i];
+		b[i] = bi;
+		for (int k = 0; k < i; k++)
+			b[k] -= Li[k] * bi;
 	}
 	for (int i = 0; i < n; i++)
 		b[i] *= dscale[i];
@@ -184,7 +200,7 @@ void swl_smooth_free(swl_smooth *s)
 }
 
 /* Pp = F P F^T + Q for one small block */
-static void predict_cov(int ns, const double *F, const double *P, const double *Q, double *Pp)
+static ALWAYS_INLINE void predict_cov(int ns, const double *F, const double *P, const double *Q, double *Pp)
 {
 	double T[NSMAX * NSMAX];
 	for (int r = 0; r < ns; r++)
@@ -203,13 +219,11 @@ static void predict_cov(int ns, const double *F, const double *P, const double *
 		}
 }
 
-int swl_smooth_run(swl_smooth *s, const swl_smooth_params *p, const double *z,
-		   size_t zstride, int n, int mode, double *out, double *var)
+/* The linear run for a state of ns = K + 1; inlined once per order so the
+ * small loops have constant bounds. */
+static ALWAYS_INLINE int lin_run(swl_smooth *s, const swl_smooth_params *p, const double *z,
+				 size_t zstride, int n, int mode, double *out, double *var, const int ns)
 {
-	if (!s || !p || !z || !out || n < 1 || n > s->max_frames || !check_order(p->order) ||
-	    !(p->dt > 0) || !(p->sigma_meas > 0) || !(p->sigma_proc > 0) || zstride < 1)
-		return SWL_ERR_ARG;
-	int ns = p->order + 1;
 	double F[NSMAX * NSMAX], G[NSMAX], Q[NSMAX * NSMAX];
 	swl_smooth_model(p->order, p->dt, F, G);
 	double q2 = p->sigma_proc * p->sigma_proc, R = p->sigma_meas * p->sigma_meas;
@@ -288,6 +302,31 @@ int swl_smooth_run(swl_smooth *s, const swl_smooth_params *p, const double *z,
 		int rc = chol_scaled(L, ns, dsc);
 		if (rc)
 			return rc;
+		if (!var) {
+			/* means only: xs = xf + Pf F^T Pp^-1 (xs' - F xf), one solve */
+			double *xs1 = out + (size_t)(i + 1) * (size_t)ns, *xs = out + (size_t)i * (size_t)ns;
+			double d[NSMAX], ft[NSMAX];
+			for (int r = 0; r < ns; r++) {
+				double v = 0;
+				for (int k = r; k < ns; k++)
+					v += F[r * ns + k] * xfi[k];
+				d[r] = xs1[r] - v;
+			}
+			chol_solve(L, ns, dsc, d);
+			for (int c = 0; c < ns; c++) {
+				double v = 0;
+				for (int r = 0; r <= c; r++)
+					v += F[r * ns + c] * d[r];
+				ft[c] = v;
+			}
+			for (int r = 0; r < ns; r++) {
+				double v = xfi[r];
+				for (int k = 0; k < ns; k++)
+					v += Pfi[r * ns + k] * ft[k];
+				xs[r] = v;
+			}
+			continue;
+		}
 		/* rows of C: C[r,:] = (Pp^-1 (F Pf)[:, r])^T */
 		for (int r = 0; r < ns; r++) {
 			for (int k = 0; k < ns; k++) {
@@ -337,6 +376,20 @@ int swl_smooth_run(swl_smooth *s, const swl_smooth_params *p, const double *z,
 		}
 	}
 	return 0;
+}
+
+int swl_smooth_run(swl_smooth *s, const swl_smooth_params *p, const double *z,
+		   size_t zstride, int n, int mode, double *out, double *var)
+{
+	if (!s || !p || !z || !out || n < 1 || n > s->max_frames || !check_order(p->order) ||
+	    !(p->dt > 0) || !(p->sigma_meas > 0) || !(p->sigma_proc > 0) || zstride < 1)
+		return SWL_ERR_ARG;
+	switch (p->order) {
+	case 1: return lin_run(s, p, z, zstride, n, mode, out, var, 2);
+	case 2: return lin_run(s, p, z, zstride, n, mode, out, var, 3);
+	case 3: return lin_run(s, p, z, zstride, n, mode, out, var, 4);
+	default: return lin_run(s, p, z, zstride, n, mode, out, var, 5);
+	}
 }
 
 /* ---- extended / iterated smoother on a chain ---------------------------- */
@@ -666,28 +719,16 @@ int swl_eks_run(swl_eks *e, const swl_eks_params *p, const double *z,
 				double *PM = e->tmpnJ;
 				for (int r = 0; r < n_st; r++) {
 					const double *pr = Pxq + (size_t)r * (size_t)J;
-					double v = 0;
-					for (int j = 0; j < J; j++)
-						v += pr[j] * b[j];
-					x[r] += v;
+					x[r] += dot(pr, b, J);
 					double *pm = PM + (size_t)r * (size_t)J;
-					for (int c = 0; c < J; c++) {
-						double t = 0;
-						for (int k = 0; k < J; k++)
-							t += pr[k] * Mm[k * J + c];
-						pm[c] = t;
-					}
+					for (int c = 0; c < J; c++)
+						pm[c] = dot(pr, Mm + c * J, J); /* M is symmetric */
 				}
 				for (int r = 0; r < n_st; r++) {
 					const double *pm = PM + (size_t)r * (size_t)J;
 					double *Pr = P + (size_t)r * (size_t)n_st;
-					for (int c = r; c < n_st; c++) {
-						const double *pc = Pxq + (size_t)c * (size_t)J;
-						double t = 0;
-						for (int k = 0; k < J; k++)
-							t += pm[k] * pc[k];
-						Pr[c] -= t;
-					}
+					for (int c = r; c < n_st; c++)
+						Pr[c] -= dot(pm, Pxq + (size_t)c * (size_t)J, J);
 				}
 				for (int r = 0; r < n_st; r++)
 					for (int c = 0; c < r; c++)
@@ -727,11 +768,7 @@ int swl_eks_run(swl_eks *e, const swl_eks_params *p, const double *z,
 					ft[a * ns + c] = v;
 				}
 			for (int r = 0; r < n_st; r++) {
-				const double *Pr = Pfi + (size_t)r * (size_t)n_st;
-				double v = xfi[r];
-				for (int k = 0; k < n_st; k++)
-					v += Pr[k] * ft[k];
-				oi[r] = v;
+				oi[r] = xfi[r] + dot(Pfi + (size_t)r * (size_t)n_st, ft, n_st);
 			}
 		}
 		for (int i = 0; i < n; i++)

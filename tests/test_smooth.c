@@ -187,6 +187,19 @@ static void check_against_dense(int order, int with_gaps)
 		ck_assert_msg(err <= 1e-8 * scale, "K=%d deriv %d: max error %g (scale %g)", order, k, err, scale);
 		ck_assert_msg(verr <= 1e-8 * vscale, "K=%d deriv %d: variance error %g (scale %g)", order, k, verr, vscale);
 	}
+	/* the means-only backward pass (var NULL) gives the same means */
+	double *out2 = malloc(sizeof(double) * N * ns);
+	ck_assert_int_eq(swl_smooth_run(s, &p, z, 1, N, SWL_SMOOTH_RTS, out2, NULL), 0);
+	for (int k = 0; k < ns; k++) {
+		double scale = 0, err = 0;
+		for (int i = 0; i < N; i++) {
+			double ref = dense_state(&d, i, k);
+			scale = fmax(scale, fabs(ref));
+			err = fmax(err, fabs(out2[i * ns + k] - ref));
+		}
+		ck_assert_msg(err <= 1e-8 * scale, "means only, K=%d deriv %d: max error %g (scale %g)", order, k, err, scale);
+	}
+	free(out2);
 	dense_free(&d);
 	/* the filter at frame i equals the batch solution of frames 0..i at i */
 	static const int upto[] = {5, 25, 60};
