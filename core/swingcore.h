@@ -17,5 +17,8 @@
 #include "core/ode.h"
 #include "core/synth.h"
 #include "core/fusion.h"
+#include "core/chain.h"
+#include "core/smooth.h"
+#include "core/smooth_study.h"
 
 #endif
