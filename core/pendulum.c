@@ -473,6 +473,23 @@ static int kink_max(swl_pend *pd, double t, const double *y, double axb)
 	       head_vx(&pd->c->p, y) > 0;
 }
 
+/* After a switch at (t, y) (phase, torque): the max-speed impact at a v_x
+ * kink ends the run (*ended = 1, returns its code); else restart the
+ * integrator and emit the new state (returns 0 or an error/stop code). */
+static int after_switch(swl_pend *pd, swl_pend_result *res, double t, const double *y, double axb,
+			swl_pend_sample_fn fn, void *user, int *ended)
+{
+	*ended = 0;
+	if (kink_max(pd, t, y, axb)) {
+		*ended = 1;
+		return finish_impact(pd, res, t, y, 0.0, fn, user);
+	}
+	int rc = restart(pd, t, y);
+	if (rc < 0)
+		return rc;
+	return emit(pd, fn, user, t, y);
+}
+
 /* The run from (t0, state of `from`) or from the top (from NULL). */
 static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sample *from,
 		    swl_pend_result *res, swl_pend_sample_fn fn, double dt, void *user)
@@ -578,7 +595,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 
 	int one_step = fn && dt == 0;
 	double tout = fn && dt > 0 ? dt : c->t_max;
-	int found[N_ROOTS];
+	int found[N_ROOTS], ended;
 	for (;;) {
 		int r = swl_ode_advance(pd->ode, fmin(tout, c->t_max), one_step, &t, y, found);
 		if (r < 0)
@@ -650,11 +667,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 				res->onset_t = t;
 				res->onset_th1 = y[0];
 			}
-			if (kink_max(pd, t, y, axb))
-				return finish_impact(pd, res, t, y, 0.0, fn, user);
-			if ((rc = restart(pd, t, y)) < 0)
-				return rc;
-			if ((rc = emit(pd, fn, user, t, y)) != 0)
+			if ((rc = after_switch(pd, res, t, y, axb, fn, user, &ended)) != 0 || ended)
 				return rc;
 			continue;
 		}
@@ -663,11 +676,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			torque_start(pd, y[0]);
 			res->onset_t = t;
 			res->onset_th1 = y[0];
-			if (kink_max(pd, t, y, axb))
-				return finish_impact(pd, res, t, y, 0.0, fn, user);
-			if ((rc = restart(pd, t, y)) < 0)
-				return rc;
-			if ((rc = emit(pd, fn, user, t, y)) != 0)
+			if ((rc = after_switch(pd, res, t, y, axb, fn, user, &ended)) != 0 || ended)
 				return rc;
 			continue;
 		}
@@ -677,11 +686,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			pd->offset_pending = 0;
 			res->offset_t = t;
 			res->offset_th1 = y[0];
-			if (kink_max(pd, t, y, axb))
-				return finish_impact(pd, res, t, y, 0.0, fn, user);
-			if ((rc = restart(pd, t, y)) < 0)
-				return rc;
-			if ((rc = emit(pd, fn, user, t, y)) != 0)
+			if ((rc = after_switch(pd, res, t, y, axb, fn, user, &ended)) != 0 || ended)
 				return rc;
 			continue;
 		}
