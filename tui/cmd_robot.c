@@ -1,0 +1,450 @@
+/*
+ * swinglab simulate robot: the two-link swing robot of chapter 5
+ * (core/robot.h): the energy controller up to the impact root, the
+ * braking controller after it, the torques against the motor's limits,
+ * and (beyond the thesis) --tune, the per-speed search for controller
+ * parameters that put the impact posture at theta1 = theta2 = 0.
+ * Options and JSON keys: shared/spec/cli.md.
+ *
+ * --finish2 is the RELATIVE wrist angle at the finish (theta2f, 125 deg by
+ * default, as cli.md says); the thesis' eta2f = 340 deg is the absolute
+ * club angle theta1f + theta2f = 215 + 125, printed as
+ * finish_eta2_target_deg.
+ */
+#include <config.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/error.h"
+#include "core/robot.h"
+#include "tui/json.h"
+#include "tui/opts.h"
+#include "tui/simulate.h"
+
+#define CMD "simulate robot"
+#define DEG (M_PI / 180.0)
+/* The thesis' case: E* = 240 (it says 25 m/s, which needs L1 + L2 = 1.141 m). */
+#define THESIS_ENERGY 240.0
+
+static void usage(FILE *fp)
+{
+	swl_robot_params d;
+	swl_robot_params_default(&d);
+	fprintf(fp,
+		"usage: swinglab simulate robot [OPTIONS] [--json] [--csv FILE]\n"
+		"       swinglab simulate robot --tune [--speed MPS] [OPTIONS] [--json]\n"
+		"\n"
+		"Two-link swing robot of chapter 5: the shoulder motor (51:1 gearhead, output\n"
+		"torque saturated at the intermittent limit) and the wrist torque run the energy\n"
+		"controller (eqs 5.3-5.14) from the start posture until the impact posture\n"
+		"(theta = theta1 + a(theta2) rising through 0, a CVODE root), then the braking\n"
+		"controller (eqs 5.15-5.17) toward the finish angles until --duration.\n"
+		"\n"
+		"target:\n"
+		"  --speed MPS        head speed at impact; E* = v^2 / (2 (L1+L2)^2) (eq 5.11)\n"
+		"  --energy E         target pseudo-energy E* directly, rad^2/s^2 (default %g: the\n"
+		"                     thesis' case; with 0.4 + 0.5 m it means %.2f m/s, the thesis'\n"
+		"                     25 m/s needs L1 + L2 = 1.141 m)\n"
+		"links (Table 5.1 is unreadable: the defaults are chosen, see README):\n"
+		"  --l1 --l2 M        arm and club link lengths (%g, %g)\n"
+		"  --m1 --m2 KG       link masses (%g, %g)\n"
+		"  --r1 --r2 M        centres of mass from the shoulder / the wrist (%g, %g)\n"
+		"  --i1 --i2 KG_M2    inertias about the centres of mass (%g, %g)\n"
+		"  --motor-inertia KG_M2  rotor + gearhead inertia at the output (%.4g: the gearhead's\n"
+		"                     88 g cm^2 times 51^2; the rotor's is not legible)\n"
+		"  --plane DEG        tilt phi of the frame's swing plane from horizontal (Figure 5.1):\n"
+		"                     90 vertical, 0 horizontal; in-plane gravity g sin(phi) (%g)\n"
+		"  --tau-max NM       intermittent output torque = saturation (%g)\n"
+		"  --tau-cont NM      continuous output torque, compared with the RMS (%g)\n"
+		"  --wrist-stop DEG   cocking stop, theta2 >= DEG (%g)\n"
+		"  --wrist-stop-hi DEG  the other stop, theta2 <= DEG (%g)\n"
+		"energy controller (thesis gains):\n"
+		"  --omega W          target oscillator frequency, rad/s (%g)\n"
+		"  --ke KE            energy gain Ke (%g)\n"
+		"  --kh KH            shoulder gain Kh of eq 5.13 (%g)\n"
+		"  --wrist-speed0 RAD_S  initial wrist speed that breaks the equilibrium (%g)\n"
+		"  --theta1-0 DEG --theta2-0 DEG  start posture (0, 0)\n"
+		"  --passive-wrist    tau2 = 0: refused (eqs 5.12-5.14 need the wrist torque), exit 1\n"
+		"braking controller (per unit inertia, on the absolute angles):\n"
+		"  --kp1 --kd1 --kp2 --kd2  gains (%g, %g, %g, %g)\n"
+		"  --finish1 DEG      arm finish angle theta1f = eta1f (%g)\n"
+		"  --finish2 DEG      wrist finish angle theta2f, RELATIVE to the arm (%g); the\n"
+		"                     thesis' eta2f = 340 deg is the absolute theta1f + theta2f\n"
+		"run:\n"
+		"  --duration S       simulated time (%g)\n"
+		"  --rtol R           CVODE relative tolerance (%g; absolute is R / 100)\n"
+		"  --dt S             time-history step of --csv (%g)\n"
+		"  --csv FILE         time history: t_s,phase,event,theta1_deg,theta2_deg,dtheta1_rad_s,\n"
+		"                     dtheta2_rad_s,theta_deg,dtheta_rad_s,energy,tau1_cmd_nm,tau1_nm,\n"
+		"                     tau2_nm,tau_stop_nm,vx_mps,vy_mps,residual\n"
+		"  --json             one JSON object (keys: shared/spec/cli.md, plus more)\n"
+		"tuning (beyond the thesis):\n"
+		"  --tune             search w, Ke, Kh and the start cock theta2_0 (theta1_0 = -a(theta2_0))\n"
+		"                     by Nelder-Mead with restarts so that theta1 = theta2 = 0 within\n"
+		"                     --tune-tol at the requested speed (within --tune-speed-tol);\n"
+		"                     with --speed that speed, else a table for 15, 20, 25, 30 m/s\n"
+		"  --tune-tol DEG     posture tolerance (0.5)\n"
+		"  --tune-speed-tol MPS  head-speed tolerance (0.1)\n"
+		"  --tune-evals N     simulations per speed at most (1000)\n",
+		THESIS_ENERGY, (d.l1 + d.l2) * sqrt(2 * THESIS_ENERGY), d.l1, d.l2, d.m1, d.m2, d.r1,
+		d.r2, d.i1, d.i2, d.motor_inertia, d.plane_deg, d.tau1_max, d.tau1_cont,
+		d.wrist_stop_deg, d.wrist_stop_hi_deg, d.omega, d.ke, d.kh, d.wrist_speed0, d.kp1,
+		d.kd1, d.kp2, d.kd2, d.finish1_deg, d.finish2_deg, d.duration, d.rtol, d.sample_dt);
+}
+
+static int usage_error(void)
+{
+	fprintf(stderr, "\n");
+	usage(stderr);
+	return 2;
+}
+
+typedef struct num_opt {
+	const char *name;
+	double *dst;
+	double lo, hi;
+	int open; /* bounds exclusive */
+} num_opt;
+
+typedef struct csv_out {
+	FILE *fp;
+} csv_out;
+
+static void csv_sample(const swl_robot_sample *s, void *user)
+{
+	csv_out *c = user;
+	fprintf(c->fp, "%.6f,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,",
+		s->t, s->phase == SWL_ROBOT_PHASE_ENERGY ? "energy" : "brake", s->event,
+		s->th1 / DEG, s->th2 / DEG, s->dth1, s->dth2, s->theta / DEG, s->dtheta, s->energy,
+		s->tau1_cmd, s->tau1, s->tau2, s->tau_stop, s->vx, s->vy);
+	if (isfinite(s->residual))
+		fprintf(c->fp, "%.3g\n", s->residual);
+	else
+		fputc('\n', c->fp);
+}
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int run_single(const swl_robot_params *p, double speed, int json, const char *csv)
+{
+	csv_out co = {NULL};
+	if (csv) {
+		co.fp = fopen(csv, "w");
+		if (!co.fp) {
+			fprintf(stderr, "swinglab " CMD ": %s: %s\n", csv, strerror(errno));
+			return 1;
+		}
+		fprintf(co.fp, "t_s,phase,event,theta1_deg,theta2_deg,dtheta1_rad_s,dtheta2_rad_s,theta_deg,"
+			       "dtheta_rad_s,energy,tau1_cmd_nm,tau1_nm,tau2_nm,tau_stop_nm,vx_mps,vy_mps,residual\n");
+	}
+	swl_robot_result r;
+	int rc = swl_robot_run(p, co.fp ? csv_sample : NULL, &co, &r);
+	if (co.fp) {
+		int bad = ferror(co.fp);
+		if (fclose(co.fp) != 0 || bad) {
+			fprintf(stderr, "swinglab " CMD ": %s: write failed\n", csv);
+			return 1;
+		}
+	}
+	if (rc < 0) {
+		fprintf(stderr, "swinglab " CMD ": %s\n", r.error[0] ? r.error : swl_strerror(rc));
+		return 1;
+	}
+	double v_ideal = swl_robot_speed_for_energy(p, p->energy_target);
+	double eta2f = p->finish1_deg + p->finish2_deg;
+	if (json) {
+		json_out j;
+		json_init(&j, stdout, 1);
+		json_obj_begin(&j, NULL);
+		json_num(&j, "energy_target", r.energy_target);
+		json_num(&j, "energy_at_impact", r.energy_at_impact);
+		json_num(&j, "impact_time_s", r.impact_time);
+		json_num(&j, "top_to_impact_s", r.top_to_impact);
+		json_num(&j, "head_speed_mps", r.head_speed);
+		json_num(&j, "head_speed_x_mps", r.head_vx);
+		json_num(&j, "theta1_impact_deg", r.th1_impact / DEG);
+		json_num(&j, "theta2_impact_deg", r.th2_impact / DEG);
+		json_num(&j, "peak_tau1_nm", r.peak_tau1);
+		json_num(&j, "peak_tau2_nm", r.peak_tau2);
+		json_num(&j, "finish_theta1_deg", r.finish_th1 / DEG);
+		json_num(&j, "finish_theta2_deg", r.finish_th2 / DEG);
+		/* more than the contract */
+		json_num(&j, "speed_target_mps", speed > 0 ? speed : v_ideal);
+		json_num(&j, "l1_m", p->l1);
+		json_num(&j, "l2_m", p->l2);
+		json_num(&j, "head_speed_y_mps", r.head_vy);
+		json_num(&j, "theta_impact_rad", r.theta_impact);
+		json_num(&j, "top_time_s", r.top_time);
+		json_num(&j, "theta_top_deg", r.theta_top / DEG);
+		json_num(&j, "theta1_top_deg", r.th1_top / DEG);
+		json_num(&j, "theta2_top_deg", r.th2_top / DEG);
+		json_num(&j, "peak_tau1_requested_nm", r.peak_tau1_cmd);
+		json_num(&j, "tau1_limit_nm", p->tau1_max);
+		json_num(&j, "tau1_continuous_nm", p->tau1_cont);
+		json_num(&j, "rms_tau1_nm", r.rms_tau1);
+		json_bool(&j, "saturated", r.saturated);
+		json_num(&j, "saturated_s", r.saturated_time);
+		json_num(&j, "peak_motor_torque_nm", r.peak_tau1_cmd / p->gear_ratio);
+		json_obj_begin(&j, "energy_phase");
+		json_num(&j, "peak_tau1_requested_nm", r.phase_peak_tau1_cmd[0]);
+		json_num(&j, "peak_tau1_nm", r.phase_peak_tau1[0]);
+		json_num(&j, "peak_tau2_nm", r.phase_peak_tau2[0]);
+		json_num(&j, "max_target_residual", r.max_residual);
+		json_obj_end(&j);
+		json_obj_begin(&j, "brake_phase");
+		json_num(&j, "peak_tau1_requested_nm", r.phase_peak_tau1_cmd[1]);
+		json_num(&j, "peak_tau1_nm", r.phase_peak_tau1[1]);
+		json_num(&j, "peak_tau2_nm", r.phase_peak_tau2[1]);
+		json_obj_end(&j);
+		json_num(&j, "finish_eta2_deg", (r.finish_th1 + r.finish_th2) / DEG);
+		json_num(&j, "finish_theta1_target_deg", p->finish1_deg);
+		json_num(&j, "finish_theta2_target_deg", p->finish2_deg);
+		json_num(&j, "finish_eta2_target_deg", eta2f);
+		json_num(&j, "finish_dtheta1_rad_s", r.finish_dth1);
+		json_num(&j, "finish_dtheta2_rad_s", r.finish_dth2);
+		json_int(&j, "wrist_stop_contacts", r.stop_contacts);
+		json_int(&j, "steps", r.steps);
+		json_obj_end(&j);
+		json_finish(&j);
+		return 0;
+	}
+	printf("target:   E* = %.4g rad^2/s^2 (head speed %.3f m/s with L1 + L2 = %.3f m)\n",
+	       r.energy_target, speed > 0 ? speed : v_ideal, p->l1 + p->l2);
+	printf("top:      t = %.4f s, theta = %.2f deg (theta1 %.2f, theta2 %.2f deg)\n", r.top_time,
+	       r.theta_top / DEG, r.th1_top / DEG, r.th2_top / DEG);
+	printf("impact:   t = %.4f s (%.4f s after the top), E = %.4g (%.2f%% of E*)\n", r.impact_time,
+	       r.top_to_impact, r.energy_at_impact, 100 * r.energy_at_impact / r.energy_target);
+	printf("          theta1 = %.3f deg, theta2 = %.3f deg\n", r.th1_impact / DEG, r.th2_impact / DEG);
+	printf("          head speed %.3f m/s (x %.3f, y %.3f)\n", r.head_speed, r.head_vx, r.head_vy);
+	printf("torques:  tau1 peak %.2f N m requested, %.2f applied (limit %.0f, continuous %.0f,\n"
+	       "          RMS %.2f); tau2 peak %.2f N m; %s\n",
+	       r.peak_tau1_cmd, r.peak_tau1, p->tau1_max, p->tau1_cont, r.rms_tau1, r.peak_tau2,
+	       r.saturated ? "SATURATED" : "no saturation");
+	if (r.saturated)
+		printf("          saturated for %.4f s\n", r.saturated_time);
+	printf("          energy phase: tau1 %.2f, tau2 %.2f; brake: tau1 %.2f requested, tau2 %.2f\n",
+	       r.phase_peak_tau1_cmd[0], r.phase_peak_tau2[0], r.phase_peak_tau1_cmd[1], r.phase_peak_tau2[1]);
+	printf("finish:   t = %.3f s: theta1 = %.2f deg, theta2 = %.2f deg (targets %.1f, %.1f;\n"
+	       "          absolute club angle %.2f deg, target %.1f)\n",
+	       r.end_time, r.finish_th1 / DEG, r.finish_th2 / DEG, p->finish1_deg, p->finish2_deg,
+	       (r.finish_th1 + r.finish_th2) / DEG, eta2f);
+	if (r.stop_contacts)
+		printf("wrist:    hit its stops %d times (the target dynamics are lost while in contact)\n",
+		       r.stop_contacts);
+	return 0;
+}
+
+static int run_tune(const swl_robot_params *p, double speed, const swl_robot_tune_opts *o, int json)
+{
+	static const double table[] = {15, 20, 25, 30};
+	const double *speeds = speed > 0 ? &speed : table;
+	size_t n = speed > 0 ? 1 : sizeof table / sizeof table[0];
+	json_out j;
+	if (json) {
+		json_init(&j, stdout, 1);
+		json_obj_begin(&j, NULL);
+		json_num(&j, "posture_tol_deg", o->posture_tol_deg);
+		json_num(&j, "speed_tol_mps", o->speed_tol);
+		json_arr_begin(&j, "tune");
+	} else {
+		printf("# tuned so that theta1 = theta2 = 0 within %.2f deg at the speed within %.2f m/s;\n"
+		       "# start posture theta1_0 = -a(theta2_0), wrist speed %.3g rad/s; L1 + L2 = %.3f m\n",
+		       o->posture_tol_deg, o->speed_tol, p->wrist_speed0, p->l1 + p->l2);
+		printf("%8s %8s %9s %8s %9s %9s %9s %9s %9s %8s %8s %8s %8s %6s %7s %s\n", "v_mps",
+		       "omega", "ke", "kh", "th1_0", "th2_0", "th1_imp", "th2_imp", "v_imp", "t_imp",
+		       "top_imp", "tau1pk", "tau2pk", "evals", "sec", "ok");
+	}
+	int all_ok = 1;
+	double total = 0;
+	for (size_t i = 0; i < n; i++) {
+		swl_robot_tune_result r;
+		double t0 = now_s();
+		int rc = swl_robot_tune(p, speeds[i], o, &r);
+		double dt = now_s() - t0;
+		total += dt;
+		if (rc < 0) {
+			fprintf(stderr, "swinglab " CMD ": --tune at %g m/s: %s\n", speeds[i], swl_strerror(rc));
+			return 1;
+		}
+		all_ok &= r.ok;
+		if (json) {
+			json_obj_begin(&j, NULL);
+			json_num(&j, "speed_mps", r.speed);
+			json_num(&j, "energy_target", r.energy_cmd);
+			json_num(&j, "omega", r.omega);
+			json_num(&j, "ke", r.ke);
+			json_num(&j, "kh", r.kh);
+			json_num(&j, "theta1_0_deg", r.theta1_0_deg);
+			json_num(&j, "theta2_0_deg", r.theta2_0_deg);
+			json_num(&j, "wrist_speed0", r.wrist_speed0);
+			json_num(&j, "theta1_impact_deg", r.th1_impact_deg);
+			json_num(&j, "theta2_impact_deg", r.th2_impact_deg);
+			json_num(&j, "head_speed_mps", r.head_speed);
+			json_num(&j, "impact_time_s", r.impact_time);
+			json_num(&j, "top_to_impact_s", r.top_to_impact);
+			json_num(&j, "peak_tau1_nm", r.peak_tau1);
+			json_num(&j, "peak_tau2_nm", r.peak_tau2);
+			json_int(&j, "evals", r.evals);
+			json_num(&j, "seconds", dt);
+			json_bool(&j, "ok", r.ok);
+			json_obj_end(&j);
+		} else {
+			printf("%8.2f %8.4f %9.5f %8.4f %9.3f %9.3f %9.3f %9.3f %9.3f %8.4f %8.4f %8.2f %8.2f %6d %7.2f %s\n",
+			       r.speed, r.omega, r.ke, r.kh, r.theta1_0_deg, r.theta2_0_deg, r.th1_impact_deg,
+			       r.th2_impact_deg, r.head_speed, r.impact_time, r.top_to_impact, r.peak_tau1,
+			       r.peak_tau2, r.evals, dt, r.ok ? "yes" : "NO");
+		}
+	}
+	if (json) {
+		json_arr_end(&j);
+		json_num(&j, "seconds_total", total);
+		json_bool(&j, "all_ok", all_ok);
+		json_obj_end(&j);
+		json_finish(&j);
+	} else {
+		printf("# %.2f s in all\n", total);
+	}
+	return 0;
+}
+
+int cmd_simulate_robot(int argc, char **argv)
+{
+	swl_robot_params p;
+	swl_robot_params_default(&p);
+	p.energy_target = THESIS_ENERGY;
+	swl_robot_tune_opts to;
+	swl_robot_tune_opts_default(&to);
+	to.max_evals = 1000;
+	int json = 0, tune = 0, passive = 0;
+	const char *csv = NULL;
+	double speed = -1, energy = -1, evals = to.max_evals;
+	const num_opt nums[] = {
+		{"--speed", &speed, 0, 200, 1},
+		{"--energy", &energy, 0, 1e6, 1},
+		{"--l1", &p.l1, 0, 10, 1},
+		{"--l2", &p.l2, 0, 10, 1},
+		{"--m1", &p.m1, 0, 1e3, 1},
+		{"--m2", &p.m2, 0, 1e3, 1},
+		{"--r1", &p.r1, 0, 10, 0},
+		{"--r2", &p.r2, 0, 10, 0},
+		{"--i1", &p.i1, 0, 1e3, 0},
+		{"--i2", &p.i2, 0, 1e3, 0},
+		{"--motor-inertia", &p.motor_inertia, 0, 1e3, 0},
+		{"--plane", &p.plane_deg, 0, 90, 0},
+		{"--tau-max", &p.tau1_max, 0, 1e5, 1},
+		{"--tau-cont", &p.tau1_cont, 0, 1e5, 1},
+		{"--wrist-stop", &p.wrist_stop_deg, -175, 0, 1},
+		{"--wrist-stop-hi", &p.wrist_stop_hi_deg, 0, 175, 1},
+		{"--omega", &p.omega, 0, 1e3, 1},
+		{"--ke", &p.ke, 0, 1e3, 0},
+		{"--kh", &p.kh, 0, 1e4, 0},
+		{"--kp1", &p.kp1, 0, 1e5, 0},
+		{"--kd1", &p.kd1, 0, 1e5, 0},
+		{"--kp2", &p.kp2, 0, 1e5, 0},
+		{"--kd2", &p.kd2, 0, 1e5, 0},
+		{"--wrist-speed0", &p.wrist_speed0, -100, 100, 0},
+		{"--theta1-0", &p.theta1_0_deg, -360, 360, 0},
+		{"--theta2-0", &p.theta2_0_deg, -175, 175, 1},
+		{"--finish1", &p.finish1_deg, -720, 720, 0},
+		{"--finish2", &p.finish2_deg, -175, 175, 0},
+		{"--duration", &p.duration, 0, 60, 1},
+		{"--rtol", &p.rtol, 1e-13, 1e-3, 0},
+		{"--dt", &p.sample_dt, 1e-5, 1, 0},
+		{"--tune-tol", &to.posture_tol_deg, 0, 45, 1},
+		{"--tune-speed-tol", &to.speed_tol, 0, 10, 1},
+		{"--tune-evals", &evals, 10, 1e6, 0},
+	};
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+			usage(stdout);
+			return 0;
+		}
+		if (strcmp(a, "--json") == 0) {
+			json = 1;
+			continue;
+		}
+		if (strcmp(a, "--tune") == 0) {
+			tune = 1;
+			continue;
+		}
+		if (strcmp(a, "--passive-wrist") == 0) {
+			passive = 1;
+			continue;
+		}
+		if (i + 1 >= argc) {
+			opts_usage_error(CMD, "unknown option or missing value: '%s'", a);
+			return usage_error();
+		}
+		const char *v = argv[i + 1];
+		int done = 0;
+		for (size_t k = 0; k < sizeof nums / sizeof nums[0]; k++) {
+			if (strcmp(a, nums[k].name) != 0)
+				continue;
+			int r = nums[k].open ? opts_double_open(CMD, a, v, nums[k].lo, nums[k].hi, nums[k].dst)
+					     : opts_double(CMD, a, v, nums[k].lo, nums[k].hi, nums[k].dst);
+			if (r < 0)
+				return usage_error();
+			done = 1;
+			break;
+		}
+		if (done) {
+			i++;
+			continue;
+		}
+		if (strcmp(a, "--csv") == 0) {
+			csv = v;
+			i++;
+			continue;
+		}
+		opts_usage_error(CMD, "unknown option '%s'", a);
+		return usage_error();
+	}
+	if (speed > 0 && energy > 0) {
+		opts_usage_error(CMD, "--speed and --energy both set the target: give one");
+		return usage_error();
+	}
+	if (tune && energy > 0) {
+		opts_usage_error(CMD, "--tune works on head speeds: use --speed, not --energy");
+		return usage_error();
+	}
+	if (tune && csv) {
+		opts_usage_error(CMD, "--csv is for one simulation, not --tune");
+		return usage_error();
+	}
+	if (evals != floor(evals)) {
+		opts_usage_error(CMD, "--tune-evals: %g is not an integer", evals);
+		return usage_error();
+	}
+	to.max_evals = (int)evals;
+	p.atol = p.rtol / 100;
+	if (speed > 0)
+		p.energy_target = swl_robot_energy_for_speed(&p, speed);
+	else if (energy > 0)
+		p.energy_target = energy;
+	p.passive_wrist = passive;
+	char msg[320];
+	int rc = swl_robot_check(&p, msg, sizeof msg);
+	if (rc == SWL_ERR_UNSUPP) {
+		/* the job cannot be done: exit 1, nothing on stdout */
+		fprintf(stderr, "swinglab " CMD ": --passive-wrist: %s\n", msg);
+		return 1;
+	}
+	if (rc < 0) {
+		opts_usage_error(CMD, "%s", msg);
+		return usage_error();
+	}
+	if (tune)
+		return run_tune(&p, speed, &to, json);
+	return run_single(&p, speed, json, csv);
+}
