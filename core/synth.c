@@ -189,18 +189,18 @@ static double vonmises(double p, double c, double k)
 	return exp(k * (cos(2 * M_PI * (p - c)) - 1.0));
 }
 
-/* Hip flexion, knee flexion, ankle dorsiflexion (deg) at cycle fraction p
- * (0 = initial contact of this leg), amplitude scale amp. Shapes after the
- * normative sagittal curves (Perry): hip +23 at contact, -12 near 50 %,
- * +28 in terminal swing; knee 18 in loading response, 60 in initial swing;
- * ankle plantar flexion after contact, dorsiflexion in terminal stance,
- * push-off plantar flexion at pre-swing. */
-static void gait_angles(double p, double amp, double *hip, double *knee, double *ankle)
+/* Hip flexion, knee flexion (deg) and foot pitch (deg, toe up +) at cycle
+ * fraction p (0 = initial contact of this leg), amplitude scale amp.
+ * Shapes after the normative sagittal curves (Perry): hip +23 at
+ * contact, -12 near 50 %, +28 in terminal swing; knee 18 in loading
+ * response, 60 in initial swing. The foot lands heel first (toe up 15),
+ * is flat from 10 % to 40 % (mid stance: no foot rotation), rises onto the
+ * toe to push off (-45 at 60 %) and swings back to toe-up. */
+static void gait_angles(double p, double amp, double *hip, double *knee, double *foot)
 {
 	*hip = 9 + amp * (21 * cos(2 * M_PI * (p - 0.9)) + 4 * cos(4 * M_PI * (p - 0.2)));
 	*knee = 4 + amp * (14 * vonmises(p, 0.14, 14) + 56 * vonmises(p, 0.72, 5));
-	*ankle = 2 + amp * (-6 * vonmises(p, 0.06, 30) + 10 * vonmises(p, 0.42, 10)
-			    - 20 * vonmises(p, 0.62, 25));
+	*foot = amp * (15 * vonmises(p, 0.97, 45) - 45 * vonmises(p, 0.6, 25));
 }
 
 /* Smooth ramp 0..1 (quintic smoothstep) and its integral. */
@@ -244,17 +244,16 @@ static void walk_pose(const swl_synth *s, int seg, double t, swl_quat *q, swl_ve
 	int trail = seg == SEG_THIGH_T || seg == SEG_SHANK_T || seg == SEG_FOOT_T;
 	double ph = cyc + (trail ? 0.0 : 0.5);
 	ph -= floor(ph);
-	double hip, knee, ankle;
-	gait_angles(ph, amp, &hip, &knee, &ankle);
+	double hip, knee, foot;
+	gait_angles(ph, amp, &hip, &knee, &foot);
 	/* With frac = 0 the walker stands: angles return to neutral. */
 	hip = (hip - 9) + 9 * frac;
 	knee = (knee - 4) + 4 * frac;
-	ankle = (ankle - 2) + 2 * frac;
 	double side = trail ? HIP_X : -HIP_X;
 	swl_vec3 H = swl_vec3_add(P, swl_vec3_make(side * 0.9, 0, -HIP_DOWN));
 	swl_quat qt = qaxis(1, 0, 0, hip * DEG);
 	swl_quat qs = qaxis(1, 0, 0, (hip - knee) * DEG);
-	swl_quat qf = qaxis(1, 0, 0, (hip - knee + ankle) * DEG);
+	swl_quat qf = qaxis(1, 0, 0, foot * DEG);
 	swl_vec3 K = swl_vec3_add(H, swl_quat_rotate(qt, swl_vec3_make(0, 0, -THIGH_LEN)));
 	swl_vec3 A = swl_vec3_add(K, swl_quat_rotate(qs, swl_vec3_make(0, 0, -SHANK_LEN)));
 	switch (seg) {
@@ -1292,17 +1291,28 @@ static void shock(const swl_synth *s, const node_state *n, double t, swl_vec3 *a
 	}
 }
 
-static double apply_axis(double v, double fs, double lsb, unsigned err, int *sat)
+/* Clip to the 16-bit range of the part (counts -32768..32767 of fs/32768,
+ * as the node protocol sends them) and flag, then quantise to counts. */
+static double apply_axis(double v, double fs, unsigned err, int *sat)
 {
+	double lsb = fs / 32768.0;
 	*sat = 0;
-	if ((err & SWL_SYNTH_ERR_SAT) && fabs(v) >= fs) {
-		*sat = 1;
-		return v > 0 ? fs : -fs;
+	if (err & SWL_SYNTH_ERR_SAT) {
+		if (v >= 32767.0 * lsb) {
+			*sat = 1;
+			return 32767.0 * lsb;
+		}
+		if (v <= -32768.0 * lsb) {
+			*sat = 1;
+			return -32768.0 * lsb;
+		}
 	}
 	if (err & SWL_SYNTH_ERR_QUANT) {
 		double c = nearbyint(v / lsb);
-		if (c > 32768) c = 32768;
-		if (c < -32768) c = -32768;
+		if (c > 32767)
+			c = 32767;
+		if (c < -32768)
+			c = -32768;
 		return c * lsb;
 	}
 	return v;
@@ -1380,14 +1390,14 @@ static void make_sample(swl_synth *s, int i, long k, swl_sample *out, swl_quat *
 	out->node = (uint8_t)(i + 1);
 	for (int a = 0; a < 3; a++) {
 		int sat;
-		out->gyro[a] = apply_axis(gv[a], gfs, gfs / 32768.0, err, &sat);
+		out->gyro[a] = apply_axis(gv[a], gfs, err, &sat);
 		if (sat)
 			out->flags |= SWL_FLAG_GYRO_SAT(a);
-		out->acc[a] = apply_axis(av[a], afs, afs / 32768.0, err, &sat);
+		out->acc[a] = apply_axis(av[a], afs, err, &sat);
 		if (sat)
 			out->flags |= SWL_FLAG_ACC_SAT(a);
-		/* Magnetometer: 0.15 uT counts (AK8963-like), +-4900 uT. */
-		out->mag[a] = apply_axis(mv[a], 4900.0, 0.15, err, &sat);
+		/* Magnetometer: +-4915 uT in 0.15 uT counts (AK8963-like). */
+		out->mag[a] = apply_axis(mv[a], 0.15 * 32768.0, err, &sat);
 	}
 	if (!p->has_mag) {
 		out->flags |= SWL_FLAG_MAG_MISSING;

@@ -310,15 +310,16 @@ START_TEST(saturation_where_rate_exceeds_range)
 	swl_synth_params q;
 	params(&q, SWL_SYNTH_MID, 100, SWL_SYNTH_ANTIALIAS);
 	swl_synth *ref = make(&q);
-	double ti = event_time(s, "impact", 0), fs = p.gyro_range_dps * DEG;
+	double ti = event_time(s, "impact", 0), lsb = p.gyro_range_dps * DEG / 32768;
+	double hi = 32767 * lsb, lo = -32768 * lsb; /* the part's 16-bit range */
 	swl_sample a, b;
 	int flagged = 0;
 	while (swl_synth_next(s, &a, NULL) == 1 && swl_synth_next(ref, &b, NULL) == 1) {
 		for (int ax = 0; ax < 3; ax++) {
 			int sat = (a.flags & SWL_FLAG_GYRO_SAT(ax)) != 0;
-			ck_assert_int_eq(sat, fabs(b.gyro[ax]) >= fs);
+			ck_assert_int_eq(sat, b.gyro[ax] >= hi || b.gyro[ax] <= lo);
 			if (sat) {
-				ck_assert_double_eq(fabs(a.gyro[ax]), fs);
+				ck_assert(a.gyro[ax] == hi || a.gyro[ax] == lo);
 				ck_assert_double_lt(fabs(a.t - ti), 0.06);
 				flagged += a.node == 5;
 			} else {
