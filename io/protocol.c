@@ -446,6 +446,7 @@ struct protocol_stream {
 	size_t size;
 	size_t head; /* first unparsed byte */
 	size_t tail; /* one past the last byte fed */
+	int ended;   /* protocol_stream_end(): incomplete starts are garbage */
 	protocol_counters c;
 	protocol_node *nodes[256];
 	protocol_node node_store[SWL_MAX_NODES];
@@ -488,8 +489,20 @@ size_t protocol_stream_feed(protocol_stream *ps, const uint8_t *p, size_t n)
 		n = room;
 	memcpy(ps->buf + ps->tail, p, n);
 	ps->tail += n;
+	if (n)
+		ps->ended = 0;
 	ps->c.bytes += n;
 	return n;
+}
+
+size_t protocol_stream_room(const protocol_stream *ps)
+{
+	return ps->size - (ps->tail - ps->head);
+}
+
+void protocol_stream_end(protocol_stream *ps)
+{
+	ps->ended = 1;
 }
 
 void protocol_stream_reset_bytes(protocol_stream *ps)
@@ -562,9 +575,17 @@ int protocol_stream_next(protocol_stream *ps, protocol_event *ev)
 		size_t used = 0;
 		int r = protocol_parse(ps->buf + ps->head, ps->tail - ps->head, &m, &used);
 		if (r == PROTOCOL_NEED_MORE) {
-			if (ps->head == ps->tail)
+			if (ps->head == ps->tail) {
 				ps->head = ps->tail = 0;
-			return 0;
+				return 0;
+			}
+			if (!ps->ended)
+				return 0;
+			/* Nothing will complete this start: one byte of garbage,
+			 * then rescan (a frame may begin inside it). */
+			r = PROTOCOL_INVALID;
+			used = 1;
+			m.error = PROTOCOL_ERR_GARBAGE;
 		}
 		ps->head += used;
 		if (r == PROTOCOL_INVALID) {

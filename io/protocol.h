@@ -184,6 +184,9 @@ void protocol_stream_free(protocol_stream *ps);
  * then feed the rest). Never allocates. */
 size_t protocol_stream_feed(protocol_stream *ps, const uint8_t *p, size_t n);
 
+/* How many bytes protocol_stream_feed() would take now. */
+size_t protocol_stream_room(const protocol_stream *ps);
+
 /* Parse what the ring holds. Returns 1 with *ev filled for each sample,
  * INFO, STATUS or unknown frame decoded (counters and node state updated),
  * 0 when it needs more bytes. Invalid bytes are skipped and counted
@@ -193,6 +196,12 @@ int protocol_stream_next(protocol_stream *ps, protocol_event *ev);
 /* Counters and node state (NULL for a node never seen). */
 const protocol_counters *protocol_stream_counters(const protocol_stream *ps);
 const protocol_node *protocol_stream_node(const protocol_stream *ps, uint8_t id);
+
+/* The byte stream ended (port closed): no more bytes can complete the
+ * frame or line that the pending bytes begin, so from now on
+ * protocol_stream_next() skips an incomplete start as garbage and goes on
+ * parsing after it. Feeding again ends this mode. */
+void protocol_stream_end(protocol_stream *ps);
 
 /* Drop the pending bytes (after a port reconnect: a partial frame of the
  * old connection must not be glued to the new one; they count as garbage).

@@ -420,6 +420,35 @@ START_TEST(oversized_len_resync)
 }
 END_TEST
 
+/* An oversized len at the end of a stream hides the frames after it until
+ * 260 bytes have arrived; when the port closes they are recovered. */
+START_TEST(stream_end_recovers_tail)
+{
+	bytes b = {0};
+	put_sample(&b, 1, 0, 0, 0);
+	size_t at = b.n;
+	put_sample(&b, 1, 1, 0, 1);
+	b.p[at + 2] = 255;
+	put_sample(&b, 1, 2, 0, 2);
+	put_sample(&b, 1, 3, 0, 3);
+	put_str(&b, "$IMU,1,10"); /* and a line cut off by the close */
+	protocol_stream *ps;
+	run *r = run_new(&b, b.n, &ps);
+	ck_assert_int_eq(r->n_samples, 1);
+	protocol_stream_end(ps);
+	protocol_event ev;
+	while (protocol_stream_next(ps, &ev))
+		r->n_samples++;
+	const protocol_counters *c = protocol_stream_counters(ps);
+	ck_assert_int_eq(r->n_samples, 3);
+	ck_assert_uint_eq(c->garbage_bytes, 31 + 9);
+	ck_assert_uint_eq(c->lost_samples, 1);
+	protocol_stream_free(ps);
+	free(r);
+	free(b.p);
+}
+END_TEST
+
 START_TEST(wrong_payload_length_and_node_zero)
 {
 	bytes b = {0};
@@ -717,6 +746,7 @@ static Suite *protocol_suite(void)
 	tcase_add_test(tc, bad_crc_dropped_and_counted);
 	tcase_add_test(tc, truncated_frames_resync);
 	tcase_add_test(tc, oversized_len_resync);
+	tcase_add_test(tc, stream_end_recovers_tail);
 	tcase_add_test(tc, wrong_payload_length_and_node_zero);
 	tcase_add_test(tc, ascii_checksums);
 	tcase_add_test(tc, ascii_long_line_is_garbage);

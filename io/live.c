@@ -1,0 +1,250 @@
+/* swinglab io: a live source over the transport table (see live.h). */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/error.h"
+#include "io/live.h"
+#include "io/transport.h"
+
+#define LIVE_DRIFT 1e-4       /* relaxation of the offset, s per s */
+#define LIVE_JUMP_S 1.0       /* a node clock step that re-anchors */
+#define LIVE_READ_MAX 65536   /* bytes per live_service() */
+
+typedef struct live_map {
+	int anchored;
+	double offset;  /* host - node, s */
+	double updated; /* host time of the last sample */
+} live_map;
+
+struct live {
+	char port[TRANSPORT_MSG_LEN]; /* as given */
+	char name[TRANSPORT_MSG_LEN]; /* canonical, from the first open */
+	int baud;
+	transport *t;
+	int state;
+	double next_try;
+	long reconnects;
+	char msg[LIVE_MSG_LEN];
+	protocol_stream *ps;
+	live_map map[256];
+	uint8_t order[SWL_MAX_NODES];
+	int n_order;
+	int seen[256];
+	swl_sample *q; /* ring, sorted by t from head */
+	int64_t *qn;   /* node clocks of q */
+	size_t cap, head, count;
+};
+
+double live_now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+int live_open(const char *port, int baud, size_t queue, live **out, char *err, size_t errlen)
+{
+	*out = NULL;
+	live *l = calloc(1, sizeof *l);
+	if (!l) {
+		snprintf(err, errlen, "%s: out of memory", port);
+		return SWL_ERR_MEM;
+	}
+	l->cap = queue ? queue : 16384;
+	l->q = malloc(l->cap * sizeof *l->q);
+	l->qn = malloc(l->cap * sizeof *l->qn);
+	l->ps = protocol_stream_new(8192);
+	if (!l->q || !l->qn || !l->ps) {
+		live_free(l);
+		snprintf(err, errlen, "%s: out of memory", port);
+		return SWL_ERR_MEM;
+	}
+	snprintf(l->port, sizeof l->port, "%s", port);
+	l->baud = baud > 0 ? baud : TRANSPORT_DEFAULT_BAUD;
+	int r = transport_open(port, l->baud, &l->t, err, errlen);
+	if (r < 0) {
+		live_free(l);
+		return r;
+	}
+	l->state = LIVE_CONNECTED;
+	snprintf(l->msg, sizeof l->msg, "%s: connected", transport_name(l->t));
+	snprintf(l->name, sizeof l->name, "%s", transport_name(l->t));
+	*out = l;
+	return 0;
+}
+
+void live_free(live *l)
+{
+	if (!l)
+		return;
+	transport_close(l->t);
+	protocol_stream_free(l->ps);
+	free(l->q);
+	free(l->qn);
+	free(l);
+}
+
+int live_fd(const live *l) { return l->state == LIVE_CONNECTED ? transport_fd(l->t) : -1; }
+int live_state(const live *l) { return l->state; }
+const char *live_message(const live *l) { return l->msg; }
+const char *live_port(const live *l) { return l->t ? transport_name(l->t) : l->name; }
+long live_reconnects(const live *l) { return l->reconnects; }
+const protocol_counters *live_counters(const live *l) { return protocol_stream_counters(l->ps); }
+const protocol_node *live_node(const live *l, uint8_t id) { return protocol_stream_node(l->ps, id); }
+
+int live_nodes(const live *l, uint8_t ids[SWL_MAX_NODES])
+{
+	memcpy(ids, l->order, (size_t)l->n_order);
+	return l->n_order;
+}
+
+int live_timeout_ms(const live *l, double now)
+{
+	double due = INFINITY;
+	if (l->state == LIVE_GONE)
+		due = l->next_try;
+	if (l->count)
+		due = fmin(due, l->q[l->head].t + LIVE_HOLD_S);
+	if (isinf(due))
+		return -1;
+	double ms = ceil((due - now) * 1000.0);
+	return ms < 1 ? 1 : ms > 1000 ? 1000 : (int)ms;
+}
+
+/* Node clock (us) to host time (s); see live.h. */
+static double map_time(live *l, uint8_t node, int64_t node_us, double now)
+{
+	live_map *m = &l->map[node];
+	double ns = (double)node_us * 1e-6;
+	double d = now - ns;
+	if (!m->anchored || fabs(d - m->offset) > LIVE_JUMP_S) {
+		m->offset = d;
+		m->anchored = 1;
+	} else {
+		double relaxed = m->offset + LIVE_DRIFT * (now - m->updated);
+		m->offset = d < relaxed ? d : relaxed;
+	}
+	m->updated = now;
+	return ns + m->offset;
+}
+
+static void enqueue(live *l, const swl_sample *s, int64_t node_us)
+{
+	size_t i = l->count++;
+	/* Insertion from the tail: input is nearly sorted, so this is O(1)
+	 * but for the few samples of another node that arrived a bit late. */
+	while (i > 0) {
+		swl_sample *prev = &l->q[(l->head + i - 1) % l->cap];
+		if (prev->t <= s->t)
+			break;
+		l->q[(l->head + i) % l->cap] = *prev;
+		l->qn[(l->head + i) % l->cap] = l->qn[(l->head + i - 1) % l->cap];
+		i--;
+	}
+	l->q[(l->head + i) % l->cap] = *s;
+	l->qn[(l->head + i) % l->cap] = node_us;
+}
+
+static void note_node(live *l, uint8_t id)
+{
+	if (!l->seen[id] && l->n_order < SWL_MAX_NODES) {
+		l->seen[id] = 1;
+		l->order[l->n_order++] = id;
+	}
+}
+
+/* Parse what the stream holds, while the queue has room. */
+static void drain_parser(live *l, double now)
+{
+	protocol_event ev;
+	while (l->count < l->cap && protocol_stream_next(l->ps, &ev)) {
+		note_node(l, ev.node);
+		if (ev.kind != PROTOCOL_MSG_SAMPLE && ev.kind != PROTOCOL_MSG_ASCII_IMU)
+			continue;
+		ev.sample.t = map_time(l, ev.node, ev.node_t_us, now);
+		enqueue(l, &ev.sample, ev.node_t_us);
+	}
+}
+
+static void went_away(live *l, const char *why, double now)
+{
+	snprintf(l->msg, sizeof l->msg, "%s, reopening every %.0f ms", why, LIVE_RETRY_S * 1000);
+	transport_close(l->t);
+	l->t = NULL;
+	/* What the port sent last is complete or never will be. */
+	protocol_stream_end(l->ps);
+	drain_parser(l, now);
+	protocol_stream_reset_bytes(l->ps);
+	l->state = LIVE_GONE;
+	l->next_try = now + LIVE_RETRY_S;
+}
+
+unsigned live_service(live *l, double now)
+{
+	unsigned ev = 0;
+	char err[TRANSPORT_MSG_LEN];
+	if (l->state == LIVE_GONE) {
+		if (now < l->next_try)
+			return 0;
+		if (transport_open(l->port, l->baud, &l->t, err, sizeof err) < 0) {
+			l->t = NULL;
+			l->next_try = now + LIVE_RETRY_S;
+			return 0;
+		}
+		l->state = LIVE_CONNECTED;
+		l->reconnects++;
+		snprintf(l->msg, sizeof l->msg, "%s: reconnected", transport_name(l->t));
+		ev |= LIVE_EV_BACK;
+	}
+	uint8_t buf[4096];
+	size_t total = 0;
+	drain_parser(l, now);
+	/* Read only what the parser can take: when the sample queue is full
+	 * the bytes wait in the port, nothing is dropped here. */
+	while (total < LIVE_READ_MAX) {
+		size_t room = protocol_stream_room(l->ps);
+		if (room == 0)
+			break;
+		ssize_t n = transport_read(l->t, buf, room < sizeof buf ? room : sizeof buf, err, sizeof err);
+		if (n == SWL_ERR_AGAIN)
+			break;
+		if (n < 0) {
+			went_away(l, err, now);
+			ev |= LIVE_EV_GONE;
+			break;
+		}
+		total += (size_t)n;
+		/* The clock after the read: bytes read later in this loop
+		 * arrived later than the caller's now. */
+		now = live_now();
+		protocol_stream_feed(l->ps, buf, (size_t)n);
+		drain_parser(l, now);
+		ev |= LIVE_EV_DATA;
+	}
+	return ev;
+}
+
+double live_offset(const live *l, uint8_t node)
+{
+	return l->map[node].anchored ? l->map[node].offset : NAN;
+}
+
+int live_next(live *l, double now, int flush, swl_sample *s, int64_t *node_us)
+{
+	if (!l->count)
+		return 0;
+	const swl_sample *h = &l->q[l->head];
+	if (!flush && h->t + LIVE_HOLD_S > now && l->count < l->cap / 2)
+		return 0;
+	*s = *h;
+	if (node_us)
+		*node_us = l->qn[l->head];
+	l->head = (l->head + 1) % l->cap;
+	l->count--;
+	return 1;
+}

@@ -1,0 +1,91 @@
+/*
+ * swinglab io: a live source. One port, opened through the transport
+ * table (io/transport.h), read without blocking, bytes through the node
+ * protocol parser (io/protocol.h), samples out on the host's clock.
+ *
+ * Time: each node's clock (wrapping 32-bit microseconds, unwrapped by the
+ * parser) is mapped to the host's monotonic clock by an offset per node,
+ * the smallest (host arrival - node time) seen so far, relaxed by 100 ppm
+ * so slow clock drift is followed. The smallest delay is the frame that
+ * waited least, so nodes on one port line up within a sample period. A
+ * node clock that jumps by more than a second (reset) is re-anchored.
+ * Samples leave in host-time order after a short hold (LIVE_HOLD_S), so
+ * samples of different nodes interleave in non-decreasing time.
+ *
+ * Disconnects: a read error, end of file or hang-up closes the port; it
+ * is reopened every LIVE_RETRY_S until it returns. Counters, node state and
+ * sequence numbers carry over (a seq gap across the outage is lost samples).
+ *
+ * Ownership: a live source is owned by the caller (live_free). Pointers
+ * returned by getters stay valid until the next live_service() or
+ * live_free(). Nothing blocks; nothing prints.
+ */
+#ifndef SWL_IO_LIVE_H
+#define SWL_IO_LIVE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "core/sample.h"
+#include "io/protocol.h"
+
+#define LIVE_HOLD_S 0.015  /* reorder window */
+#define LIVE_RETRY_S 0.2   /* reopen interval while the port is gone */
+#define LIVE_MSG_LEN 320
+
+enum live_state { LIVE_CONNECTED = 1, LIVE_GONE = 2 };
+
+/* live_service() result bits */
+#define LIVE_EV_DATA 1u  /* samples may be ready */
+#define LIVE_EV_GONE 2u  /* the port went away (message says why) */
+#define LIVE_EV_BACK 4u  /* the port was reopened */
+
+typedef struct live live;
+
+/* Open port at baud (0: TRANSPORT_DEFAULT_BAUD). queue is the capacity of
+ * the sample queue (0: 16384); samples beyond it leave early, unsorted.
+ * Returns 0 and *out, or a negative SWL_ERR_* with "PORT: cause" in err
+ * (the port must exist at the start). */
+int live_open(const char *port, int baud, size_t queue, live **out, char *err, size_t errlen);
+
+/* Descriptor to poll() for POLLIN, or -1 while the port is gone. */
+int live_fd(const live *l);
+
+/* Milliseconds until live_service() has work without input (next reopen
+ * attempt or held samples to release), or -1 for none. For poll(). */
+int live_timeout_ms(const live *l, double now);
+
+/* Read what is available, parse it, queue samples; while gone, try to
+ * reopen when due. now is live_now(). Returns LIVE_EV_* bits. */
+unsigned live_service(live *l, double now);
+
+/* Pop the next sample whose hold has passed (all of them with flush = 1).
+ * s->t is host time, s (live_now() scale), mapped when the sample arrived;
+ * *node_us (if not NULL) gets its node clock, to map it again later with
+ * live_offset(). Returns 1 or 0 (none ready). */
+int live_next(live *l, double now, int flush, swl_sample *s, int64_t *node_us);
+
+/* The current node-to-host offset of a node (host s = node us * 1e-6 +
+ * offset); NAN before its first sample. It settles within the first
+ * second, so callers that buffer the start may re-map it. */
+double live_offset(const live *l, uint8_t node);
+
+/* The host clock used for sample times: CLOCK_MONOTONIC in seconds. */
+double live_now(void);
+
+int live_state(const live *l);
+/* The last state change message ("tty:/dev/pts/3: port went away (EIO)"). */
+const char *live_message(const live *l);
+/* Canonical port name ("tty:/dev/pts/3"). */
+const char *live_port(const live *l);
+long live_reconnects(const live *l);
+
+const protocol_counters *live_counters(const live *l);
+/* Node state (INFO ranges and placement, STATUS, lost samples), NULL if unseen. */
+const protocol_node *live_node(const live *l, uint8_t id);
+/* Node ids seen so far, in order of appearance; returns the count. */
+int live_nodes(const live *l, uint8_t ids[SWL_MAX_NODES]);
+
+void live_free(live *l);
+
+#endif

@@ -1,0 +1,54 @@
+/*
+ * swinglab io: recording a live source (io/live.h) into a .swrec file
+ * (io/recording.h), as `swinglab record` and the demo do.
+ *
+ * The file's header lists the nodes, so it is written once they are
+ * known: samples are buffered until every node seen has sent INFO (and
+ * 0.2 s have passed), or 1.5 s after the first sample at the latest. A
+ * node that appears later, or whose INFO changes, gets a "# node" line.
+ * t_s = 0 is the first sample; the note line says when that was (UTC and
+ * unix time) and from which port. Lines reach the file every 25 ms (the
+ * writer's own limit is 100 ms), so a crash loses less than 100 ms. When
+ * the port goes away, the file stays open and the recording continues in
+ * it once the port is back.
+ *
+ * Ownership: owned by the caller, freed by liverec_free() (which does not
+ * finish the file: call liverec_finish() first). Nothing blocks except
+ * the writer's write()/fsync(); nothing prints.
+ */
+#ifndef SWL_IO_LIVEREC_H
+#define SWL_IO_LIVEREC_H
+
+#include <stddef.h>
+
+#include "io/live.h"
+
+#define LIVEREC_HEADER_WAIT_S 1.5
+#define LIVEREC_FLUSH_S 0.025
+
+typedef struct liverec liverec;
+
+/* Open port (see io/transport.h) and prepare to record into path (created
+ * when the header is written). Returns 0 and *out, or negative with err. */
+int liverec_open(const char *port, int baud, const char *path, liverec **out, char *err, size_t errlen);
+
+/* For poll(): the port's descriptor (-1 while gone) and a timeout. */
+int liverec_fd(const liverec *lr);
+int liverec_timeout_ms(const liverec *lr, double now);
+
+/* Read, parse, write what is due. *events gets the LIVE_EV_* bits.
+ * Returns 0, or negative when the file cannot be written (err set). */
+int liverec_service(liverec *lr, double now, unsigned *events, char *err, size_t errlen);
+
+/* Write everything still held (and the header if it is not yet out),
+ * fsync and close the file. Returns 0 or negative with err set. */
+int liverec_finish(liverec *lr, char *err, size_t errlen);
+
+const live *liverec_live(const liverec *lr);
+long liverec_samples(const liverec *lr);      /* lines written (and held) */
+int liverec_header_written(const liverec *lr);
+const char *liverec_path(const liverec *lr);
+
+void liverec_free(liverec *lr);
+
+#endif

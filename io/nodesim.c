@@ -1,0 +1,421 @@
+/* swinglab io: a simulated sensor node on a pseudo-terminal (see nodesim.h). */
+#include <config.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "io/nodesim.h"
+#include "io/protocol.h"
+
+#define NODESIM_OUT 65536
+#define NODESIM_LONG_LINE 10240
+
+struct nodesim {
+	const recording *rec;
+	nodesim_opts o;
+	int master;
+	char path[128];
+	char link[512];
+	swl_rng rng;
+	nodesim_stats st;
+	uint16_t seq[256];
+	uint32_t clock0[256];
+	const swl_node_info *info[256];
+	swl_node_info defaults[256];
+	uint8_t ids[SWL_MAX_NODES];
+	int n_ids;
+	uint8_t out[NODESIM_OUT];
+	size_t n_out;
+	uint64_t k; /* SAMPLE frames considered for faults, 1-based */
+};
+
+void nodesim_opts_default(nodesim_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->speed = 1.0;
+	o->seed = 1;
+}
+
+static double mono(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void nap(double s)
+{
+	if (s <= 0)
+		return;
+	struct timespec ts = {(time_t)s, (long)((s - floor(s)) * 1e9)};
+	nanosleep(&ts, NULL);
+}
+
+int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char *err, size_t errlen)
+{
+	*out = NULL;
+	if (!rec || rec->n_samples == 0) {
+		snprintf(err, errlen, "node-sim: the recording has no samples");
+		return SWL_ERR_DATA;
+	}
+	nodesim *ns = calloc(1, sizeof *ns);
+	if (!ns) {
+		snprintf(err, errlen, "node-sim: out of memory");
+		return SWL_ERR_MEM;
+	}
+	ns->rec = rec;
+	ns->o = *o;
+	if (!(ns->o.speed > 0))
+		ns->o.speed = 1;
+	swl_rng_seed(&ns->rng, o->seed);
+	ns->master = posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+	if (ns->master < 0 || grantpt(ns->master) != 0 || unlockpt(ns->master) != 0) {
+		snprintf(err, errlen, "node-sim: cannot open a pseudo-terminal: %s", strerror(errno));
+		nodesim_free(ns);
+		return SWL_ERR_IO;
+	}
+	const char *name = ptsname(ns->master);
+	if (!name) {
+		snprintf(err, errlen, "node-sim: ptsname: %s", strerror(errno));
+		nodesim_free(ns);
+		return SWL_ERR_IO;
+	}
+	snprintf(ns->path, sizeof ns->path, "%s", name);
+	/* Raw mode on the terminal itself: it stays while the master is open,
+	 * so even a reader that does not configure the line gets bytes as sent. */
+	int s = open(ns->path, O_RDWR | O_NOCTTY | O_CLOEXEC);
+	if (s >= 0) {
+		struct termios tio;
+		if (tcgetattr(s, &tio) == 0) {
+			cfmakeraw(&tio);
+			tcsetattr(s, TCSANOW, &tio);
+		}
+		close(s);
+	}
+	int fl = fcntl(ns->master, F_GETFL);
+	fcntl(ns->master, F_SETFL, fl | O_NONBLOCK);
+	if (o->link) {
+		char tmp[600];
+		snprintf(tmp, sizeof tmp, "%s.tmp%ld", o->link, (long)getpid());
+		unlink(tmp);
+		if (symlink(ns->path, tmp) != 0 || rename(tmp, o->link) != 0) {
+			snprintf(err, errlen, "%s: cannot make the link: %s", o->link, strerror(errno));
+			unlink(tmp);
+			nodesim_free(ns);
+			return SWL_ERR_IO;
+		}
+		snprintf(ns->link, sizeof ns->link, "%s", o->link);
+	}
+	const swl_session *ses = &rec->session;
+	for (size_t i = 0; i < rec->n_samples; i++) {
+		uint8_t id = rec->samples[i].node;
+		if (ns->info[id])
+			continue;
+		const swl_node_info *inf = swl_session_node(ses, id);
+		if (!inf) {
+			swl_node_info_default(&ns->defaults[id], id);
+			inf = &ns->defaults[id];
+		}
+		ns->info[id] = inf;
+		ns->clock0[id] = o->clock_set ? o->clock_start_us + 1000u * id : 1000000u * id;
+		if (ns->n_ids < SWL_MAX_NODES)
+			ns->ids[ns->n_ids++] = id;
+	}
+	*out = ns;
+	return 0;
+}
+
+const char *nodesim_path(const nodesim *ns) { return ns->path; }
+const nodesim_stats *nodesim_get_stats(const nodesim *ns) { return &ns->st; }
+
+void nodesim_free(nodesim *ns)
+{
+	if (!ns)
+		return;
+	if (ns->link[0]) {
+		/* Remove the link only if it is still ours: a successor may
+		 * already have taken the path over. */
+		char target[256];
+		ssize_t n = readlink(ns->link, target, sizeof target - 1);
+		if (n > 0) {
+			target[n] = '\0';
+			if (strcmp(target, ns->path) == 0)
+				unlink(ns->link);
+		}
+	}
+	if (ns->master >= 0)
+		close(ns->master);
+	free(ns);
+}
+
+/* Write the pending bytes; what no reader takes within 50 ms is dropped. */
+static int flush_out(nodesim *ns)
+{
+	size_t off = 0;
+	int waited = 0;
+	while (off < ns->n_out) {
+		ssize_t w = write(ns->master, ns->out + off, ns->n_out - off);
+		if (w > 0) {
+			off += (size_t)w;
+			ns->st.bytes += (uint64_t)w;
+			continue;
+		}
+		if (w < 0 && errno == EINTR)
+			continue;
+		if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) && !waited) {
+			struct pollfd p = {.fd = ns->master, .events = POLLOUT};
+			poll(&p, 1, 50);
+			waited = 1;
+			continue;
+		}
+		if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EIO) {
+			ns->n_out = 0;
+			return SWL_ERR_IO;
+		}
+		break;
+	}
+	ns->st.write_dropped += ns->n_out - off;
+	ns->n_out = 0;
+	return 0;
+}
+
+static int emit(nodesim *ns, const void *p, size_t n)
+{
+	const uint8_t *b = p;
+	while (n) {
+		if (ns->n_out == NODESIM_OUT) {
+			int r = flush_out(ns);
+			if (r < 0)
+				return r;
+		}
+		size_t k = NODESIM_OUT - ns->n_out;
+		if (k > n)
+			k = n;
+		memcpy(ns->out + ns->n_out, b, k);
+		ns->n_out += k;
+		b += k;
+		n -= k;
+	}
+	return 0;
+}
+
+/* The node's clock at el host-seconds into the stream: 64-bit, the frame
+ * carries its low 32 bits. */
+static uint64_t node_clock(const nodesim *ns, uint8_t id, double el)
+{
+	return (uint64_t)ns->clock0[id] + (uint64_t)llround(el * 1e6);
+}
+
+static int send_info(nodesim *ns, double el, int with_status)
+{
+	uint8_t f[64];
+	for (int i = 0; i < ns->n_ids; i++) {
+		uint8_t id = ns->ids[i];
+		uint32_t t = (uint32_t)node_clock(ns, id, el);
+		size_t n = protocol_encode_info(f, id, ns->seq[id]++, t, ns->info[id]);
+		int r = emit(ns, f, n);
+		if (r < 0)
+			return r;
+		ns->st.frames++;
+		ns->st.info_frames++;
+		if (with_status) {
+			/* A battery that slowly drains, a board that is warm. */
+			double mv = 4150 - 0.5 * el;
+			n = protocol_encode_status(f, id, ns->seq[id]++, t, (uint16_t)(mv < 3300 ? 3300 : mv),
+						   31.5 + 0.1 * id);
+			if ((r = emit(ns, f, n)) < 0)
+				return r;
+			ns->st.frames++;
+		}
+	}
+	return 0;
+}
+
+static int every(long n, uint64_t k) { return n > 0 && k % (uint64_t)n == 0; }
+
+static int send_garbage(nodesim *ns)
+{
+	uint8_t g[64];
+	size_t len = 1 + swl_rng_next(&ns->rng) % sizeof g;
+	for (size_t i = 0; i < len; i++) {
+		double u = swl_rng_uniform(&ns->rng);
+		g[i] = u < 0.1 ? 0xA5 : u < 0.15 ? 0x5A : u < 0.2 ? '$' : (uint8_t)swl_rng_next(&ns->rng);
+	}
+	ns->st.garbage++;
+	ns->st.garbage_bytes += len;
+	ns->st.fault_bytes += len;
+	return emit(ns, g, len);
+}
+
+static int send_long_line(nodesim *ns)
+{
+	char line[NODESIM_LONG_LINE + 16];
+	size_t n = (size_t)snprintf(line, sizeof line, "$IMU,1,0");
+	while (n + 16 < NODESIM_LONG_LINE)
+		n += (size_t)snprintf(line + n, sizeof line - n, ",1.234567");
+	n += (size_t)snprintf(line + n, sizeof line - n, "*00\r\n");
+	ns->st.long_lines++;
+	ns->st.fault_bytes += n;
+	return emit(ns, line, n);
+}
+
+/* A $IMU line with the values the binary frame would have carried. */
+static int send_ascii(nodesim *ns, uint8_t id, uint64_t clk, const int16_t raw[9], int sum, int wrong)
+{
+	swl_sample s;
+	protocol_sample_from_raw(raw, ns->info[id], &s);
+	char line[256];
+	int n = snprintf(line, sizeof line, "$IMU,%u,%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", id,
+			 (double)clk / 1000.0, s.acc[0], s.acc[1], s.acc[2], s.gyro[0], s.gyro[1], s.gyro[2]);
+	if (ns->info[id]->has_mag)
+		n += snprintf(line + n, sizeof line - (size_t)n, ",%.9g,%.9g,%.9g", s.mag[0], s.mag[1], s.mag[2]);
+	uint8_t x = 0;
+	for (int i = 1; i < n; i++)
+		x ^= (uint8_t)line[i];
+	if (wrong)
+		x ^= 0x5A;
+	if (sum)
+		n += snprintf(line + n, sizeof line - (size_t)n, "*%02X\r\n", x);
+	else
+		n += snprintf(line + n, sizeof line - (size_t)n, "\r\n");
+	int r = emit(ns, line, (size_t)n);
+	return r < 0 ? r : n;
+}
+
+static int send_sample(nodesim *ns, const swl_sample *src, double el)
+{
+	uint8_t id = src->node;
+	uint64_t clk = node_clock(ns, id, el);
+	int16_t raw[9];
+	protocol_raw_from_sample(src, ns->info[id], raw);
+	uint64_t k = ++ns->k;
+	const nodesim_faults *f = &ns->o.faults;
+	int r = 0;
+	if (every(f->garbage, k) && (r = send_garbage(ns)) < 0)
+		return r;
+	if (every(f->longline, k) && (r = send_long_line(ns)) < 0)
+		return r;
+	if (every(f->drop, k)) {
+		ns->seq[id]++;
+		ns->st.dropped++;
+		ns->st.lost++;
+		return 0;
+	}
+	if (every(f->ascii, k) || every(f->nosum, k) || every(f->badsum, k)) {
+		int bad = !every(f->ascii, k) && !every(f->nosum, k);
+		int sum = every(f->ascii, k) || bad;
+		if ((r = send_ascii(ns, id, clk, raw, sum, bad)) < 0)
+			return r;
+		if (bad) {
+			ns->st.badsum++;
+			ns->st.fault_bytes += (uint64_t)r;
+		} else {
+			if (sum)
+				ns->st.ascii++;
+			else
+				ns->st.nosum++;
+			ns->st.samples++;
+		}
+		return 0;
+	}
+	uint8_t fr[64];
+	size_t n = protocol_encode_sample(fr, id, ns->seq[id]++, (uint32_t)clk, raw);
+	if (every(f->flip, k)) {
+		size_t byte = 3 + swl_rng_next(&ns->rng) % (n - 3);
+		fr[byte] ^= (uint8_t)(1u << (swl_rng_next(&ns->rng) % 8));
+		ns->st.flipped++;
+	} else if (every(f->truncate, k)) {
+		n = 3 + swl_rng_next(&ns->rng) % (n - 4);
+		ns->st.truncated++;
+	} else if (every(f->oversize, k)) {
+		fr[2] = 255;
+		ns->st.oversized++;
+	} else {
+		ns->st.frames++;
+		ns->st.samples++;
+		return emit(ns, fr, n);
+	}
+	ns->st.lost++;
+	ns->st.fault_bytes += n;
+	return emit(ns, fr, n);
+}
+
+int nodesim_run(nodesim *ns, atomic_int *stop)
+{
+	const recording *rec = ns->rec;
+	if (!ns->o.no_wait) {
+		/* The master reports POLLHUP until a reader opens the terminal. */
+		for (;;) {
+			if (stop && atomic_load(stop))
+				return 0;
+			struct pollfd p = {.fd = ns->master, .events = POLLOUT};
+			if (poll(&p, 1, 0) >= 0 && !(p.revents & POLLHUP))
+				break;
+			nap(0.01);
+		}
+	}
+	const double speed = ns->o.speed;
+	const double first = rec->samples[0].t;
+	const double span = rec->samples[rec->n_samples - 1].t - first;
+	const double period = rec->session.rate_hz > 0 ? 1.0 / rec->session.rate_hz
+			      : rec->n_samples > 1 ? span / (double)(rec->n_samples - 1) : 0.01;
+	double loop_off = 0;
+	double h0 = mono();
+	double next_info = h0;
+	long info_rounds = 0;
+	size_t i = 0;
+	int r = 0;
+	while (!(stop && atomic_load(stop))) {
+		if (i == rec->n_samples) {
+			if (!ns->o.loop)
+				break;
+			loop_off += span + period;
+			ns->st.loops++;
+			i = 0;
+		}
+		double el = (rec->samples[i].t - first + loop_off) / speed;
+		double now = mono();
+		if (now >= next_info) {
+			if ((r = send_info(ns, now - h0, info_rounds % 5 == 0)) < 0)
+				break;
+			info_rounds++;
+			next_info += 1.0;
+			if (next_info < now)
+				next_info = now + 1.0;
+		}
+		if (now < h0 + el) {
+			if ((r = flush_out(ns)) < 0)
+				break;
+			double wait = h0 + el - now;
+			double until_info = next_info - now;
+			if (until_info < wait)
+				wait = until_info;
+			nap(wait < 0.05 ? wait : 0.05);
+			continue;
+		}
+		if ((r = send_sample(ns, &rec->samples[i], el)) < 0)
+			break;
+		i++;
+	}
+	/* A last INFO round: a faulty last SAMPLE is then followed by valid
+	 * frames, so a host can count it. */
+	if (r == 0 && !(stop && atomic_load(stop)))
+		r = send_info(ns, mono() - h0, 0);
+	if (r == 0)
+		r = flush_out(ns);
+	/* Give a reader a moment to take the last bytes before the caller
+	 * closes the terminal (the master cannot see the slave's queue). */
+	if (r == 0)
+		nap(0.2);
+	return r;
+}

@@ -1,0 +1,89 @@
+/*
+ * swinglab io: a simulated sensor node. It serves a recording as node
+ * protocol v1 binary frames (io/protocol.h) on a new pseudo-terminal, in
+ * real time or faster, so that the demo, the tests and hardware all reach
+ * the same transport and parser.
+ *
+ * Each node of the recording gets its own 32-bit microsecond clock (by
+ * default starting at id * 1 s; wraps), its own seq, an INFO frame at the
+ * start, about once a second (host time) and at the end, a STATUS frame
+ * every 5 s, and one SAMPLE frame per data line, quantised with the node's ranges. Streaming starts when a
+ * reader opens the terminal. Bytes that a reader does not take within
+ * 50 ms are dropped and counted, as a UART without flow control would.
+ *
+ * Faults for tests, each "every Nth SAMPLE frame" (0: off), deterministic
+ * from the seed; the stats count exactly what was injected.
+ *
+ * Ownership: a nodesim is owned by the caller (nodesim_free); it keeps a
+ * pointer to the recording, which must outlive it. nodesim_run() blocks
+ * (sleeps between frames) until the end, an error, or *stop becomes
+ * non-zero (it checks at least every 50 ms; safe to set from a signal
+ * handler or another thread).
+ */
+#ifndef SWL_IO_NODESIM_H
+#define SWL_IO_NODESIM_H
+
+#include <stdatomic.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "io/recording.h"
+
+typedef struct nodesim_faults {
+	long garbage;   /* random bytes (1..64, many 0xA5 and '$') before the frame */
+	long flip;      /* one bit flipped after the len byte: bad CRC */
+	long drop;      /* not sent at all: a seq gap */
+	long ascii;     /* sent as a checksummed $IMU line instead (no seq used) */
+	long nosum;     /* sent as a $IMU line without *XX */
+	long badsum;    /* sent as a $IMU line with a wrong *XX (dropped by hosts) */
+	long truncate;  /* cut after 3..len+4 bytes */
+	long oversize;  /* len byte set to 255 */
+	long longline;  /* a 10 kB ASCII line before the frame */
+} nodesim_faults;
+
+typedef struct nodesim_opts {
+	double speed;          /* > 0; 1 = real time */
+	int loop;              /* start over at the end */
+	nodesim_faults faults;
+	uint64_t seed;         /* for the faults */
+	int clock_set;         /* use clock_start_us instead of id * 1 s */
+	uint32_t clock_start_us;
+	const char *link;      /* make this path a symlink to the terminal (NULL: none) */
+	int no_wait;           /* stream even before a reader opens the terminal */
+} nodesim_opts;
+
+/* Fill *o with the defaults: speed 1, no loop, no faults, seed 1. */
+void nodesim_opts_default(nodesim_opts *o);
+
+typedef struct nodesim_stats {
+	uint64_t frames;        /* binary frames written (valid ones) */
+	uint64_t samples;       /* samples delivered intact (frames + good lines) */
+	uint64_t info_frames;
+	uint64_t bytes;         /* bytes written */
+	uint64_t fault_bytes;   /* bytes a host must count as garbage */
+	uint64_t garbage, garbage_bytes, flipped, dropped, ascii, nosum, badsum,
+		 truncated, oversized, long_lines;
+	uint64_t lost;          /* SAMPLE seq numbers a host never sees intact */
+	uint64_t write_dropped; /* bytes no reader took */
+	long loops;
+} nodesim_stats;
+
+typedef struct nodesim nodesim;
+
+/* Open a pseudo-terminal (raw mode) for rec and make the link if asked.
+ * Returns 0 and *out, or a negative SWL_ERR_* with err set. */
+int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char *err, size_t errlen);
+
+/* The slave side's path, "/dev/pts/N" (static until nodesim_free). */
+const char *nodesim_path(const nodesim *ns);
+
+/* Stream; see the top. Returns 0 at the end of the recording (or on
+ * stop), negative on a write error other than "no reader". */
+int nodesim_run(nodesim *ns, atomic_int *stop);
+
+const nodesim_stats *nodesim_get_stats(const nodesim *ns);
+
+/* Close the terminal (readers see end of file / EIO), remove the link. */
+void nodesim_free(nodesim *ns);
+
+#endif

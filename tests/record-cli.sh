@@ -1,0 +1,34 @@
+#!/bin/sh
+# The command-line contract of ports, record and node-sim: help, bad usage,
+# missing ports, and a plain pty path falling back from libserialport to tty:.
+. "$top_srcdir/tests/lib.sh"
+. "$top_srcdir/tests/pty-common.sh"
+plan 10
+
+"$SWINGLAB" ports > "$scratch/ports" 2> "$scratch/ports.err"
+check "ports exits 0" test $? -eq 0
+check "ports lists ports or says there are none" sh -c "test -s '$scratch/ports' && ! test -s '$scratch/ports.err'"
+for c in ports record node-sim; do
+	check "$c --help documents it on stdout" sh -c "'$SWINGLAB' $c --help | grep -q '^usage: swinglab $c'"
+done
+"$SWINGLAB" record -p "$scratch/nonexistent" -o "$scratch/x.swrec" > "$scratch/out" 2> "$scratch/err"
+st=$?
+check "record on a missing port: exit 1, one line naming the port" \
+	sh -c "test $st -eq 1 && test \$(wc -l < '$scratch/err') -eq 1 && grep -q nonexistent '$scratch/err' && ! test -s '$scratch/out'"
+"$SWINGLAB" record -o "$scratch/x.swrec" 2> "$scratch/err"
+check "record without -p: exit 2" test $? -eq 2
+"$SWINGLAB" record -p tty:/dev/null -o "$scratch/x.swrec" --seconds abc 2> "$scratch/err"
+check "record --seconds abc: exit 2 naming the option" sh -c "test $? -eq 2 && grep -q -- --seconds '$scratch/err'"
+
+make_source "$scratch/src.swrec" 2
+start_nodesim "$scratch/ns.out" "$scratch/ns.err" "$scratch/src.swrec" --speed 4 \
+	|| { fail "node-sim started"; exit 0; }
+# A plain path (no tty: prefix): libserialport cannot open a pty, termios can.
+"$SWINGLAB" record -p "$NS_PTY" -o "$scratch/plain.swrec" --seconds 1.2 2> "$scratch/err"
+st=$?
+kill -TERM $NS_PID 2>/dev/null
+wait $NS_PID
+check "a plain pty path records through the tty: fallback" \
+	sh -c "test $st -eq 0 && grep -q 'tty:$NS_PTY' '$scratch/err' && test \$(grep -c '^[0-9]' '$scratch/plain.swrec') -gt 100"
+"$SWINGLAB" node-sim "$scratch/missing.swrec" > "$scratch/out" 2> "$scratch/err"
+check "node-sim on a missing file: exit 1 naming it" sh -c "test $? -eq 1 && grep -q missing.swrec '$scratch/err'"

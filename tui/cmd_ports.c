@@ -1,0 +1,43 @@
+/* swinglab ports: the serial ports libserialport finds. */
+#include <config.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/transport.h"
+#include "tui/commands.h"
+#include "tui/opts.h"
+
+int cmd_ports(int argc, char **argv)
+{
+	for (int i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+			printf("usage: swinglab ports\n\n"
+			       "One line per serial port that libserialport finds: name, description\n"
+			       "and USB VID:PID where known (tab-separated). Says so plainly when there\n"
+			       "is none. Pseudo-terminals are not listed: open them as tty:PATH.\n");
+			return 0;
+		}
+		opts_usage_error("ports", "unknown argument '%s'", argv[i]);
+		fprintf(stderr, "usage: swinglab ports\n");
+		return 2;
+	}
+	char err[TRANSPORT_MSG_LEN];
+	transport_port_info *v = NULL;
+	int n = transport_list_ports(&v, err, sizeof err);
+	if (n < 0) {
+		fprintf(stderr, "swinglab ports: %s\n", err);
+		return 1;
+	}
+	if (n == 0)
+		printf("no serial ports found\n");
+	for (int i = 0; i < n; i++) {
+		printf("%s\t%s", v[i].name, v[i].description[0] ? v[i].description : "-");
+		if (v[i].usb_vid >= 0)
+			printf("\t%04x:%04x", v[i].usb_vid & 0xFFFF, v[i].usb_pid & 0xFFFF);
+		printf("\n");
+	}
+	free(v);
+	return 0;
+}

@@ -1,0 +1,161 @@
+/* swinglab record -p PORT -o FILE: headless recording of a live port
+ * (io/liverec.h) until Ctrl-C, SIGTERM or --seconds. */
+#include <config.h>
+
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "io/liverec.h"
+#include "io/transport.h"
+#include "tui/commands.h"
+#include "tui/opts.h"
+
+static volatile sig_atomic_t record_stop;
+
+static void on_signal(int sig)
+{
+	(void)sig;
+	record_stop = 1;
+}
+
+static void usage(FILE *fp)
+{
+	fprintf(fp,
+		"usage: swinglab record -p PORT -o FILE [--baud N] [--seconds S]\n\n"
+		"Record every node on PORT into the recording FILE (.swrec) until Ctrl-C,\n"
+		"SIGTERM or S seconds. Binary frames and ASCII lines (protocol v1) are\n"
+		"both accepted. The header is written once the nodes are known (up to\n"
+		"1.5 s); nodes that appear later are declared when they do. A port that\n"
+		"goes away is reported on stderr and reopened when it comes back; the\n"
+		"recording goes on in the same file. At the end one line of counters\n"
+		"goes to stderr.\n\n"
+		"options:\n"
+		"  -p, --port PORT   a device (/dev/ttyUSB0, through libserialport, or termios\n"
+		"                    if it is a terminal libserialport cannot open),\n"
+		"                    serial:NAME (libserialport) or tty:PATH (termios: pseudo-\n"
+		"                    terminals, pipes)\n"
+		"  -o, --output FILE the recording to write (replaced if it exists)\n"
+		"  --baud N          line speed (default %d; USB CDC ignores it)\n"
+		"  --seconds S       stop after S seconds\n",
+		TRANSPORT_DEFAULT_BAUD);
+}
+
+static void summary(const liverec *lr)
+{
+	const live *l = liverec_live(lr);
+	const protocol_counters *c = live_counters(l);
+	uint8_t ids[SWL_MAX_NODES];
+	int n = live_nodes(l, ids);
+	fprintf(stderr,
+		"record: %s -> %s: samples=%ld nodes=%d frames_ok=%llu crc_errors=%llu garbage_bytes=%llu "
+		"lost_samples=%llu ascii_ok=%llu ascii_unchecked=%llu ascii_bad_checksum=%llu ascii_bad=%llu "
+		"ascii_long=%llu bad_len=%llu bad_frames=%llu unknown_types=%llu info=%llu status=%llu "
+		"reconnects=%ld",
+		live_port(l), liverec_path(lr), liverec_samples(lr), n,
+		(unsigned long long)c->frames_ok, (unsigned long long)c->crc_errors,
+		(unsigned long long)c->garbage_bytes, (unsigned long long)c->lost_samples,
+		(unsigned long long)c->ascii_ok, (unsigned long long)c->ascii_unchecked,
+		(unsigned long long)c->ascii_bad_checksum, (unsigned long long)c->ascii_bad,
+		(unsigned long long)c->ascii_long, (unsigned long long)c->bad_len,
+		(unsigned long long)c->bad_frames, (unsigned long long)c->unknown_types,
+		(unsigned long long)c->info_frames, (unsigned long long)c->status_frames,
+		live_reconnects(l));
+	for (int i = 0; i < n; i++) {
+		const protocol_node *nd = live_node(l, ids[i]);
+		if (nd)
+			fprintf(stderr, " node%u_lost=%ld", ids[i], nd->lost);
+	}
+	fprintf(stderr, "\n");
+}
+
+int cmd_record(int argc, char **argv)
+{
+	const char *cmd = "record";
+	const char *port = NULL, *out = NULL;
+	long baud = TRANSPORT_DEFAULT_BAUD;
+	double seconds = 0;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+			usage(stdout);
+			return 0;
+		}
+		int known = strcmp(a, "-p") == 0 || strcmp(a, "--port") == 0 || strcmp(a, "-o") == 0 ||
+			    strcmp(a, "--output") == 0 || strcmp(a, "--baud") == 0 ||
+			    strcmp(a, "--seconds") == 0;
+		if (!known) {
+			opts_usage_error(cmd, "unknown argument '%s'", a);
+			usage(stderr);
+			return 2;
+		}
+		if (i + 1 >= argc) {
+			opts_usage_error(cmd, "%s needs a value", a);
+			usage(stderr);
+			return 2;
+		}
+		const char *v = argv[++i];
+		if (a[1] == 'p' || strcmp(a, "--port") == 0)
+			port = v;
+		else if (a[1] == 'o' || strcmp(a, "--output") == 0)
+			out = v;
+		else if (strcmp(a, "--baud") == 0) {
+			if (opts_long(cmd, a, v, 50, 20000000L, &baud) < 0)
+				return 2;
+		} else if (opts_double_open(cmd, a, v, 0, 1e9, &seconds) < 0)
+			return 2;
+	}
+	if (!port || !out) {
+		opts_usage_error(cmd, "%s is missing", !port ? "-p PORT" : "-o FILE");
+		usage(stderr);
+		return 2;
+	}
+	char err[512];
+	liverec *lr = NULL;
+	if (liverec_open(port, (int)baud, out, &lr, err, sizeof err) < 0) {
+		fprintf(stderr, "swinglab record: %s\n", err);
+		return 1;
+	}
+	struct sigaction sa;
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_signal;
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
+	signal(SIGPIPE, SIG_IGN);
+
+	double start = live_now();
+	int status = 0;
+	while (!record_stop) {
+		double now = live_now();
+		if (seconds > 0 && now - start >= seconds)
+			break;
+		int timeout = liverec_timeout_ms(lr, now);
+		if (seconds > 0) {
+			int left = (int)((start + seconds - now) * 1000) + 1;
+			if (left < timeout)
+				timeout = left;
+		}
+		struct pollfd p = {.fd = liverec_fd(lr), .events = POLLIN};
+		poll(&p, p.fd >= 0 ? 1 : 0, timeout);
+		unsigned ev = 0;
+		if (liverec_service(lr, live_now(), &ev, err, sizeof err) < 0) {
+			fprintf(stderr, "swinglab record: %s\n", err);
+			status = 1;
+			break;
+		}
+		if (ev & (LIVE_EV_GONE | LIVE_EV_BACK)) {
+			fprintf(stderr, "swinglab record: %s\n", live_message(liverec_live(lr)));
+			fflush(stderr);
+		}
+	}
+	if (liverec_finish(lr, err, sizeof err) < 0) {
+		fprintf(stderr, "swinglab record: %s\n", err);
+		status = 1;
+	}
+	summary(lr);
+	liverec_free(lr);
+	return status;
+}
