@@ -378,10 +378,10 @@ static int run_single(const swl_pend_config *c, const swl_ode_opts *so, int json
 
 /* ---- eqs 3.32-3.34 --------------------------------------------------------- */
 
-static double now_s(void)
+static double now_s(clockid_t id)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(id, &ts);
 	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -426,9 +426,9 @@ static int run_sweep_onset(const swl_pend_config *c, const swl_ode_opts *so, int
 		return 1;
 	}
 	swl_pend_sweep sw;
-	double t0 = now_s();
+	double t0 = now_s(CLOCK_MONOTONIC), c0 = now_s(CLOCK_PROCESS_CPUTIME_ID);
 	int rc = swl_pend_sweep_wrist(pd, c, &sw);
-	double el = now_s() - t0;
+	double el = now_s(CLOCK_MONOTONIC) - t0, cpu = now_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
 	if (rc < 0) {
 		const char *msg = swl_pend_error(pd)[0] ? swl_pend_error(pd)
 							: "the natural run reaches impact before the wrist releases";
@@ -459,6 +459,7 @@ static int run_sweep_onset(const swl_pend_config *c, const swl_ode_opts *so, int
 		json_int(&j, "runs", runs);
 		json_int(&j, "failed_runs", sw.failed);
 		json_num(&j, "elapsed_s", el);
+		json_num(&j, "cpu_s", cpu);
 		json_obj_begin(&j, "natural");
 		json_num(&j, "release_arm_angle_deg", sw.natural_release_deg);
 		json_num(&j, "impact_arm_angle_deg", sw.natural_impact_deg);
@@ -472,9 +473,10 @@ static int run_sweep_onset(const swl_pend_config *c, const swl_ode_opts *so, int
 		json_finish(&j);
 		return 0;
 	}
-	printf("wrist-action sweeps (eqs 3.32-3.34), 1 deg steps, %s criterion, score = %s: %ld downswings in %.3f s\n",
+	printf("wrist-action sweeps (eqs 3.32-3.34), 1 deg steps, %s criterion, score = %s: %ld downswings in %.3f s "
+	       "(%.3f s CPU)\n",
 	       criterion_names[c->criterion], c->criterion == SWL_PEND_IMPACT_MAX_SPEED ? "v_x" : "head speed", runs,
-	       el);
+	       el, cpu);
 	printf("natural release at %.2f deg, impact at %.2f deg; ", sw.natural_release_deg, sw.natural_impact_deg);
 	if (isnan(sw.hold_limit_deg))
 		printf("the hold limit %.1f N m is not reached before impact\n", c->hold_limit);
