@@ -1,7 +1,7 @@
 #!/bin/sh
 # swinglab simulate release: options, JSON shape (shared/spec/cli.md), CSV, exit codes.
 . "$top_srcdir/tests/lib.sh"
-plan 24
+plan 25
 
 py=${PYTHON3:-python3}
 sim() { "$SWINGLAB" simulate release "$@"; }
@@ -136,3 +136,5 @@ sim --csv /nonexistent-dir/x.csv >/dev/null 2>"$scratch/err"; rc=$?
 if [ $rc -eq 1 ] && grep -q "/nonexistent-dir/x.csv" "$scratch/err"; then ok "unwritable CSV: exit 1 naming the file"; else fail "csv rc=$rc"; fi
 sim --t-max 1e-300 >/dev/null 2>"$scratch/err"; rc=$?
 if [ $rc -eq 1 ] && grep -q "solver failure: CV_" "$scratch/err"; then ok "solver failure: exit 1 with CVODE's flag"; else fail "solver failure rc=$rc"; fi
+sim --release-angle 220 >/dev/null 2>"$scratch/err"; rc=$?
+if [ $rc -eq 2 ] && grep -q -- "--release-angle needs" "$scratch/err"; then ok "--release-angle without a delayed action: exit 2"; else fail "release-angle rc=$rc"; fi

@@ -724,6 +724,16 @@ int cmd_simulate_release(int argc, char **argv)
 		c.shoulder = SWL_PEND_SHOULDER_TABLE;
 		c.q1 = c.table_q[0];
 	}
+	int delayed = c.wrist == SWL_PEND_WRIST_DELAYED || c.wrist == SWL_PEND_WRIST_DELAYED_ACTIVE;
+	int active = c.wrist == SWL_PEND_WRIST_ACTIVE || c.wrist == SWL_PEND_WRIST_DELAYED_ACTIVE;
+	if (!sweep_onset && !isnan(c.release_deg) && !delayed) {
+		opts_usage_error(CMD, "--release-angle needs --wrist delayed or delayed-active");
+		return usage_error();
+	}
+	if (!sweep_onset && (!isnan(c.onset_deg) || !isnan(c.offset_deg)) && !active) {
+		opts_usage_error(CMD, "--onset-angle/--offset-angle need --wrist active or delayed-active");
+		return usage_error();
+	}
 	if (sweep_onset && sweep_param >= 0) {
 		opts_usage_error(CMD, "--sweep-onset and --sweep are separate studies: pick one");
 		return usage_error();
