@@ -415,7 +415,7 @@ int nodesim_run(nodesim *ns, atomic_int *stop)
 		r = flush_out(ns);
 	/* Give a reader a moment to take the last bytes before the caller
 	 * closes the terminal (the master cannot see the slave's queue). */
-	if (r == 0)
+	if (r == 0 && !(stop && atomic_load(stop)))
 		nap(0.2);
 	return r;
 }
