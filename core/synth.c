@@ -28,7 +28,9 @@ typedef struct dof { knot *k; int n, cap; } dof;
 
 enum {
 	D_PELVIS, D_THORAX, D_TILT, D_ARM, D_HINGE, D_ROLL, D_THIGH_T, D_THIGH_L,
-	D_SWAY, D_DROP, D_HEEL, D_COUNT
+	D_SWAY, D_DROP, D_HEEL,
+	D_WALK_Y, D_TRAIL_Y, D_TRAIL_LIFT, D_LEAD_Y, D_LEAD_LIFT, /* stepping */
+	D_COUNT
 };
 
 static int dof_add(dof *d, double t, double x, double v, double a)
@@ -280,7 +282,7 @@ static swl_quat pelvis_quat(const swl_synth *s, double t)
 
 static swl_vec3 pelvis_pos(const swl_synth *s, double t)
 {
-	return swl_vec3_make(dv(s, D_SWAY, t), 0.0, PELVIS_HEIGHT - dv(s, D_DROP, t));
+	return swl_vec3_make(dv(s, D_SWAY, t), dv(s, D_WALK_Y, t), PELVIS_HEIGHT - dv(s, D_DROP, t));
 }
 
 static void golf_pose(const swl_synth *s, int seg, double t, swl_quat *q, swl_vec3 *o)
@@ -296,8 +298,10 @@ static void golf_pose(const swl_synth *s, int seg, double t, swl_quat *q, swl_ve
 		int trail = seg <= SEG_FOOT_T;
 		double side = trail ? 1.0 : -1.0;
 		swl_vec3 H = swl_vec3_add(P, swl_quat_rotate(qp, swl_vec3_make(side * HIP_X, 0, -HIP_DOWN)));
-		swl_vec3 A0 = {side * ANKLE_X, 0.0, ANKLE_Z};
-		swl_vec3 toe = {side * ANKLE_X, TOE_Y, 0.0};
+		/* The feet stay planted, except when the golfer steps. */
+		double fy = dv(s, trail ? D_TRAIL_Y : D_LEAD_Y, t), fz = dv(s, trail ? D_TRAIL_LIFT : D_LEAD_LIFT, t);
+		swl_vec3 A0 = {side * ANKLE_X, fy, ANKLE_Z + fz};
+		swl_vec3 toe = {side * ANKLE_X, TOE_Y + fy, fz};
 		swl_quat qf = SWL_QUAT_IDENTITY;
 		if (trail)
 			qf = qaxis(1, 0, 0, -dv(s, D_HEEL, t) * DEG);
@@ -992,6 +996,41 @@ static int swing_metrics(swl_synth *s, int sw, const double ev[4])
 	return 0;
 }
 
+/* Walking back to address: n steps straight back from the ball (-Y,
+ * n - 1 strides of 30 cm), then n steps forward again, one foot at a time (lifted 6 cm, 0.5 s a
+ * step), the pelvis over the middle of the feet; the hands keep the club
+ * at address. Starts and ends at rest; returns the end time. */
+static int walk_back(swl_synth *s, double t0, int n, double *t_end)
+{
+	const double len = 0.30, dur = 0.5, lift = 0.06;
+	if (n < 2)
+		n = 2;
+	int rc = hold_all(s, t0);
+	double t = t0, foot[2] = {0, 0};
+	for (int k = 0; rc >= 0 && k < 2 * n; k++) {
+		int back = k < n;
+		int f = k % 2; /* 0 trail, 1 lead */
+		int dy = f ? D_LEAD_Y : D_TRAIL_Y, dz = f ? D_LEAD_LIFT : D_TRAIL_LIFT;
+		/* Each foot passes the other; the last step of each way closes
+		 * the stance again: n - 1 strides back, as many forward. */
+		int j = back ? k : k - n;
+		double target = back ? -len * (j + 1) : -len * (n - 1) + len * (j + 1);
+		if (j == n - 1)
+			target = foot[1 - f];
+		foot[f] = target;
+		if ((rc = dof_add(&s->d[dz], t + 0.5 * dur, lift, 0, 0)) < 0) break;
+		if ((rc = dof_add(&s->d[dz], t + dur, 0, 0, 0)) < 0) break;
+		if ((rc = dof_add(&s->d[dy], t + dur, target, 0, 0)) < 0) break;
+		if ((rc = dof_add(&s->d[D_WALK_Y], t + dur, 0.5 * (foot[0] + foot[1]), 0, 0)) < 0) break;
+		t += dur;
+		if (k == n - 1)
+			t += 1.0; /* a new ball from the pile */
+		if ((rc = hold_all(s, t)) < 0) break;
+	}
+	*t_end = t;
+	return rc < 0 ? rc : 0;
+}
+
 static int golf_timeline(swl_synth *s)
 {
 	const swl_synth_params *p = &s->p;
@@ -1047,6 +1086,8 @@ static int golf_timeline(swl_synth *s)
 		if ((rc = to_address(s, t, t + p->return_s)) < 0)
 			return rc;
 		t += p->return_s;
+		if (p->walk_steps > 0 && (rc = walk_back(s, t, p->walk_steps, &t)) < 0)
+			return rc;
 		if (p->session_min > 0)
 			t += 4.0 + 6.0 * swl_rng_uniform(&s->rng); /* a new ball, a look at the target */
 		else

@@ -96,6 +96,8 @@ typedef struct swl_synth_params {
 				   waggles and half swings between the swings;
 				   the number of swings follows from it */
 	int waggles;            /* waggles at each address (0..5) */
+	int walk_steps;         /* after each swing: this many steps back from
+				   the ball and as many forward to address */
 	double address_s;       /* still at address before the takeaway */
 	double finish_hold_s;   /* hold the finish */
 	double return_s;        /* back to address */

@@ -451,6 +451,54 @@ START_TEST(walking_speed_and_phases)
 }
 END_TEST
 
+/* Walking back to address: the feet step back 60 cm and forward again
+ * (thigh, shank and foot nodes move), every node ends exactly where it
+ * started, and the accelerometer of the stepping foot, integrated twice,
+ * follows its path (the path test again, on the steps). */
+START_TEST(walks_back_to_address)
+{
+	swl_synth_params p;
+	params(&p, SWL_SYNTH_MID, 1000, 0);
+	p.walk_steps = 3;
+	p.waggles = 0;
+	swl_synth *s = make(&p);
+	const int foot = 8, thigh = 6;
+	double tf = event_time(s, "finish", 0), end = swl_synth_duration(s);
+	double t0 = tf + p.finish_hold_s + p.return_s; /* back at address: the walk starts */
+	swl_vec3 a, b, pos, vel = {0, 0, 0}, prev;
+	swl_quat qa, qb;
+	swl_synth_truth(s, foot, t0, &qa, &a, NULL, NULL, NULL);
+	swl_synth_truth(s, foot, end, &qb, &b, NULL, NULL, NULL);
+	ck_assert_double_lt(swl_vec3_norm(swl_vec3_sub(a, b)), 1e-9);
+	ck_assert_double_lt(qdist_deg(qa, qb), 1e-6);
+	double ymin = 0, worst = 0, T = 1e-3, wmax = 0;
+	pos = a;
+	swl_quat q;
+	swl_vec3 f, w;
+	swl_synth_truth(s, foot, t0, &q, NULL, NULL, &f, NULL);
+	prev = swl_quat_rotate(q, f);
+	prev.z -= SWL_GRAVITY;
+	for (double t = t0 + T; t <= end; t += T) {
+		swl_vec3 truth;
+		swl_synth_truth(s, foot, t, &q, &truth, NULL, &f, NULL);
+		swl_vec3 acc = swl_quat_rotate(q, f);
+		acc.z -= SWL_GRAVITY;
+		swl_vec3 v1 = swl_vec3_add(vel, swl_vec3_scale(swl_vec3_add(prev, acc), 0.5 * T));
+		pos = swl_vec3_add(pos, swl_vec3_scale(swl_vec3_add(vel, v1), 0.5 * T));
+		vel = v1;
+		prev = acc;
+		worst = fmax(worst, swl_vec3_norm(swl_vec3_sub(pos, truth)));
+		ymin = fmin(ymin, truth.y - a.y);
+		swl_synth_truth(s, thigh, t, NULL, NULL, &w, NULL, NULL);
+		wmax = fmax(wmax, swl_vec3_norm(w) / DEG);
+	}
+	ck_assert_double_eq_tol(ymin, -0.6, 1e-6);
+	ck_assert_double_lt(worst, 0.001);
+	ck_assert_double_gt(wmax, 20);
+	swl_synth_free(s);
+}
+END_TEST
+
 /* Bad parameters are refused, not clamped. */
 START_TEST(refuses_bad_parameters)
 {
@@ -486,6 +534,7 @@ static Suite *synth_suite(void)
 	tcase_add_test(tc, noise_level_matches_density);
 	tcase_add_test(tc, left_handed_is_mirror);
 	tcase_add_test(tc, walking_speed_and_phases);
+	tcase_add_test(tc, walks_back_to_address);
 	tcase_add_test(tc, refuses_bad_parameters);
 	suite_add_tcase(s, tc);
 	return s;
