@@ -10,7 +10,8 @@ DEMO=$top_builddir/tests/demo_headless
 make_source "$scratch/src.swrec" 8
 "$DEMO" --headless --speed 4 -o "$scratch/session.swrec" "$scratch/src.swrec" > "$scratch/out" 2> "$scratch/err"
 st=$?
-diag "$(head -n 2 "$scratch/out")"
+diag "$(head -n 1 "$scratch/out")"
+diag "$(sed -n 2p "$scratch/out")"
 diag "$(tail -n 1 "$scratch/out")"
 check "demo exits 0 at the end of the recording" test $st -eq 0
 check "first line names the session file" grep -q "^session $scratch/session.swrec" "$scratch/out"
