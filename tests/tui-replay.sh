@@ -48,8 +48,10 @@ if screen_is "t    1.200 s" "event: top"; then ok "p jumps to the previous event
 keys Tab
 if screen_is "node 7" && screen_re "gyro +5\.7 +0\.0 +0\.0 deg/s"; then ok "Tab shows the next node's readout"; else fail "Tab shows the next node's readout"; fi
 
+# From 1.200 s, the end (2.990 s) is reached only by playing (0.22 s at
+# 8x, too short to catch "playing" reliably on the pane).
 keys Space
-if screen_is "playing 8x" && screen_is "t    2.990 s" "paused 8x"; then
+if screen_is "t    2.990 s" "paused 8x"; then
 	ok "Space plays (at --speed 8) to the end and pauses"
 else fail "Space plays (at --speed 8) to the end and pauses"; fi
 

@@ -615,7 +615,7 @@ int app_run(const app_opts *opt)
 		status = 1; /* the message is printed after the terminal is back */
 	if (a->opt.demo || a->opt.port) {
 		app_live_arg la = {a->opt.port, a->opt.demo};
-		if (app_push(a, APP_SCREEN_LIVE, &la) != 0)
+		if (app_push(a, APP_SCREEN_LIVE, &la) != 0 && !a->opt.port_auto)
 			status = 1;
 	}
 	if (status == 0) {

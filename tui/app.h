@@ -77,6 +77,7 @@ typedef struct app_opts {
 	const char *replay;    /* open this recording at start (NULL: none) */
 	const char *demo;      /* start the demo on this recording (NULL: no) */
 	const char *port;      /* start live on this port (NULL: no) */
+	int port_auto;         /* port was found, not asked for: failing is fine */
 	const char *dirs[APP_MAX_DIRS]; /* recordings folders to list */
 	int n_dirs;
 	const char *out_dir;   /* where exports go (the user's folder) */

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/transport.h"
 #include "tui/app.h"
 #include "tui/commands.h"
 #include "tui/opts.h"
@@ -35,7 +36,8 @@ static void usage(FILE *fp, const char *cmd)
 	else
 		fprintf(fp, "usage: swinglab [tui] [OPTIONS]\n\n"
 			    "The terminal interface: ports and recordings, live view, replay,\n"
-			    "simulations, settings.\n\n");
+			    "simulations, settings. When a USB serial port is present, the live view\n"
+			    "opens on it (q leads back to the start screen).\n\n");
 	fprintf(fp, "options:\n"
 		    "  --recordings DIR  list the recordings in DIR (repeatable; replaces the\n"
 		    "                    default folders: recordings/ next to the program and\n"
@@ -199,6 +201,23 @@ static int run(int argc, char **argv, int mode)
 	}
 	user_dir(d);
 	opt.out_dir = d->user[0] ? d->user : NULL;
+	/* Plain `swinglab`: straight to the live view when a USB serial
+	 * port is there (a node or a base station); legacy ports without a
+	 * USB id are only listed. */
+	char usb_port[128];
+	if (mode == MODE_TUI && !opt.port && !opt.replay) {
+		transport_port_info *ports = NULL;
+		char perr[TRANSPORT_MSG_LEN];
+		int np = transport_list_ports(&ports, perr, sizeof perr);
+		for (int i = 0; i < np; i++)
+			if (ports[i].usb_vid >= 0) {
+				snprintf(usb_port, sizeof usb_port, "%s", ports[i].name);
+				opt.port = usb_port;
+				opt.port_auto = 1;
+				break;
+			}
+		free(ports);
+	}
 	status = app_run(&opt);
 out:
 	free(d);

@@ -78,6 +78,10 @@ struct live_view {
 	int n_swings, n_rejected;
 	double t0;             /* host time of the first sample */
 	double t_last;
+	/* latency from a sample's arrival (host time) to the frame showing it */
+	double newest_host;    /* host time of the newest sample not yet drawn */
+	double lat_sum, lat_max;
+	long lat_n;
 	/* recording */
 	recording_writer *w;
 	char file[1024];
@@ -340,6 +344,8 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 {
 	if (s->t0 == 0)
 		s->t0 = smp->t;
+	if (smp->t > s->newest_host)
+		s->newest_host = smp->t;
 	smp->t -= s->t0; /* the session's time axis starts at its first sample */
 	s->t_last = smp->t;
 	int k = node_index(s, smp->node);
@@ -557,13 +563,22 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	else
 		plot_text(g, W - card_w + 1, 6, card_w - 2, "the card of each swing shows here", THEME_DIM);
 	/* Status line: counters and the file. */
+	if (s->newest_host > 0) {
+		double lat = live_now() - s->newest_host;
+		s->newest_host = 0;
+		s->lat_sum += lat;
+		s->lat_n++;
+		if (lat > s->lat_max)
+			s->lat_max = lat;
+	}
 	long lost = pc ? (long)pc->lost_samples : 0, sat = 0;
 	for (int k = 0; k < s->n_nodes; k++)
 		sat += s->node[k].saturated;
 	app_printf(g, 1, H - 3, W - 2, lost ? THEME_WARN : THEME_NORMAL,
-		   "frames %llu  CRC errors %llu  lost samples %ld  saturated %ld  reconnects %ld",
+		   "frames %llu  CRC errors %llu  lost samples %ld  saturated %ld  reconnects %ld  latency %.0f ms (max %.0f)",
 		   pc ? (unsigned long long)pc->frames_ok : 0ULL, pc ? (unsigned long long)pc->crc_errors : 0ULL,
-		   lost, sat, live_reconnects(s->src));
+		   lost, sat, live_reconnects(s->src), s->lat_n ? 1000 * s->lat_sum / s->lat_n : 0.0,
+		   1000 * s->lat_max);
 	if (s->w)
 		app_printf(g, 1, H - 2, W - 2, THEME_NORMAL, "recording %ld samples to %s", s->written, s->file);
 	else

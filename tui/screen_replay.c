@@ -502,7 +502,7 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	int W = g->w, H = g->h;
 	if (r->an_level != a->set.level)
 		analyse(a, r); /* the level changed in the settings */
-	int card_w = r->an && r->an->n_swings > 0 ? 34 : 0;
+	int card_w = r->an && r->an->n_swings > 0 ? 35 : 0;
 	double dur = r->t_last - r->t_first;
 	app_printf(g, 1, 1, W - 2, THEME_HEADING, "%s", r->name);
 	app_printf(g, 1 + (int)strlen(r->name) + 2, 1, W - (int)strlen(r->name) - 4, THEME_DIM,
@@ -560,7 +560,7 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		double sc = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
 		int rx = app_printf(g, 1, H - 2, 0, THEME_HEADING, "node %d", nd->id) + 2;
 		rx += app_printf(g, rx, H - 2, 0, THEME_NORMAL,
-				 "acc %6.1f %6.1f %6.1f m/s^2  gyro %6.1f %6.1f %6.1f %s", s->acc[0],
+				 "acc %.1f %.1f %.1f m/s^2  gyro %6.1f %6.1f %6.1f %s", s->acc[0],
 				 s->acc[1], s->acc[2], s->gyro[0] * sc, s->gyro[1] * sc, s->gyro[2] * sc,
 				 unit_name(a, CH_GYRO)) + 2;
 		if (s->flags & SWL_FLAG_SAT_ANY)
@@ -584,7 +584,7 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 			static const int zyx[3] = {2, 1, 0};
 			double e[3], as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
 			swl_quat_to_euler(tr->q[lo > 0 ? lo - 1 : 0], zyx, e);
-			app_printf(g, rx, H - 2, W - rx - 1, THEME_NORMAL, "roll %.1f pitch %.1f heading %.1f %s",
+			app_printf(g, rx, H - 2, W - rx - 1, THEME_NORMAL, "roll/pitch/heading %.0f/%.0f/%.0f %s",
 				   e[2] * as, e[1] * as, e[0] * as, a->set.angle_unit == APP_DEG ? "deg" : "rad");
 		}
 	}

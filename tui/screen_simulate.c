@@ -66,7 +66,7 @@ struct sim_state {
 	/* last run */
 	int have;                  /* a result is shown */
 	int failed;
-	char error[256];
+	char error[400];
 	double *col[P_NCOL];       /* time history, n points */
 	int n;
 	/* sweep */
@@ -120,12 +120,12 @@ static const struct field *fields(const struct sim_state *s, int *n)
 
 static double *num_at(struct sim_state *s, const struct field *f)
 {
-	return (double *)((char *)s + f->off);
+	return (double *)(void *)((char *)s + f->off); /* offsetof of a double */
 }
 
 static int *int_at(struct sim_state *s, const struct field *f)
 {
-	return (int *)((char *)s + f->off);
+	return (int *)(void *)((char *)s + f->off); /* offsetof of an int */
 }
 
 static void defaults(struct sim_state *s)
