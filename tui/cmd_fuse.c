@@ -1,0 +1,543 @@
+/* swinglab fuse FILE [-o OUT] [--no-mag] [--smooth] [--joints] ...:
+ * the fused orientation (sensor -> ENU) of every sample as CSV
+ * t_s,node,qw,qx,qy,qz, one line per input sample in input order, plus
+ * joint-angle columns with --joints. Nodes are fused in parallel threads;
+ * the CSV is formatted in parallel chunks with a fixed-point formatter
+ * and written in order. */
+#include <config.h>
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/fusion.h"
+#include "core/joints.h"
+#include "core/quat.h"
+#include "core/sample.h"
+#include "io/recording.h"
+#include "tui/commands.h"
+#include "tui/opts.h"
+
+#define DEG (M_PI / 180.0)
+#define MAX_THREADS 16
+#define MAX_JOINTS 8
+
+static void usage(FILE *fp)
+{
+	fprintf(fp,
+		"usage: swinglab fuse FILE [-o OUT] [--no-mag] [--smooth] [--joints]\n"
+		"                     [--facing DEG] [--calib S] [--threads N]\n"
+		"\n"
+		"Fused orientation of every sample of the recording FILE, as CSV\n"
+		"t_s,node,qw,qx,qy,qz (sensor to world, ENU, scalar first), one line per\n"
+		"input sample in input order (nan before a node's first usable sample).\n"
+		"\n"
+		"  -o, --output OUT  write to OUT instead of stdout\n"
+		"  --no-mag          6D: ignore the magnetometers (heading relative)\n"
+		"  --smooth          offline forward-backward fusion instead of the causal filter\n"
+		"  --joints          add joint-angle columns (deg) for every joint whose two nodes\n"
+		"                    the recording has: lead wrist (wrist/forearm, thumb/hand),\n"
+		"                    hips (pelvis, thigh), knees (thigh, shank), ankles (shank,\n"
+		"                    foot); columns SIDE_JOINT_ANGLE_deg, angles flexion,\n"
+		"                    adduction, rotation (wrist: flexion, ulnar_dev, pronation),\n"
+		"                    ISB Z-X-Y, zero at the address pose; needs the magnetometer\n"
+		"  --facing DEG      the golfer's facing at address, ENU yaw from east towards\n"
+		"                    north (default 90: facing north)\n"
+		"  --calib S         the address pose used for the calibration: the first S\n"
+		"                    seconds of the recording (default 0.5)\n"
+		"  --threads N       worker threads, 1..16 (default 2)\n");
+}
+
+/* ---- fast fixed-point formatting --------------------------------------- */
+
+static char *put_uint(char *p, uint64_t v)
+{
+	char tmp[24];
+	int n = 0;
+	do {
+		tmp[n++] = (char)('0' + v % 10);
+		v /= 10;
+	} while (v);
+	while (n)
+		*p++ = tmp[--n];
+	return p;
+}
+
+/* v with exactly `dec` decimals (dec <= 9); nan/inf as "nan". */
+static char *put_fixed(char *p, double v, int dec)
+{
+	static const double scale[10] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+	if (!isfinite(v) || fabs(v) > 9e9) {
+		if (isfinite(v))
+			return p + sprintf(p, "%.*f", dec, v);
+		memcpy(p, "nan", 3);
+		return p + 3;
+	}
+	double s = v * scale[dec];
+	int neg = s < 0.0;
+	uint64_t u = (uint64_t)llround(fabs(s));
+	if (neg && u != 0)
+		*p++ = '-';
+	uint64_t ip = u / (uint64_t)scale[dec], fp = u % (uint64_t)scale[dec];
+	p = put_uint(p, ip);
+	if (dec > 0) {
+		*p++ = '.';
+		for (int i = dec - 1; i >= 0; i--) {
+			p[i] = (char)('0' + fp % 10);
+			fp /= 10;
+		}
+		p += dec;
+	}
+	return p;
+}
+
+/* ---- fusion per node ------------------------------------------------------ */
+
+typedef struct node_job {
+	const recording *rec;
+	int node;                  /* node id */
+	const swl_node_info *info;
+	size_t *idx;               /* rows of this node, in order */
+	size_t n;
+	int use_mag, smooth;
+	double rate;
+	swl_quat *q_out;           /* shared: q_out[row] */
+	unsigned char *valid;      /* shared: 1 where q_out[row] is set */
+	swl_fusion_stats stats;
+	int rc;
+} node_job;
+
+static void *fuse_node(void *arg)
+{
+	node_job *j = arg;
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = j->use_mag;
+	double range = j->info ? j->info->gyro_range_dps : SWL_DEFAULT_GYRO_RANGE_DPS;
+	const swl_sample *all = j->rec->samples;
+	if (j->smooth) {
+		swl_sample *s = malloc(j->n * sizeof *s);
+		swl_quat *q = malloc(j->n * sizeof *q);
+		if (!s || !q) {
+			free(s);
+			free(q);
+			j->rc = SWL_ERR_MEM;
+			return NULL;
+		}
+		for (size_t k = 0; k < j->n; k++)
+			s[k] = all[j->idx[k]];
+		j->rc = swl_fusion_smooth(&p, j->rate, range, s, j->n, q, &j->stats);
+		if (j->rc == 0) {
+			int started = 0;
+			for (size_t k = 0; k < j->n; k++) {
+				started |= !(s[k].flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING));
+				j->q_out[j->idx[k]] = q[k];
+				j->valid[j->idx[k]] = (unsigned char)started;
+			}
+		}
+		free(s);
+		free(q);
+		return NULL;
+	}
+	swl_fusion *f = NULL;
+	j->rc = swl_fusion_new(&p, j->rate, range, &f);
+	if (j->rc != 0)
+		return NULL;
+	int started = 0;
+	for (size_t k = 0; k < j->n; k++) {
+		size_t r = j->idx[k];
+		if (swl_fusion_update(f, &all[r]))
+			started = 1;
+		j->q_out[r] = swl_fusion_get_quat(f);
+		j->valid[r] = (unsigned char)started;
+	}
+	j->stats = *swl_fusion_get_stats(f);
+	swl_fusion_free(f);
+	return NULL;
+}
+
+/* Rate of a node from the header, else from the median time step. */
+static double node_rate(const recording *rec, const size_t *idx, size_t n)
+{
+	if (rec->session.rate_hz > 0.0)
+		return rec->session.rate_hz;
+	double dts[64];
+	int m = 0;
+	for (size_t k = 1; k < n && m < 64; k++) {
+		double dt = rec->samples[idx[k]].t - rec->samples[idx[k - 1]].t;
+		if (dt > 0.0)
+			dts[m++] = dt;
+	}
+	if (m == 0)
+		return 100.0;
+	for (int a = 1; a < m; a++)
+		for (int b = a; b > 0 && dts[b - 1] > dts[b]; b--) {
+			double t = dts[b];
+			dts[b] = dts[b - 1];
+			dts[b - 1] = t;
+		}
+	return 1.0 / dts[m / 2];
+}
+
+/* ---- joints ------------------------------------------------------------------ */
+
+typedef struct joint_col {
+	swl_joint j;
+	int prox, dist;            /* node indices in the session */
+	char name[48];             /* "lead_knee" */
+} joint_col;
+
+static int find_joints(const swl_session *ses, joint_col *jc)
+{
+	int n = 0;
+	for (int kind = 0; kind < SWL_JOINT_KIND_COUNT; kind++)
+		for (int lead = 1; lead >= 0; lead--) {
+			int pp[2], dp[2];
+			if (swl_joint_placements(kind, lead, pp, dp) != 0)
+				continue;
+			int pi = swl_session_find_placement(ses, pp[0]);
+			if (pi < 0 && pp[1])
+				pi = swl_session_find_placement(ses, pp[1]);
+			int di = swl_session_find_placement(ses, dp[0]);
+			if (di < 0 && dp[1])
+				di = swl_session_find_placement(ses, dp[1]);
+			if (pi < 0 || di < 0 || n >= MAX_JOINTS)
+				continue;
+			swl_joint_init(&jc[n].j, kind, lead, ses->handedness);
+			jc[n].prox = pi;
+			jc[n].dist = di;
+			snprintf(jc[n].name, sizeof jc[n].name, "%s_%s", lead ? "lead" : "trail",
+				 swl_joint_name(kind));
+			n++;
+		}
+	return n;
+}
+
+/* ---- output --------------------------------------------------------------- */
+
+typedef struct fmt_job {
+	const recording *rec;
+	const swl_quat *q;
+	const unsigned char *valid;
+	size_t from, to;
+	/* joints: angles per row, n_ang per row (NULL: none) */
+	const float *ang;
+	int n_ang;
+	char *buf;
+	size_t len;
+	int rc;
+} fmt_job;
+
+#define ROW_MAX 80
+#define ANG_MAX 12
+
+static void *format_rows(void *arg)
+{
+	fmt_job *f = arg;
+	size_t per_row = ROW_MAX + (size_t)f->n_ang * ANG_MAX;
+	f->buf = malloc((f->to - f->from) * per_row + 1);
+	if (!f->buf) {
+		f->rc = SWL_ERR_MEM;
+		return NULL;
+	}
+	char *p = f->buf;
+	for (size_t r = f->from; r < f->to; r++) {
+		const swl_sample *s = &f->rec->samples[r];
+		p = put_fixed(p, s->t, 6);
+		*p++ = ',';
+		p = put_uint(p, s->node);
+		if (f->valid[r]) {
+			const swl_quat *q = &f->q[r];
+			double v[4] = {q->w, q->x, q->y, q->z};
+			if (v[0] < 0.0)
+				for (int i = 0; i < 4; i++)
+					v[i] = -v[i]; /* scalar part non-negative */
+			for (int i = 0; i < 4; i++) {
+				*p++ = ',';
+				p = put_fixed(p, v[i], 7);
+			}
+		} else {
+			memcpy(p, ",nan,nan,nan,nan", 16);
+			p += 16;
+		}
+		for (int a = 0; a < f->n_ang; a++) {
+			*p++ = ',';
+			p = put_fixed(p, f->ang[r * (size_t)f->n_ang + a], 3);
+		}
+		*p++ = '\n';
+	}
+	f->len = (size_t)(p - f->buf);
+	f->rc = 0;
+	return NULL;
+}
+
+int cmd_fuse(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"output", required_argument, NULL, 'o'},
+		{"no-mag", no_argument, NULL, 'm'},
+		{"smooth", no_argument, NULL, 's'},
+		{"joints", no_argument, NULL, 'j'},
+		{"facing", required_argument, NULL, 'f'},
+		{"calib", required_argument, NULL, 'c'},
+		{"threads", required_argument, NULL, 't'},
+		{"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0},
+	};
+	const char *out_path = NULL;
+	int no_mag = 0, smooth = 0, joints = 0, c;
+	double facing_deg = 90.0, calib_s = 0.5;
+	long threads = 2;
+	optind = 1;
+	while ((c = getopt_long(argc, argv, "o:h", longopts, NULL)) != -1) {
+		switch (c) {
+		case 'o': out_path = optarg; break;
+		case 'm': no_mag = 1; break;
+		case 's': smooth = 1; break;
+		case 'j': joints = 1; break;
+		case 'f':
+			if (opts_double("fuse", "--facing", optarg, -360.0, 360.0, &facing_deg) < 0)
+				return 2;
+			break;
+		case 'c':
+			if (opts_double("fuse", "--calib", optarg, 0.0, 3600.0, &calib_s) < 0)
+				return 2;
+			break;
+		case 't':
+			if (opts_long("fuse", "--threads", optarg, 1, MAX_THREADS, &threads) < 0)
+				return 2;
+			break;
+		case 'h': usage(stdout); return 0;
+		default: usage(stderr); return 2;
+		}
+	}
+	if (optind + 1 != argc) {
+		usage(stderr);
+		return 2;
+	}
+	if (joints && no_mag)
+		return opts_usage_error("fuse", "--joints needs the magnetometer heading to put the "
+				       "segments in one frame; drop --no-mag");
+	const char *path = argv[optind];
+	char err[RECORDING_MSG_LEN];
+	recording *rec;
+	if (recording_load_threads(path, (int)threads, &rec, err, sizeof err) < 0) {
+		fprintf(stderr, "swinglab fuse: %s\n", err);
+		return 1;
+	}
+	if (rec->stats.bad_lines > 0)
+		fprintf(stderr, "swinglab fuse: %ld bad line%s skipped; first: %s\n", rec->stats.bad_lines,
+			rec->stats.bad_lines == 1 ? "" : "s", rec->stats.first_bad_msg);
+	const swl_session *ses = &rec->session;
+	size_t n = rec->n_samples;
+	int ret = 1;
+	FILE *out = NULL;
+	swl_quat *q = malloc((n ? n : 1) * sizeof *q);
+	unsigned char *valid = calloc(n ? n : 1, 1);
+	size_t *idx = malloc((n ? n : 1) * sizeof *idx);
+	float *ang = NULL;
+	node_job jobs[SWL_MAX_NODES];
+	int nj = 0;
+	fmt_job fj[MAX_THREADS];
+	int nf = 0;
+	if (!q || !valid || !idx) {
+		fprintf(stderr, "swinglab fuse: %s: out of memory\n", path);
+		goto done;
+	}
+	/* Rows per node: counting sort by session index (unknown ids last). */
+	size_t count[SWL_MAX_NODES + 1] = {0}, start[SWL_MAX_NODES + 1];
+	unsigned char slot[256];
+	memset(slot, SWL_MAX_NODES, sizeof slot);
+	for (int i = 0; i < ses->n_nodes; i++)
+		slot[ses->nodes[i].id] = (unsigned char)i;
+	for (size_t r = 0; r < n; r++)
+		count[slot[rec->samples[r].node]]++;
+	size_t acc = 0;
+	for (int i = 0; i <= SWL_MAX_NODES; i++) {
+		start[i] = acc;
+		acc += count[i];
+	}
+	size_t fill[SWL_MAX_NODES + 1];
+	memcpy(fill, start, sizeof fill);
+	for (size_t r = 0; r < n; r++)
+		idx[fill[slot[rec->samples[r].node]]++] = r;
+	for (int i = 0; i < ses->n_nodes; i++) {
+		if (count[i] == 0)
+			continue;
+		node_job *j = &jobs[nj++];
+		memset(j, 0, sizeof *j);
+		j->rec = rec;
+		j->node = ses->nodes[i].id;
+		j->info = &ses->nodes[i];
+		j->idx = idx + start[i];
+		j->n = count[i];
+		j->use_mag = !no_mag && ses->nodes[i].has_mag;
+		j->smooth = smooth;
+		j->rate = node_rate(rec, j->idx, j->n);
+		j->q_out = q;
+		j->valid = valid;
+	}
+	/* Fuse: nodes spread over the threads. */
+	for (int b = 0; b < nj; b += (int)threads) {
+		pthread_t th[MAX_THREADS];
+		int m = 0;
+		for (int k = b; k < nj && k < b + threads; k++, m++)
+			if (pthread_create(&th[m], NULL, fuse_node, &jobs[k]) != 0) {
+				fuse_node(&jobs[k]);
+				th[m] = pthread_self();
+			}
+		for (int k = 0; k < m; k++)
+			if (!pthread_equal(th[k], pthread_self()))
+				pthread_join(th[k], NULL);
+	}
+	long missing = 0, saturated = 0;
+	for (int k = 0; k < nj; k++) {
+		if (jobs[k].rc != 0) {
+			fprintf(stderr, "swinglab fuse: %s: node %d: %s\n", path, jobs[k].node,
+				swl_strerror(jobs[k].rc));
+			goto done;
+		}
+		missing += jobs[k].stats.missing;
+		saturated += jobs[k].stats.gyro_saturated;
+	}
+	/* Joint angles on the time-ordered rows, with the latest orientation
+	 * of each node (nodes interleave instant by instant). */
+	joint_col jc[MAX_JOINTS];
+	int n_joint = joints ? find_joints(ses, jc) : 0;
+	if (joints && n_joint == 0)
+		fprintf(stderr, "swinglab fuse: %s: no joint has both of its nodes; no joint columns\n", path);
+	if (n_joint > 0) {
+		for (int k = 0; k < ses->n_nodes; k++)
+			if (!ses->nodes[k].has_mag) {
+				fprintf(stderr, "swinglab fuse: %s: node %d has no magnetometer: its heading "
+					"is relative and its joint angles are mixed up\n", path, ses->nodes[k].id);
+				break;
+			}
+		ang = malloc(n * (size_t)n_joint * 3 * sizeof *ang);
+		if (!ang) {
+			fprintf(stderr, "swinglab fuse: %s: out of memory\n", path);
+			goto done;
+		}
+		/* Calibration: mean orientation of each node over the address window. */
+		double t0 = n ? rec->samples[0].t : 0.0;
+		swl_quat sum[SWL_MAX_NODES];
+		int have[SWL_MAX_NODES] = {0};
+		for (int k = 0; k < SWL_MAX_NODES; k++)
+			sum[k] = (swl_quat){0, 0, 0, 0};
+		for (size_t r = 0; r < n; r++) {
+			int si = slot[rec->samples[r].node];
+			if (si >= SWL_MAX_NODES || !valid[r])
+				continue;
+			if (rec->samples[r].t - t0 > calib_s && have[si])
+				continue;
+			swl_quat x = q[r];
+			if (have[si] && x.w * sum[si].w + x.x * sum[si].x + x.y * sum[si].y + x.z * sum[si].z < 0)
+				x = (swl_quat){-x.w, -x.x, -x.y, -x.z};
+			sum[si].w += x.w;
+			sum[si].x += x.x;
+			sum[si].y += x.y;
+			sum[si].z += x.z;
+			have[si] = 1;
+		}
+		for (int k = 0; k < n_joint; k++)
+			swl_joint_calibrate(&jc[k].j, swl_quat_normalize(sum[jc[k].prox]),
+					    swl_quat_normalize(sum[jc[k].dist]), facing_deg * DEG);
+		swl_quat cur[SWL_MAX_NODES];
+		int cur_ok[SWL_MAX_NODES] = {0};
+		for (size_t r = 0; r < n; r++) {
+			int si = slot[rec->samples[r].node];
+			if (si < SWL_MAX_NODES && valid[r]) {
+				cur[si] = q[r];
+				cur_ok[si] = 1;
+			}
+			for (int k = 0; k < n_joint; k++) {
+				float *o = &ang[(r * (size_t)n_joint + (size_t)k) * 3];
+				if (!cur_ok[jc[k].prox] || !cur_ok[jc[k].dist]) {
+					o[0] = o[1] = o[2] = NAN;
+					continue;
+				}
+				double a[3];
+				swl_joint_angles(&jc[k].j, cur[jc[k].prox], cur[jc[k].dist], a);
+				for (int i = 0; i < 3; i++)
+					o[i] = (float)(a[i] / DEG);
+			}
+		}
+	}
+	out = out_path ? fopen(out_path, "w") : stdout;
+	if (!out) {
+		fprintf(stderr, "swinglab fuse: %s: %s\n", out_path, strerror(errno));
+		goto done;
+	}
+	/* Header, then the rows formatted in parallel chunks, written in order. */
+	fputs("t_s,node,qw,qx,qy,qz", out);
+	for (int k = 0; k < n_joint; k++)
+		for (int i = 0; i < 3; i++)
+			fprintf(out, ",%s_%s_deg", jc[k].name, swl_joint_angle_name(jc[k].j.kind, i));
+	fputc('\n', out);
+	const size_t chunk = 1u << 20;
+	for (size_t r0 = 0; r0 < n;) {
+		pthread_t th[MAX_THREADS];
+		nf = 0;
+		for (; nf < threads && r0 < n; nf++) {
+			fmt_job *f = &fj[nf];
+			memset(f, 0, sizeof *f);
+			f->rec = rec;
+			f->q = q;
+			f->valid = valid;
+			f->ang = ang;
+			f->n_ang = n_joint * 3;
+			f->from = r0;
+			f->to = r0 + chunk < n ? r0 + chunk : n;
+			r0 = f->to;
+			if (pthread_create(&th[nf], NULL, format_rows, f) != 0) {
+				format_rows(f);
+				th[nf] = pthread_self();
+			}
+		}
+		for (int k = 0; k < nf; k++)
+			if (!pthread_equal(th[k], pthread_self()))
+				pthread_join(th[k], NULL);
+		for (int k = 0; k < nf; k++) {
+			if (fj[k].rc != 0) {
+				fprintf(stderr, "swinglab fuse: %s: out of memory\n", path);
+				goto done;
+			}
+			if (fwrite(fj[k].buf, 1, fj[k].len, out) != fj[k].len) {
+				fprintf(stderr, "swinglab fuse: %s: %s\n", out_path ? out_path : "stdout",
+					strerror(errno));
+				goto done;
+			}
+			free(fj[k].buf);
+			fj[k].buf = NULL;
+		}
+		nf = 0;
+	}
+	if (fflush(out) != 0 || ferror(out)) {
+		fprintf(stderr, "swinglab fuse: %s: %s\n", out_path ? out_path : "stdout", strerror(errno));
+		goto done;
+	}
+	if (missing > 0 || saturated > 0)
+		fprintf(stderr, "swinglab fuse: %s: %ld sample%s with missing acc/gyro not fed; "
+			"%ld with a saturated gyroscope axis bridged\n", path, missing,
+			missing == 1 ? "" : "s", saturated);
+	ret = 0;
+done:
+	for (int k = 0; k < nf; k++)
+		free(fj[k].buf);
+	if (out && out != stdout && fclose(out) != 0 && ret == 0) {
+		fprintf(stderr, "swinglab fuse: %s: %s\n", out_path, strerror(errno));
+		ret = 1;
+	}
+	free(q);
+	free(valid);
+	free(idx);
+	free(ang);
+	recording_free(rec);
+	return ret;
+}
