@@ -564,7 +564,7 @@ void swl_synth_params_default(swl_synth_params *p, int preset)
 	p->mag_incl_deg = 60;
 	p->mag_decl_deg = 0;
 	p->mag_disturbance = 0;
-	p->mag_dipole_am2 = 20;
+	p->mag_dipole_am2 = 150;
 
 	if (preset == SWL_SYNTH_WALK) {
 		p->n_nodes = 3;
@@ -1266,9 +1266,10 @@ int swl_synth_new(const swl_synth_params *p, swl_synth **out)
 		s->ball = swl_vec3_add(S, swl_vec3_scale(s->plane_u, reach));
 		rc = golf_timeline(s);
 		if (rc >= 0) {
+			/* Steel on the ground between the feet and the ball, on the
+			 * hands' path: strong at address and impact, weak at the top. */
 			swl_vec3 b = s->ball;
-			b.x *= s->mirror;
-			s->dipole_pos = swl_vec3_add(b, swl_vec3_make(0, 0.25, -b.z));
+			s->dipole_pos = swl_vec3_make(b.x * s->mirror, 0.55, 0.0);
 			s->dipole_m = swl_vec3_scale(swl_vec3_normalize(swl_vec3_make(0.6, 0.5, -1)), p->mag_dipole_am2);
 			if ((rc = add_metric(s, "session.plane_deg", plane / DEG)) >= 0)
 				rc = add_metric(s, "session.club_length_m", p->club_length_m);

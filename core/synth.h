@@ -17,7 +17,8 @@
  * The IMU readings are computed from that motion: gyroscope = body rate in
  * the sensor frame, accelerometer = specific force R^T (a - g) of the node's
  * own point (lever arm included), magnetometer = R^T B of the local field
- * (49 uT, 60 deg inclination, optional dipole disturbance near the ball).
+ * (49 uT, 60 deg inclination, optional dipole disturbance on the ground
+ * in front of the golfer).
  * Then the MEMS errors: bias and its random walk, white noise, scale and
  * misalignment, saturation at full scale (flagged), quantisation to 16-bit
  * counts, an impact shock on the arm and club nodes, anti-alias averaging
@@ -145,7 +146,7 @@ typedef struct swl_synth_params {
 	double mag_field_ut;
 	double mag_incl_deg;         /* dip below horizontal */
 	double mag_decl_deg;         /* magnetic north east of true north (Y) */
-	int mag_disturbance;         /* dipole near the ball */
+	int mag_disturbance;         /* dipole on the ground in front of the golfer */
 	double mag_dipole_am2;       /* its moment */
 } swl_synth_params;
 

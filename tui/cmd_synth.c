@@ -80,7 +80,7 @@ static const struct opt opts[] = {
 	{"--mag-declination", "DEG", K_DOUBLE, F(mag_decl_deg), -180, 180, 0, "magnetic north east of the world's +Y"},
 	{"--mag-dipole", "AM2", K_DOUBLE, F(mag_dipole_am2), 0, 1000, 0, "moment of the disturbance dipole"},
 	{"--mag-disturbance", NULL, K_FLAG, F(mag_disturbance), 0, 0, 0,
-	 "a magnetic dipole (steel in the bag) 25 cm beyond the ball"},
+	 "a magnetic dipole (steel on the ground 55 cm in front of the golfer, on the hands' path)"},
 	{"--no-bias", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_BIAS, "no constant bias"},
 	{"--no-drift", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_DRIFT, "no bias random walk"},
 	{"--no-noise", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_NOISE, "no white noise"},
