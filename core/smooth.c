@@ -397,7 +397,11 @@ int swl_smooth_run(swl_smooth *s, const swl_smooth_params *p, const double *z,
 struct swl_eks {
 	swl_chain *c;
 	int J, M, max_order, max_frames, nmax;
-	double *xf, *Pf, *lin;   /* per frame */
+	/* per frame: filtered and predicted means, predicted covariance, the
+	 * update's J x J matrix M = H' S^-1 H (q block) and vector
+	 * g = H' S^-1 innovation (q block), linearisation points */
+	double *xf, *xp, *Pf, *Ms, *gs, *lin;
+	unsigned char *used;
 	double *P, *T, *Pxq, *tmpnJ;
 	double *A, *S, *Mm, *g, *dsc;
 	double *h, *jac, *r;
@@ -423,6 +427,10 @@ swl_eks *swl_eks_new(swl_chain *c, int max_order, int max_frames)
 	e->xf = malloc(sizeof(double) * N * n);
 	e->Pf = malloc(sizeof(double) * N * n * n);
 	e->lin = malloc(sizeof(double) * N * J);
+	e->xp = malloc(sizeof(double) * N * n);
+	e->Ms = malloc(sizeof(double) * N * J * J);
+	e->gs = malloc(sizeof(double) * N * J);
+	e->used = malloc(N);
 	e->P = malloc(sizeof(double) * n * n);
 	e->T = malloc(sizeof(double) * n * n);
 	e->Pxq = malloc(sizeof(double) * n * J);
@@ -439,7 +447,7 @@ swl_eks *swl_eks_new(swl_chain *c, int max_order, int max_frames)
 	e->y = malloc(sizeof(double) * n);
 	e->d = malloc(sizeof(double) * n);
 	e->piv = malloc(sizeof(int) * J);
-	if (!e->xf || !e->Pf || !e->lin || !e->P || !e->T || !e->Pxq || !e->tmpnJ || !e->A ||
+	if (!e->xf || !e->Pf || !e->lin || !e->xp || !e->Ms || !e->gs || !e->used || !e->P || !e->T || !e->Pxq || !e->tmpnJ || !e->A ||
 	    !e->S || !e->Mm || !e->g || !e->dsc || !e->h || !e->jac || !e->r || !e->x ||
 	    !e->y || !e->d || !e->piv) {
 		swl_eks_free(e);
@@ -452,7 +460,7 @@ void swl_eks_free(swl_eks *e)
 {
 	if (!e)
 		return;
-	free(e->xf); free(e->Pf); free(e->lin); free(e->P); free(e->T);
+	free(e->xf); free(e->Pf); free(e->lin); free(e->xp); free(e->Ms); free(e->gs); free(e->used); free(e->P); free(e->T);
 	free(e->Pxq); free(e->tmpnJ); free(e->A); free(e->S); free(e->Mm);
 	free(e->g); free(e->dsc); free(e->h); free(e->jac); free(e->r);
 	free(e->x); free(e->y); free(e->d); free(e->piv);
@@ -673,12 +681,18 @@ int swl_eks_run(swl_eks *e, const swl_eks_params *p, const double *z,
 				P[(size_t)(j * ns + k) * (size_t)n_st + (size_t)(j * ns + k)] = k ? p0d * p0d : p0p * p0p;
 		}
 		for (int i = 0; i < n; i++) {
+			double *Ppi = e->Pf + (size_t)i * (size_t)n_st * (size_t)n_st;
+			double *xpi = e->xp + (size_t)i * (size_t)n_st;
 			if (i > 0) {
-				double *xp = e->d;
-				eks_predict_mean(J, ns, Fb, x, xp);
-				memcpy(x, xp, sizeof(double) * (size_t)n_st);
-				eks_predict_cov(J, ns, Fb, Qb, sig2, e->Pf + (size_t)(i - 1) * (size_t)n_st * (size_t)n_st, e->T, P);
+				eks_predict_mean(J, ns, Fb, x, xpi);
+				memcpy(x, xpi, sizeof(double) * (size_t)n_st);
+				eks_predict_cov(J, ns, Fb, Qb, sig2, P, e->T, Ppi);
+				memcpy(P, Ppi, sizeof(double) * (size_t)n_st * (size_t)n_st);
+			} else {
+				memcpy(xpi, x, sizeof(double) * (size_t)n_st);
+				memcpy(Ppi, P, sizeof(double) * (size_t)n_st * (size_t)n_st);
 			}
+			e->used[i] = 0;
 			const double *zf = z + (size_t)i * 3 * (size_t)M;
 			const unsigned char *vf = valid + (size_t)i * (size_t)M;
 			/* linearisation point: the prediction, or the last pass' smoothed q */
@@ -715,6 +729,9 @@ int swl_eks_run(swl_eks *e, const swl_eks_params *p, const double *z,
 				for (int a = 0; a < J; a++)
 					for (int c = a + 1; c < J; c++)
 						Mm[a * J + c] = Mm[c * J + a] = 0.5 * (Mm[a * J + c] + Mm[c * J + a]);
+				e->used[i] = 1;
+				memcpy(e->Ms + (size_t)i * (size_t)(J * J), Mm, sizeof(double) * (size_t)(J * J));
+				memcpy(e->gs + (size_t)i * (size_t)J, b, sizeof(double) * (size_t)J);
 				/* x += Pxq g; P -= (Pxq M) Pxq^T */
 				double *PM = e->tmpnJ;
 				for (int r = 0; r < n_st; r++) {
@@ -735,40 +752,42 @@ int swl_eks_run(swl_eks *e, const swl_eks_params *p, const double *z,
 						P[(size_t)r * (size_t)n_st + (size_t)c] = P[(size_t)c * (size_t)n_st + (size_t)r];
 			}
 			memcpy(e->xf + (size_t)i * (size_t)n_st, x, sizeof(double) * (size_t)n_st);
-			memcpy(e->Pf + (size_t)i * (size_t)n_st * (size_t)n_st, P, sizeof(double) * (size_t)n_st * (size_t)n_st);
 		}
-		/* output: filter, or RTS backward */
-		double *xs = e->x;
-		memcpy(xs, e->xf + (size_t)(n - 1) * (size_t)n_st, sizeof(double) * (size_t)n_st);
-		memcpy(out + (size_t)(n - 1) * (size_t)n_st, xs, sizeof(double) * (size_t)n_st);
-		for (int i = n - 2; i >= 0; i--) {
-			const double *xfi = e->xf + (size_t)i * (size_t)n_st;
-			double *oi = out + (size_t)i * (size_t)n_st;
-			if (p->mode != SWL_SMOOTH_RTS) {
-				memcpy(oi, xfi, sizeof(double) * (size_t)n_st);
-				continue;
-			}
-			const double *Pfi = e->Pf + (size_t)i * (size_t)n_st * (size_t)n_st;
-			eks_predict_cov(J, ns, Fb, Qb, sig2, Pfi, e->T, P);
-			int rc = chol_scaled(P, n_st, e->dsc);
-			if (rc)
-				return rc;
-			double *d = e->d, *ft = e->y;
-			eks_predict_mean(J, ns, Fb, xfi, d);
-			const double *os = out + (size_t)(i + 1) * (size_t)n_st;
-			for (int k = 0; k < n_st; k++)
-				d[k] = os[k] - d[k];
-			chol_solve(P, n_st, e->dsc, d);
-			/* ft = F^T d */
-			for (int a = 0; a < J; a++)
-				for (int c = 0; c < ns; c++) {
-					double v = 0;
-					for (int r = 0; r <= c; r++)
-						v += Fb[r * ns + c] * d[a * ns + r];
-					ft[a * ns + c] = v;
+		/* output: the filter, or the smoother. The backward pass is the
+		 * modified Bryson-Frazier form of the RTS recursion (same
+		 * estimates, no n x n inverse):
+		 *   lt_i = lh_i - H' S^-1 y_i - H' S^-1 H P_i lh_i  (P_i predicted)
+		 *   xs_i = xp_i - P_i lt_i,   lh_{i-1} = F' lt_i,   lh_{n-1} = 0 */
+		if (p->mode != SWL_SMOOTH_RTS) {
+			memcpy(out, e->xf, sizeof(double) * (size_t)n * (size_t)n_st);
+		} else {
+			double *lam = e->d, *lt = e->y, *u = e->dsc, *v = e->dsc + J;
+			memset(lam, 0, sizeof(double) * (size_t)n_st);
+			for (int i = n - 1; i >= 0; i--) {
+				const double *Ppi = e->Pf + (size_t)i * (size_t)n_st * (size_t)n_st;
+				const double *xpi = e->xp + (size_t)i * (size_t)n_st;
+				memcpy(lt, lam, sizeof(double) * (size_t)n_st);
+				if (e->used[i]) {
+					const double *Mi = e->Ms + (size_t)i * (size_t)(J * J);
+					const double *gi = e->gs + (size_t)i * (size_t)J;
+					for (int j = 0; j < J; j++)
+						u[j] = dot(Ppi + (size_t)(j * ns) * (size_t)n_st, lam, n_st);
+					for (int j = 0; j < J; j++)
+						v[j] = dot(Mi + j * J, u, J);
+					for (int j = 0; j < J; j++)
+						lt[j * ns] -= v[j] + gi[j];
 				}
-			for (int r = 0; r < n_st; r++) {
-				oi[r] = xfi[r] + dot(Pfi + (size_t)r * (size_t)n_st, ft, n_st);
+				double *oi = out + (size_t)i * (size_t)n_st;
+				for (int r = 0; r < n_st; r++)
+					oi[r] = xpi[r] - dot(Ppi + (size_t)r * (size_t)n_st, lt, n_st);
+				/* lam = F' lt */
+				for (int a2 = 0; a2 < J; a2++)
+					for (int c = 0; c < ns; c++) {
+						double w2 = 0;
+						for (int r = 0; r <= c; r++)
+							w2 += Fb[r * ns + c] * lt[a2 * ns + r];
+						lam[a2 * ns + c] = w2;
+					}
 			}
 		}
 		for (int i = 0; i < n; i++)

@@ -9,7 +9,7 @@
  * Medians of several runs; wall-clock time (CLOCK_MONOTONIC).
  *
  * usage: bench_smooth [MODEL.chain [STATSMODELS_SCRIPT]] (defaults under
- * $top_srcdir, else the current directory)
+ * $top_srcdir, else the source tree it was built from)
  */
 #include <config.h>
 
@@ -237,6 +237,10 @@ static int bench_linear(const char *script)
 int main(int argc, char **argv)
 {
 	const char *top = getenv("top_srcdir");
+#ifdef BENCH_SRCDIR
+	if (!top)
+		top = BENCH_SRCDIR;
+#endif
 	char model[1024], script[1024];
 	snprintf(model, sizeof model, "%s/io/models/gait21.chain", top ? top : ".");
 	snprintf(script, sizeof script, "%s/tests/bench/smooth_statsmodels.py", top ? top : ".");
