@@ -14,7 +14,9 @@
  *    chain (core/chain.h), nonlinear in q; optionally iterated (each pass
  *    re-linearises the marker model around the previous pass' smoothed
  *    trajectory). Missing markers are dropped from that frame's update.
- * Both: forward filter, then the Rauch-Tung-Striebel backward recursion.
+ * Both: forward filter, then the Rauch-Tung-Striebel backward recursion
+ * (for the chain in its modified Bryson-Frazier form, which gives the same
+ * estimates without inverting a predicted covariance per frame).
  *
  * Baselines of the chapter (per-frame least-squares IK "GOM" with
  * Levenberg-Marquardt from the previous frame, finite differences,
