@@ -110,6 +110,37 @@ static int bad(char *msg, size_t n, const char *fmt, ...)
 	return SWL_ERR_ARG;
 }
 
+static double passive_a1(const swl_robot_params *p, double th2)
+{
+	double c2 = cos(th2), l1 = p->l1, l2 = p->l2;
+	double b2 = p->i2 + p->m2 * p->r2 * p->r2, k = p->m2 * l1 * p->r2;
+	double dd = l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * c2;
+	double b = l2 * (l2 + l1 * c2) / dd;
+	return b2 - b * (b2 + k * c2); /* a1 det = M22 - b M12 */
+}
+
+/* The smallest |theta2| in [0, 175] deg where a1 changes sign, or -1. */
+static double passive_singular_angle(const swl_robot_params *p)
+{
+	double prev = passive_a1(p, 0.0);
+	for (int d = 1; d <= 175; d++) {
+		double cur = passive_a1(p, d * DEG);
+		if ((cur > 0) != (prev > 0)) {
+			double lo = (d - 1) * DEG, hi = d * DEG;
+			for (int i = 0; i < 50; i++) {
+				double mid = 0.5 * (lo + hi);
+				if ((passive_a1(p, mid) > 0) == (prev > 0))
+					lo = mid;
+				else
+					hi = mid;
+			}
+			return 0.5 * (lo + hi) / DEG;
+		}
+		prev = cur;
+	}
+	return -1.0;
+}
+
 int swl_robot_check(const swl_robot_params *p, char *msg, size_t msglen)
 {
 	if (msg && msglen)
@@ -152,15 +183,26 @@ int swl_robot_check(const swl_robot_params *p, char *msg, size_t msglen)
 		 * torques; eq 5.13 fixes tau1 by the energy law, and eq 5.14
 		 * solves for tau2. With tau2 = 0 the target dynamics can be kept
 		 * only by solving 5.12 for tau1 = (...)/a1 alone, which discards
-		 * the energy law 5.13 and divides by a1, a term that changes
-		 * sign during the downswing (the wrist's coupling reverses):
-		 * the requested torque grows without bound there. */
-		if (msg && msglen)
-			snprintf(msg, msglen,
-				 "a passive wrist (tau2 = 0) cannot run the energy controller: "
-				 "eqs 5.12-5.14 steer the output with the wrist torque tau2 (eq 5.14), "
-				 "and without it the shoulder alone would have to supply "
-				 "tau1 = (...)/a1, which diverges where a1 changes sign");
+		 * the energy law 5.13 and divides by a1. a1 det = M22 - b M12
+		 * vanishes at theta2 = 0 exactly when the club head is the
+		 * club's centre of percussion about the wrist (I2 + m2 r2^2 =
+		 * m2 r2 L2); for a head-heavy club it is negative there and
+		 * positive at large cock angles, so every swing that cocks and
+		 * releases crosses a1 = 0, where the torque is unbounded. */
+		double at = passive_singular_angle(p);
+		if (msg && msglen) {
+			if (at >= 0)
+				snprintf(msg, msglen,
+					 "a passive wrist (tau2 = 0) cannot run the energy controller: "
+					 "eq 5.14 steers theta with tau2; by the shoulder alone "
+					 "tau1 = (...)/a1 is unbounded where a1 = 0, at |theta2| = %.1f deg "
+					 "for these links (a swing cocking past it crosses it)", at);
+			else
+				snprintf(msg, msglen,
+					 "a passive wrist (tau2 = 0) cannot run the energy controller: "
+					 "eq 5.14 steers theta with tau2; by the shoulder alone the energy "
+					 "law (eq 5.13) is lost and the wrist is left uncontrolled");
+		}
 		return SWL_ERR_UNSUPP;
 	}
 	return 0;

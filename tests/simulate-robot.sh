@@ -2,7 +2,7 @@
 # swinglab simulate robot: options, JSON shape, CSV, exit codes, the
 # passive-wrist refusal and --tune, through the built program.
 . "$top_srcdir/tests/lib.sh"
-plan 22
+plan 23
 
 out=$scratch/out.json
 err=$scratch/err.txt
@@ -148,3 +148,9 @@ assert abs(d['head_speed_mps'] - 20) <= 0.1
 else
 	fail "--tune run: $(cat "$err")"; fail "tuned rerun"
 fi
+
+# a search that cannot finish (10 simulations): the table, then exit 1
+"$SWINGLAB" simulate robot --tune --speed 25 --tune-evals 10 >"$out" 2>"$err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "NO$" "$out" && grep -q "tolerances not met at 25 m/s" "$err" \
+	&& ok "--tune that misses the tolerances: table and exit 1" || fail "--tune miss (rc $rc)"

@@ -267,6 +267,14 @@ START_TEST(passive_wrist_refused)
 	char msg[320];
 	ck_assert_int_eq(swl_robot_check(&p, msg, sizeof msg), SWL_ERR_UNSUPP);
 	ck_assert_ptr_nonnull(strstr(msg, "tau2"));
+	/* a1 = 0 (tau1 alone unbounded) at |theta2| = 34.3 deg for the
+	 * default links; a club whose head is its centre of percussion about
+	 * the wrist has it at theta2 = 0 */
+	ck_assert_ptr_nonnull(strstr(msg, "34.3 deg"));
+	swl_robot_params q = p;
+	q.i2 = q.m2 * q.r2 * (q.l2 - q.r2);
+	ck_assert_int_eq(swl_robot_check(&q, msg, sizeof msg), SWL_ERR_UNSUPP);
+	ck_assert_ptr_nonnull(strstr(msg, "= 0.0 deg"));
 	swl_robot_result r;
 	tr.n = 0;
 	ck_assert_int_eq(swl_robot_run(&p, collect, &tr, &r), SWL_ERR_UNSUPP);

@@ -128,10 +128,12 @@ static void csv_sample(const swl_robot_sample *s, void *user)
 		fputc('\n', c->fp);
 }
 
-static double now_s(void)
+/* Wall-clock and CPU time: the tuning table reports both, since on a
+ * shared machine the wall clock says more about the neighbours. */
+static double clock_s(clockid_t id)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(id, &ts);
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -262,20 +264,24 @@ static int run_tune(const swl_robot_params *p, double speed, const swl_robot_tun
 		       o->posture_tol_deg, o->speed_tol, p->wrist_speed0, p->l1 + p->l2);
 		printf("%8s %8s %9s %8s %9s %9s %9s %9s %9s %8s %8s %8s %8s %6s %7s %s\n", "v_mps",
 		       "omega", "ke", "kh", "th1_0", "th2_0", "th1_imp", "th2_imp", "v_imp", "t_imp",
-		       "top_imp", "tau1pk", "tau2pk", "evals", "sec", "ok");
+		       "top_imp", "tau1pk", "tau2pk", "evals", "cpu_s", "ok");
 	}
 	int all_ok = 1;
-	double total = 0;
+	double missed = 0;
+	double total = 0, total_cpu = 0;
 	for (size_t i = 0; i < n; i++) {
 		swl_robot_tune_result r;
-		double t0 = now_s();
+		double t0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
 		int rc = swl_robot_tune(p, speeds[i], o, &r);
-		double dt = now_s() - t0;
+		double dt = clock_s(CLOCK_MONOTONIC) - t0, dc = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
 		total += dt;
+		total_cpu += dc;
 		if (rc < 0) {
 			fprintf(stderr, "swinglab " CMD ": --tune at %g m/s: %s\n", speeds[i], swl_strerror(rc));
 			return 1;
 		}
+		if (!r.ok && all_ok)
+			missed = speeds[i];
 		all_ok &= r.ok;
 		if (json) {
 			json_obj_begin(&j, NULL);
@@ -296,23 +302,32 @@ static int run_tune(const swl_robot_params *p, double speed, const swl_robot_tun
 			json_num(&j, "peak_tau2_nm", r.peak_tau2);
 			json_int(&j, "evals", r.evals);
 			json_num(&j, "seconds", dt);
+			json_num(&j, "cpu_seconds", dc);
 			json_bool(&j, "ok", r.ok);
 			json_obj_end(&j);
 		} else {
 			printf("%8.2f %8.4f %9.5f %8.4f %9.3f %9.3f %9.3f %9.3f %9.3f %8.4f %8.4f %8.2f %8.2f %6d %7.2f %s\n",
 			       r.speed, r.omega, r.ke, r.kh, r.theta1_0_deg, r.theta2_0_deg, r.th1_impact_deg,
 			       r.th2_impact_deg, r.head_speed, r.impact_time, r.top_to_impact, r.peak_tau1,
-			       r.peak_tau2, r.evals, dt, r.ok ? "yes" : "NO");
+			       r.peak_tau2, r.evals, dc, r.ok ? "yes" : "NO");
 		}
 	}
 	if (json) {
 		json_arr_end(&j);
 		json_num(&j, "seconds_total", total);
+		json_num(&j, "cpu_seconds_total", total_cpu);
 		json_bool(&j, "all_ok", all_ok);
 		json_obj_end(&j);
 		json_finish(&j);
 	} else {
-		printf("# %.2f s in all\n", total);
+		printf("# %.2f s CPU, %.2f s wall in all\n", total_cpu, total);
+	}
+	if (!all_ok) {
+		/* the table is printed; the job (meeting the tolerances) failed */
+		fflush(stdout);
+		fprintf(stderr, "swinglab " CMD ": --tune: tolerances not met at %g m/s within %d simulations\n",
+			missed, o->max_evals);
+		return 1;
 	}
 	return 0;
 }
