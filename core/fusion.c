@@ -190,7 +190,7 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->block_hz = 100.0;
 	p->sat_fit_s = 0.01;
 	p->sat_max_factor = 2.0;
-	p->tau_acc_recover = 0.5;
+	p->tau_acc_recover = 3.0; /* = tau_acc: off (a swing's follow-through follows) */
 	p->recover_s = 1.5;
 }
 
@@ -208,6 +208,7 @@ void swl_fusion_reset(swl_fusion *f)
 	const swl_fusion_params *p = &f->p;
 	f->q_gyr = SWL_QUAT_IDENTITY;
 	f->q_head = SWL_QUAT_IDENTITY;
+	memset(f->w_last, 0, sizeof f->w_last);
 	f->q_inc = SWL_QUAT_IDENTITY;
 	f->delta = 0.0;
 	memset(f->bias, 0, sizeof f->bias);
@@ -486,7 +487,16 @@ static void sample_step(swl_fusion *f, const double gyr[3], const double acc[3])
 	double w[3] = {gyr[0] - f->bias[0], gyr[1] - f->bias[1], gyr[2] - f->bias[2]};
 	double n = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 	f->gyr_norm = n;
+	/* Two-sample coning correction (Bortz): the rotation vector over the
+	 * period is w T + (w_prev T x w T) / 12, for a rate that changes
+	 * direction within the period (fast swings at low sample rates). */
+	const double *wp = f->w_last;
+	double kc = f->ts / 12.0;
+	double cw[3] = {w[0] + kc * (wp[1] * w[2] - wp[2] * w[1]), w[1] + kc * (wp[2] * w[0] - wp[0] * w[2]),
+			w[2] + kc * (wp[0] * w[1] - wp[1] * w[0])};
 	memcpy(f->w_last, w, sizeof w);
+	memcpy(w, cw, sizeof w);
+	n = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 	if (n > 1e-12) {
 		double ang = 0.5 * n * f->ts, c, s;
 		if (ang < 0.02) {

@@ -27,8 +27,12 @@
  *    integrated as measured: its rate is extrapolated from the pre-clip
  *    trend (quadratic fit to the last unclipped samples, never below the
  *    full scale, never accelerating further), the bias estimate is frozen
- *    during the gap and for a while after it, and the accelerometer
- *    correction is sped up (tau_acc_recover) to re-converge.
+ *    during the gap and for a while after it; once the gap is over, the
+ *    whole gap is re-bridged (cubic Hermite of ln|w| through the rates and
+ *    slopes on both sides) and the difference applied. The accelerometer
+ *    correction can be sped up after it (tau_acc_recover; off by default:
+ *    a swing's follow-through would leak in).
+ *  - strapdown integration uses the two-sample coning correction.
  *
  * Orientation convention: scalar-first Hamilton quaternions, sensor frame
  * to ENU world (core/quat.h). With the magnetometer (9D) the heading is
@@ -81,7 +85,7 @@ typedef struct swl_fusion_params {
 	double block_hz;         /* Hz, rate of the correction steps (100) */
 	double sat_fit_s;        /* s, spacing of the pre-clip trend fit (0.01) */
 	double sat_max_factor;   /* bridged rate at most this x full scale (2) */
-	double tau_acc_recover;  /* s, tau_acc right after saturation (0.5) */
+	double tau_acc_recover;  /* s, tau_acc right after saturation (3: off) */
 	double recover_s;        /* s, how long the faster tau is used (1.5) */
 } swl_fusion_params;
 

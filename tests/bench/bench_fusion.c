@@ -24,6 +24,8 @@
 #include <stddef.h>
 
 #include "core/fusion.h"
+#include "core/joints.h"
+#include "core/synth.h"
 #include "core/quat.h"
 #include "core/sample.h"
 #include "io/recording.h"
@@ -435,12 +437,302 @@ static void trace_trial(const trial *t)
 	swl_fusion_free(f);
 }
 
+/* ---- golf and walking: synthesized recordings with truth ------------------ */
+
+/* One node's samples and truth, gathered from an interleaved stream. */
+typedef struct node_data {
+	swl_node_info info;
+	swl_sample *s;
+	swl_quat *truth;
+	size_t n, cap;
+} node_data;
+
+static void nd_push(node_data *d, const swl_sample *s, swl_quat q)
+{
+	if (d->n == d->cap) {
+		d->cap = d->cap ? 2 * d->cap : 4096;
+		d->s = realloc(d->s, d->cap * sizeof *d->s);
+		d->truth = realloc(d->truth, d->cap * sizeof *d->truth);
+		if (!d->s || !d->truth)
+			exit(1);
+	}
+	d->s[d->n] = *s;
+	d->truth[d->n] = q;
+	d->n++;
+}
+
+/* Plain strapdown integration of the gyroscope from the orientation of
+ * the first sample (accelerometer + magnetometer): the "without filter"
+ * of the thesis' comparison. */
+static void integrate_only(const node_data *d, double rate, swl_quat *q)
+{
+	swl_quat cur = SWL_QUAT_IDENTITY;
+	int started = 0;
+	for (size_t i = 0; i < d->n; i++) {
+		const swl_sample *x = &d->s[i];
+		if (!started) {
+			madgwick m;
+			madgwick_start(&m, x, !(x->flags & SWL_FLAG_MAG_MISSING));
+			cur = madgwick_enu(&m);
+			started = 1;
+		} else if (!(x->flags & SWL_FLAG_GYRO_MISSING)) {
+			cur = swl_quat_integrate(cur, swl_vec3_from(x->gyro), 1.0 / rate);
+		}
+		q[i] = cur;
+	}
+}
+
+static void fuse_node_data(const node_data *d, double rate, int use_mag, int smooth, swl_quat *q)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = use_mag;
+	if (smooth) {
+		swl_fusion_smooth(&p, rate, d->info.gyro_range_dps, d->s, d->n, q, NULL);
+		return;
+	}
+	swl_fusion *f = NULL;
+	swl_fusion_new(&p, rate, d->info.gyro_range_dps, &f);
+	for (size_t i = 0; i < d->n; i++) {
+		swl_fusion_update(f, &d->s[i]);
+		q[i] = swl_fusion_get_quat(f);
+	}
+	swl_fusion_free(f);
+}
+
+/* RMS angle (deg) between estimate and truth; heading offset removed
+ * (one constant) when remove_heading. */
+static double rms_angle(const swl_quat *e, const swl_quat *t, size_t n, int remove_heading)
+{
+	swl_quat off = SWL_QUAT_IDENTITY;
+	if (remove_heading) {
+		double c = 0, s = 0;
+		for (size_t i = 0; i < n; i++) {
+			swl_quat d = swl_quat_mul(e[i], swl_quat_conj(t[i]));
+			double y = 2.0 * atan2(d.z, d.w);
+			c += cos(y);
+			s += sin(y);
+		}
+		off = swl_quat_from_yaw(-atan2(s, c));
+	}
+	double s2 = 0;
+	for (size_t i = 0; i < n; i++) {
+		double a = swl_quat_angle_between(swl_quat_mul(off, e[i]), t[i]) / DEG;
+		s2 += a * a;
+	}
+	return n ? sqrt(s2 / n) : NAN;
+}
+
+typedef struct jstat { double rmse[3], r[3]; } jstat;
+
+/* Joint angles from two nodes' orientation series (same instants),
+ * calibrated on the first calib_n samples, against the same computed from
+ * the truth: RMSE (deg) and Pearson correlation per angle. */
+static jstat joint_compare(int kind, int lead, int hand, const swl_quat *ep, const swl_quat *ed,
+			   const swl_quat *tp, const swl_quat *td, size_t n, size_t calib_n)
+{
+	swl_joint je, jt;
+	swl_joint_init(&je, kind, lead, hand);
+	swl_joint_init(&jt, kind, lead, hand);
+	swl_joint_calibrate(&je, swl_joint_quat_mean(ep, calib_n), swl_joint_quat_mean(ed, calib_n), M_PI / 2);
+	swl_joint_calibrate(&jt, swl_joint_quat_mean(tp, calib_n), swl_joint_quat_mean(td, calib_n), M_PI / 2);
+	double se[3] = {0}, sx[3] = {0}, sy[3] = {0}, sxx[3] = {0}, syy[3] = {0}, sxy[3] = {0};
+	for (size_t i = 0; i < n; i++) {
+		double a[3], b[3];
+		swl_joint_angles(&je, ep[i], ed[i], a);
+		swl_joint_angles(&jt, tp[i], td[i], b);
+		for (int k = 0; k < 3; k++) {
+			double x = a[k] / DEG, y = b[k] / DEG;
+			se[k] += (x - y) * (x - y);
+			sx[k] += x; sy[k] += y; sxx[k] += x * x; syy[k] += y * y; sxy[k] += x * y;
+		}
+	}
+	jstat r;
+	for (int k = 0; k < 3; k++) {
+		r.rmse[k] = sqrt(se[k] / n);
+		double cov = sxy[k] / n - sx[k] / n * sy[k] / n;
+		double vx = sxx[k] / n - pow(sx[k] / n, 2), vy = syy[k] / n - pow(sy[k] / n, 2);
+		r.r[k] = cov / sqrt(vx * vy);
+	}
+	return r;
+}
+
+/* Split an interleaved recording + truth into per-node series. */
+static int split_nodes(const recording *rec, const truth *tr, node_data *nd)
+{
+	const swl_session *ses = &rec->session;
+	for (int k = 0; k < ses->n_nodes; k++) {
+		memset(&nd[k], 0, sizeof nd[k]);
+		nd[k].info = ses->nodes[k];
+	}
+	for (size_t i = 0; i < rec->n_samples; i++) {
+		int k = swl_session_node_index(ses, rec->samples[i].node);
+		if (k < 0)
+			continue;
+		swl_quat q = {tr->q[i][0], tr->q[i][1], tr->q[i][2], tr->q[i][3]};
+		nd_push(&nd[k], &rec->samples[i], q);
+	}
+	return ses->n_nodes;
+}
+
+static void golf_tables(const char *dir)
+{
+	static const char *const names[] = {"demo", "mid-driver", "novice-driver", "mid-iron7", "lefty-driver",
+		"tour-driver-1khz", "mid-driver-nomag", "mid-driver-magdist", "walk-0.6", "walk-0.8", "walk-1.3"};
+	printf("\n### Synthesized recordings (recordings/): orientation RMSE vs truth, deg, every node\n\n");
+	printf("Causal filter, 9D where the nodes have magnetometers (6D otherwise: one constant heading\n"
+	       "offset removed). `sat` = samples with a clipped gyroscope axis (bridged).\n\n");
+	printf("| recording | node: RMSE causal / offline forward-backward (sat) | worst node | joints (RMSE deg: flexion / adduction / rotation, causal) |\n|---|---|---|---|\n");
+	for (size_t r = 0; r < sizeof names / sizeof names[0]; r++) {
+		char p1[1200], p2[1200], err[512];
+		snprintf(p1, sizeof p1, "%s/%s.swrec", dir, names[r]);
+		snprintf(p2, sizeof p2, "%s/%s.truth", dir, names[r]);
+		recording *rec;
+		truth *tr;
+		if (recording_load(p1, &rec, err, sizeof err) != 0)
+			continue;
+		if (truth_load(p2, &tr, err, sizeof err) != 0 || tr->n != rec->n_samples) {
+			recording_free(rec);
+			continue;
+		}
+		node_data nd[SWL_MAX_NODES];
+		int nn = split_nodes(rec, tr, nd);
+		swl_quat *est[SWL_MAX_NODES];
+		double worst = 0;
+		printf("| %s |", names[r]);
+		for (int k = 0; k < nn; k++) {
+			int mag = nd[k].info.has_mag;
+			est[k] = malloc(nd[k].n * sizeof(swl_quat));
+			swl_quat *sm = malloc(nd[k].n * sizeof(swl_quat));
+			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 0, est[k]);
+			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 1, sm);
+			double e = rms_angle(est[k], nd[k].truth, nd[k].n, !mag);
+			double es = rms_angle(sm, nd[k].truth, nd[k].n, !mag);
+			long sat = 0;
+			for (size_t i = 0; i < nd[k].n; i++)
+				sat += (nd[k].s[i].flags & SWL_FLAG_GYRO_SAT_ANY) != 0;
+			if (e > worst)
+				worst = e;
+			printf(" %s %.2f / %.2f", swl_placement_name(nd[k].info.placement), e, es);
+			if (sat)
+				printf(" (%ld)", sat);
+			printf(";");
+			free(sm);
+		}
+		printf(" | %.2f |", worst);
+		size_t calib_n = (size_t)(0.3 * rec->session.rate_hz);
+		for (int kind = 0; kind < SWL_JOINT_KIND_COUNT; kind++)
+			for (int lead = 1; lead >= 0; lead--) {
+				int pp[2], dp[2];
+				if (swl_joint_placements(kind, lead, pp, dp) != 0)
+					continue;
+				int pi = swl_session_find_placement(&rec->session, pp[0]);
+				if (pi < 0 && pp[1])
+					pi = swl_session_find_placement(&rec->session, pp[1]);
+				int di = swl_session_find_placement(&rec->session, dp[0]);
+				if (di < 0 && dp[1])
+					di = swl_session_find_placement(&rec->session, dp[1]);
+				if (pi < 0 || di < 0 || nd[pi].n != nd[di].n || !nd[pi].info.has_mag)
+					continue;
+				jstat js = joint_compare(kind, lead, rec->session.handedness, est[pi], est[di],
+							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n);
+				printf(" %s %s %.2f / %.2f / %.2f;", lead ? "lead" : "trail", swl_joint_name(kind),
+				       js.rmse[0], js.rmse[1], js.rmse[2]);
+			}
+		printf(" |\n");
+		for (int k = 0; k < nn; k++) {
+			free(est[k]);
+			free(nd[k].s);
+			free(nd[k].truth);
+		}
+		recording_free(rec);
+		truth_free(tr);
+	}
+}
+
+/* The thesis' Table 6.3 comparison: joint angles with and without the
+ * filter on synthesized walking at its three speeds and on swings. */
+static void thesis_table(void)
+{
+	printf("\n### Thesis Table 6.3 reproduced on synthesized data: joint-angle RMSE (deg) and correlation\n\n");
+	printf("Flexion/extension angle of each joint over the whole recording, calibrated on the\n"
+	       "first 0.3 s; *without* = plain gyroscope integration from the first sample's\n"
+	       "accelerometer/magnetometer orientation, *with* = swinglab fusion (causal, 9D).\n"
+	       "Thesis (measured, walking): hip 5.03 -> 3.55, knee 4.45 -> 2.76, ankle 6.95 -> 4.40.\n\n");
+	printf("| motion | joint | RMSE without | RMSE with | r without | r with |\n|---|---|---|---|---|---|\n");
+	struct { int preset; double speed; const char *label; } runs[] = {
+		{SWL_SYNTH_WALK, 0.6, "walk 0.6 m/s, 60 s"}, {SWL_SYNTH_WALK, 0.8, "walk 0.8 m/s, 60 s"},
+		{SWL_SYNTH_WALK, 1.3, "walk 1.3 m/s, 60 s"}, {SWL_SYNTH_MID, 0, "swings (mid, 5)"},
+	};
+	for (size_t r = 0; r < sizeof runs / sizeof runs[0]; r++) {
+		swl_synth_params sp;
+		swl_synth_params_default(&sp, runs[r].preset);
+		sp.seed = 100 + r;
+		sp.handedness = SWL_RIGHT_HANDED;
+		if (runs[r].preset == SWL_SYNTH_WALK) {
+			sp.walk_speed_mps = runs[r].speed;
+			sp.duration_s = 60.0;
+		} else {
+			sp.swings = 5;
+		}
+		sp.n_nodes = 4;
+		sp.placement[0] = SWL_PLACE_PELVIS;
+		sp.placement[1] = SWL_PLACE_TRAIL_THIGH;
+		sp.placement[2] = SWL_PLACE_TRAIL_SHANK;
+		sp.placement[3] = SWL_PLACE_TRAIL_FOOT;
+		swl_synth *sy;
+		if (swl_synth_new(&sp, &sy) != 0) {
+			printf("| %s | (synth refused the parameters) | | | | |\n", runs[r].label);
+			continue;
+		}
+		const swl_session *ses = swl_synth_session(sy);
+		node_data nd[4];
+		memset(nd, 0, sizeof nd);
+		for (int k = 0; k < 4; k++)
+			nd[k].info = ses->nodes[k];
+		swl_sample x;
+		swl_quat tq;
+		while (swl_synth_next(sy, &x, &tq) == 1) {
+			int k = swl_session_node_index(ses, x.node);
+			if (k >= 0 && k < 4)
+				nd_push(&nd[k], &x, tq);
+		}
+		double rate = ses->rate_hz;
+		swl_quat *with[4], *without[4];
+		for (int k = 0; k < 4; k++) {
+			with[k] = malloc(nd[k].n * sizeof(swl_quat));
+			without[k] = malloc(nd[k].n * sizeof(swl_quat));
+			fuse_node_data(&nd[k], rate, 1, 0, with[k]);
+			integrate_only(&nd[k], rate, without[k]);
+		}
+		size_t calib_n = (size_t)(0.3 * rate), n = nd[0].n;
+		static const char *const jn[3] = {"hip", "knee", "ankle"};
+		static const int kinds[3] = {SWL_JOINT_HIP, SWL_JOINT_KNEE, SWL_JOINT_ANKLE};
+		for (int j = 0; j < 3; j++) {
+			jstat a = joint_compare(kinds[j], 0, SWL_RIGHT_HANDED, without[j], without[j + 1], nd[j].truth,
+						nd[j + 1].truth, n, calib_n);
+			jstat b = joint_compare(kinds[j], 0, SWL_RIGHT_HANDED, with[j], with[j + 1], nd[j].truth,
+						nd[j + 1].truth, n, calib_n);
+			printf("| %s | %s | %.2f | %.2f | %.3f | %.3f |\n", runs[r].label, jn[j], a.rmse[0], b.rmse[0],
+			       a.r[0], b.r[0]);
+		}
+		for (int k = 0; k < 4; k++) {
+			free(with[k]);
+			free(without[k]);
+			free(nd[k].s);
+			free(nd[k].truth);
+		}
+		swl_synth_free(sy);
+	}
+}
+
 /* ---- main ------------------------------------------------------------------ */
 
 static void usage(FILE *fp)
 {
 	fprintf(fp, "usage: bench_fusion [--broad DIR] [--runs N] [--beta B] [--no-speed] [--no-accuracy]\n"
 		    "  --broad DIR   BROAD trials (default " SHARED_DATA "/broad)\n"
+		    "  --golf DIR    synthesized recordings with truth (default SRCDIR/recordings)\n"
 		    "  --runs N      timing runs, median reported (default 7)\n"
 		    "  --beta B      Madgwick beta of the baseline (default: 0.1 and the best of a scan)\n"
 		    "  --param K=V   override a swl_fusion_params field (tuning experiments)\n"
@@ -453,12 +745,16 @@ int main(int argc, char **argv)
 	char broad_dir[1024];
 	snprintf(broad_dir, sizeof broad_dir, "%s/broad", SHARED_DATA);
 	int runs = 7, speed = 1, accuracy = 1, trace = -1, quick = 0;
+	char golf_dir[1024];
+	snprintf(golf_dir, sizeof golf_dir, "%s/recordings", SRCDIR);
 	swl_fusion_params fp;
 	swl_fusion_params_default(&fp);
 	double beta = -1;
 	for (int i = 1; i < argc; i++) {
 		if (!strcmp(argv[i], "--broad") && i + 1 < argc)
 			snprintf(broad_dir, sizeof broad_dir, "%s", argv[++i]);
+		else if (!strcmp(argv[i], "--golf") && i + 1 < argc)
+			snprintf(golf_dir, sizeof golf_dir, "%s", argv[++i]);
 		else if (!strcmp(argv[i], "--runs") && i + 1 < argc)
 			runs = atoi(argv[++i]);
 		else if (!strcmp(argv[i], "--beta") && i + 1 < argc)
@@ -545,6 +841,10 @@ int main(int argc, char **argv)
 		broad_table(tri, nt, e6, quick ? 1 : 4, 1);
 		printf("\nLiterature anchors (9D, mean total RMSE of BROAD's undisturbed trials): "
 		       "VQF 1.81 deg, Madgwick 3.90 deg.\n");
+		if (!quick) {
+			golf_tables(golf_dir);
+			thesis_table();
+		}
 	}
 	if (speed) {
 		const trial *t = &tri[nt > 1 ? 1 : 0];
