@@ -16,6 +16,7 @@
 #include "core/rng.h"
 #include "core/ode.h"
 #include "core/robot.h"
+#include "core/pendulum.h"
 #include "core/synth.h"
 #include "core/fusion.h"
 #include "core/chain.h"
