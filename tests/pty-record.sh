@@ -5,7 +5,7 @@
 # the 32-bit node clock wraps during the run.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 17
+plan 18
 
 src=$scratch/src.swrec
 make_source "$src" 6
