@@ -34,6 +34,13 @@ static double now(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+static double cpu(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
@@ -101,13 +108,15 @@ static int bench_chain(const char *model)
 	p.sigma_rot = 1500;
 	p.sigma_trans = 200;
 	p.mode = SWL_SMOOTH_RTS;
-	double ts[RUNS], ti[RUNS], tf[RUNS], tg[RUNS];
+	double ts[RUNS], tc[RUNS], ti[RUNS], tf[RUNS], tg[RUNS];
 	for (int k = 0; k < RUNS; k++) {
 		p.iterations = 0;
 		p.mode = SWL_SMOOTH_RTS;
 		t0 = now();
+		double c0 = cpu();
 		if (swl_eks_run(e, &p, z, valid, N, out) != 0)
 			return 1;
+		tc[k] = cpu() - c0;
 		ts[k] = now() - t0;
 		p.iterations = 2;
 		t0 = now();
@@ -123,8 +132,8 @@ static int bench_chain(const char *model)
 	}
 	printf("smooth: chain %s, %d DOFs, %d markers, %d frames, K=%d (state %d), workspace set up in %.3f s\n",
 	       swl_chain_name(c), J, M, N, K, J * (K + 1), talloc);
-	printf("smooth: extended smoother, one pass (filter + RTS): %.3f s  (median of %d; target <= 0.5 s)\n",
-	       median(ts, RUNS), RUNS);
+	printf("smooth: extended smoother, one pass (filter + RTS): %.3f s wall, %.3f s CPU (median of %d; target <= 0.5 s)\n",
+	       median(ts, RUNS), median(tc, RUNS), RUNS);
 	printf("smooth: iterated smoother, 3 passes:               %.3f s\n", median(ti, RUNS));
 	printf("smooth: extended Kalman filter alone:              %.3f s\n", median(tf, RUNS));
 	printf("smooth: GOM, per-frame Levenberg-Marquardt IK:     %.3f s\n", median(tg, RUNS));
