@@ -536,6 +536,7 @@ static int run(const swl_robot_params *p, swl_robot_sample_fn fn, void *user, sw
 	o.rtol = p->rtol;
 	o.atol = p->atol;
 	o.max_steps = to_impact ? 50000 : 200000;
+	o.adams = o.fixed_point = p->adams ? 1 : 0;
 	swl_ode *ode = swl_ode_new(NSTATE, NROOT, rhs, roots, &rs.c, &o, 0.0, y);
 	if (!ode) {
 		snprintf(res->error, sizeof res->error, "robot: cannot create the CVODE solver");

@@ -76,6 +76,7 @@ typedef struct swl_robot_params {
 	int passive_wrist;    /* 1: tau2 = 0 (refused by swl_robot_run) */
 	/* solver */
 	double rtol, atol;    /* CVODE tolerances */
+	int adams;            /* 1: Adams + fixed point; 0: BDF + Newton (default) */
 	double sample_dt;     /* time-history grid for the callback (s); 0: none */
 } swl_robot_params;
 
