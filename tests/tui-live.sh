@@ -19,7 +19,7 @@ if screen_is "Live" "demo: demo.swrec" "connected" "nodes 5" "node 1 lead_wrist"
 	screen_re "recording [0-9]+ samples to $scratch/xdg/swinglab/live-"; then
 	ok "the demo streams 5 nodes through the port into a session file"
 else fail "the demo streams 5 nodes through the port into a session file"; fi
-if screen_re "frames [1-9][0-9]*  CRC errors 0  lost samples 0"; then ok "the status line counts frames, CRC errors, lost samples"; else fail "the status line counts frames, CRC errors, lost samples"; fi
+if screen_re "frames [1-9][0-9]*  CRC errors 0  lost 0 .*latency [0-9]+ ms"; then ok "the status line counts frames, CRC errors, lost samples"; else fail "the status line counts frames, CRC errors, lost samples"; fi
 if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "PASS shoulder_turn_90" "swings 1"; then
 	ok "the demo shows a detected swing's card with its checks"
 else fail "the demo shows a detected swing's card with its checks"; pane | sed 's/^/# | /'; fi

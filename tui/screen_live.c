@@ -82,6 +82,7 @@ struct live_view {
 	double newest_host;    /* host time of the newest sample not yet drawn */
 	double lat_sum, lat_max;
 	long lat_n;
+	long lat_hist[201];    /* frames per latency in ms; the last bin: >= 200 */
 	/* recording */
 	recording_writer *w;
 	char file[1024];
@@ -570,15 +571,20 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		s->lat_n++;
 		if (lat > s->lat_max)
 			s->lat_max = lat;
+		int ms = lat < 0 ? 0 : lat >= 0.2 ? 200 : (int)(lat * 1000);
+		s->lat_hist[ms]++;
 	}
+	int p95 = 0;
+	for (long c = 0; p95 < 200 && (c += s->lat_hist[p95]) < (s->lat_n * 95 + 99) / 100;)
+		p95++;
 	long lost = pc ? (long)pc->lost_samples : 0, sat = 0;
 	for (int k = 0; k < s->n_nodes; k++)
 		sat += s->node[k].saturated;
 	app_printf(g, 1, H - 3, W - 2, lost ? THEME_WARN : THEME_NORMAL,
-		   "frames %llu  CRC errors %llu  lost samples %ld  saturated %ld  reconnects %ld  latency %.0f ms (max %.0f)",
+		   "frames %llu  CRC errors %llu  lost %ld  saturated %ld  reconnects %ld  latency %.0f ms p95 %d max %.0f",
 		   pc ? (unsigned long long)pc->frames_ok : 0ULL, pc ? (unsigned long long)pc->crc_errors : 0ULL,
 		   lost, sat, live_reconnects(s->src), s->lat_n ? 1000 * s->lat_sum / s->lat_n : 0.0,
-		   1000 * s->lat_max);
+		   p95, 1000 * s->lat_max);
 	if (s->w)
 		app_printf(g, 1, H - 2, W - 2, THEME_NORMAL, "recording %ld samples to %s", s->written, s->file);
 	else
