@@ -730,8 +730,9 @@ int swl_robot_run_to_impact(const swl_robot_params *p, swl_robot_result *res)
  * The start posture is the lever the gains lack: started from the
  * hanging posture theta1 = theta2 = 0, the club of the default robot
  * reaches theta = 0 ahead of the arm (theta2 > 0) for every gain set in
- * the box below (a random scan of 3000 sets found none with theta2 < 0.28
- * deg at 20 m/s). So the start cocks the wrist by theta2_0 with the arm at
+ * a box like the one below (of 3000 random sets, the 192 that reached
+ * 20 m/s within 5 % all had theta2 >= +0.28 deg at impact). So the start
+ * cocks the wrist by theta2_0 with the arm at
  * theta1_0 = -a(theta2_0): the club head hangs below the shoulder, theta
  * starts at 0 (the oscillator's equilibrium) and the initial wrist speed
  * still breaks it, as in the thesis.
