@@ -3,7 +3,7 @@
 # missing ports, and a plain pty path falling back from libserialport to tty:.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 10
+plan 11
 
 "$SWINGLAB" ports > "$scratch/ports" 2> "$scratch/ports.err"
 check "ports exits 0" test $? -eq 0
@@ -15,6 +15,9 @@ done
 st=$?
 check "record on a missing port: exit 1, one line naming the port" \
 	sh -c "test $st -eq 1 && test \$(wc -l < '$scratch/err') -eq 1 && grep -q nonexistent '$scratch/err' && ! test -s '$scratch/out'"
+"$SWINGLAB" record -p tty:/dev/null -o "$scratch/no/such/dir/x.swrec" 2> "$scratch/err"
+check "record into a folder that does not exist: exit 1 at once, naming it" \
+	sh -c "test $? -eq 1 && grep -q 'no/such/dir' '$scratch/err'"
 "$SWINGLAB" record -o "$scratch/x.swrec" 2> "$scratch/err"
 check "record without -p: exit 2" test $? -eq 2
 "$SWINGLAB" record -p tty:/dev/null -o "$scratch/x.swrec" --seconds abc 2> "$scratch/err"

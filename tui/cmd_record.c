@@ -2,10 +2,12 @@
  * (io/liverec.h) until Ctrl-C, SIGTERM or --seconds. */
 #include <config.h>
 
+#include <errno.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "io/liverec.h"
@@ -113,6 +115,19 @@ int cmd_record(int argc, char **argv)
 		return 2;
 	}
 	char err[512];
+	/* The file is created with the header, once the nodes are known:
+	 * say now, not in 1.5 s, when its folder cannot take it. */
+	char dir[1024];
+	snprintf(dir, sizeof dir, "%s", out);
+	char *slash = strrchr(dir, '/');
+	if (slash)
+		*(slash == dir ? slash + 1 : slash) = '\0';
+	else
+		snprintf(dir, sizeof dir, ".");
+	if (access(dir, W_OK) != 0) {
+		fprintf(stderr, "swinglab record: %s: cannot write in %s: %s\n", out, dir, strerror(errno));
+		return 1;
+	}
 	liverec *lr = NULL;
 	if (liverec_open(port, (int)baud, out, &lr, err, sizeof err) < 0) {
 		fprintf(stderr, "swinglab record: %s\n", err);
