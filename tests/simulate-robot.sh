@@ -2,6 +2,8 @@
 # swinglab simulate robot: options, JSON shape, CSV, exit codes, the
 # passive-wrist refusal and --tune, through the built program.
 . "$top_srcdir/tests/lib.sh"
+# the JSON and CSV checks read the output with Python's json and csv modules
+PYTHON3=${PYTHON3:-python3}
 plan 23
 
 out=$scratch/out.json
