@@ -42,6 +42,7 @@ struct swl_phase {
 	swl_phase_params p;
 	double rate;
 	double dt;
+	double lag;           /* s by which readings lag their time stamps */
 	struct hist *ring;
 	double *scratch;      /* cap values, for medians */
 	int cap, head, count; /* head: index of the newest */
@@ -56,6 +57,7 @@ struct swl_phase {
 	/* candidate swing */
 	swl_swing sw;
 	swl_vec3 theta;       /* integral of w_world since takeaway */
+	double mom[9];        /* second moment of w_world since takeaway */
 	int takeaway_emitted;
 	double cand_start;    /* time the candidate was started */
 	double peak_speed, peak_t;
@@ -82,6 +84,7 @@ void swl_phase_params_default(swl_phase_params *p)
 	p->finish_speed = 0.6;
 	p->finish_time = 0.3;
 	p->max_follow_s = 4.0;
+	p->sample_delay = 0.5;
 }
 
 static const char *const state_names[SWL_PHASE_COUNT] = {
@@ -132,6 +135,7 @@ swl_phase *swl_phase_new(double rate_hz, const swl_phase_params *params)
 		swl_phase_params_default(&ph->p);
 	ph->rate = rate_hz;
 	ph->dt = 1.0 / rate_hz;
+	ph->lag = ph->p.sample_delay * ph->dt;
 	/* History long enough to look back from a decision to its event. */
 	ph->cap = (int)ceil(rate_hz * 2.0) + 8;
 	ph->ring = calloc((size_t)ph->cap, sizeof *ph->ring);
@@ -189,6 +193,7 @@ static void reset_candidate(swl_phase *ph)
 	memset(&ph->sw, 0, sizeof ph->sw);
 	ph->sw.address = ph->sw.takeaway = ph->sw.top = ph->sw.impact = ph->sw.finish = NAN;
 	ph->theta = (swl_vec3){0, 0, 0};
+	memset(ph->mom, 0, sizeof ph->mom);
 	ph->takeaway_emitted = 0;
 	ph->peak_speed = 0.0;
 	ph->peak_t = NAN;
@@ -304,6 +309,37 @@ static double refine_finish(swl_phase *ph, double settle_since)
 	return t > latest ? latest : t;
 }
 
+/* Add a world rate to the backswing's integral and second moment. */
+static void accumulate(swl_phase *ph, swl_vec3 w)
+{
+	ph->theta = swl_vec3_add(ph->theta, swl_vec3_scale(w, ph->dt));
+	const double v[3] = {w.x, w.y, w.z};
+	for (int r = 0; r < 3; r++)
+		for (int c = 0; c < 3; c++)
+			ph->mom[3 * r + c] += v[r] * v[c] * ph->dt;
+}
+
+/* The backswing's rotation axis: the principal axis of its world rate
+ * (the arm's swing in its plane dominates; forearm roll and noise weigh
+ * less than in the plain integral), signed along the integral. */
+static swl_vec3 backswing_axis(const swl_phase *ph)
+{
+	swl_vec3 a = swl_vec3_normalize(ph->theta);
+	for (int it = 0; it < 8; it++) {
+		const double *m = ph->mom;
+		swl_vec3 b = {m[0] * a.x + m[1] * a.y + m[2] * a.z,
+			      m[3] * a.x + m[4] * a.y + m[5] * a.z,
+			      m[6] * a.x + m[7] * a.y + m[8] * a.z};
+		double nb = swl_vec3_norm(b);
+		if (!(nb > 0))
+			break;
+		a = swl_vec3_scale(b, 1.0 / nb);
+	}
+	if (swl_vec3_dot(a, ph->theta) < 0)
+		a = swl_vec3_scale(a, -1.0);
+	return a;
+}
+
 /* Start a candidate: find the takeaway by looking back to where the speed
  * last was at the onset level, and integrate the world rate from there. */
 static void start_candidate(swl_phase *ph)
@@ -322,10 +358,8 @@ static void start_candidate(swl_phase *ph)
 	} else {
 		ph->sw.takeaway = a->t;
 	}
-	for (int j = k; j >= 0; j--) {
-		struct hist *h = hist_at(ph, j);
-		ph->theta = swl_vec3_add(ph->theta, swl_vec3_scale(h->w_world, ph->dt));
-	}
+	for (int j = k; j >= 0; j--)
+		accumulate(ph, hist_at(ph, j)->w_world);
 	ph->cand_start = hist_at(ph, 0)->t;
 	ph->state = SWL_PHASE_BACKSWING;
 }
@@ -445,7 +479,7 @@ static void decide_impact(swl_phase *ph, swl_phase_event *ev, int max_ev, int *n
 		ph->sw.impact = shock_t;
 		ph->sw.impact_from_shock = 1;
 	} else {
-		ph->sw.impact = peak_t;
+		ph->sw.impact = peak_t - ph->lag;
 		ph->sw.impact_from_shock = 0;
 	}
 	emit(ev, max_ev, n, SWL_EVENT_IMPACT, ph->sw.impact, 0, &ph->sw);
@@ -529,17 +563,21 @@ int swl_phase_add(swl_phase *ph, const swl_sample *s, swl_quat q,
 		break;
 
 	case SWL_PHASE_BACKSWING: {
-		ph->theta = swl_vec3_add(ph->theta, swl_vec3_scale(h->w_world, ph->dt));
+		accumulate(ph, h->w_world);
 		double amp = swl_vec3_norm(ph->theta);
 		if (amp > 0.5 && !ph->takeaway_emitted) {
-			ph->sw.takeaway = refine_takeaway(ph);
+			ph->sw.takeaway = refine_takeaway(ph) - ph->lag;
 			emit(ev, max_ev, &n, SWL_EVENT_TAKEAWAY, ph->sw.takeaway, 0, &ph->sw);
 			ph->takeaway_emitted = 1;
 		}
 		if (amp > 0.3) {
-			swl_vec3 axis = swl_vec3_scale(ph->theta, 1.0 / amp);
+			swl_vec3 axis = backswing_axis(ph);
 			if (swl_vec3_dot(h->w_world, axis) < -0.3) {
 				ph->sw.backswing_amp_rad = amp;
+				/* No delay correction here: the wrist's reversal in
+				 * space comes a little before the arm's reversal
+				 * relative to the trunk (the trunk is already going
+				 * down), about as much as the filter delays it. */
 				ph->sw.top = find_top(ph, axis);
 				if (amp < ph->p.min_backswing) {
 					reject(ph, SWL_REJECT_SMALL, s->t, ev, max_ev, &n);
@@ -602,7 +640,7 @@ int swl_phase_add(swl_phase *ph, const swl_sample *s, swl_quat q,
 				ph->settle_since = cross_time(b->t, b->speed, s->t, speed, ph->p.finish_speed);
 			}
 			if (s->t - ph->settle_since >= ph->p.finish_time)
-				finish_swing(ph, refine_finish(ph, ph->settle_since), ev, max_ev, &n);
+				finish_swing(ph, refine_finish(ph, ph->settle_since) - ph->lag, ev, max_ev, &n);
 		} else {
 			ph->settle_since = NAN;
 			if (s->t - ph->impact_t > ph->p.max_follow_s)

@@ -90,6 +90,10 @@ typedef struct swl_phase_params {
 	double finish_speed;     /* rad/s below which the finish is settled (0.6) */
 	double finish_time;      /* s of settling that makes a finish (0.3) */
 	double max_follow_s;     /* s from impact to finish at most (4.0) */
+	double sample_delay;     /* samples by which a reading lags its t_s:
+				    0.5 for a node that averages over the
+				    period ending at t_s (its anti-alias
+				    filter; default), 0 for instantaneous */
 } swl_phase_params;
 
 /* Seconds of stillness after the finish before a swing is reported. */

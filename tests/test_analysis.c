@@ -267,7 +267,7 @@ static void check_against_truth(swl_synth_params *p, int expect_turns)
 		ck_assert_msg(e_ta <= 0.040, "swing %d takeaway off by %.4f s", i + 1, e_ta);
 		double tr = truth_metric(&r, i, "tempo_ratio");
 		if (isfinite(tr))
-			ck_assert_msg(fabs(m->tempo_ratio - tr) <= 0.05 * tr + 0.05, "swing %d tempo %.3f vs %.3f",
+			ck_assert_msg(fabs(m->tempo_ratio - tr) <= 0.10, /* see tests/analyze_truth.py */ "swing %d tempo %.3f vs %.3f",
 				      i + 1, m->tempo_ratio, tr);
 		if (expect_turns) {
 			double ts = truth_metric(&r, i, "shoulder_turn_deg");
