@@ -27,7 +27,7 @@
 #include "core/numparse.h"
 #include "io/recording.h"
 
-#define BUF_SIZE (1u << 20)     /* read block and line buffer */
+#define BUF_SIZE (1u << 20)     /* read block and line buffer, at most */
 #define LINE_CAP 65536          /* longest line kept; longer ones are bad */
 #define MAX_FIELDS (11 + RECORDING_MAX_EXTRA)
 #define MAX_LIST (1 << 20)      /* events / metrics kept at most */
@@ -42,6 +42,7 @@ typedef struct linesrc {
 	FILE *fp;
 	off_t pos, limit;      /* SRC_RANGE: next offset, end offset */
 	char *buf;
+	size_t cap;            /* size of buf: small for small inputs, grows to BUF_SIZE */
 	size_t start, end;     /* unread bytes buf[start, end) */
 	size_t scanned;        /* bytes after start known to hold no '\n' */
 	long long consumed;    /* bytes read from the source so far */
@@ -507,7 +508,18 @@ enum { GL_LINE = 1, GL_LONG = 2, GL_EOF = 0 };
 
 static int src_fill(linesrc *r)
 {
-	size_t room = BUF_SIZE - r->end;
+	if (r->end == r->cap && r->cap < BUF_SIZE) {
+		/* Full with one partial line (the input outgrew its first
+		 * size, or a line is long): grow to the full block. */
+		char *nb = realloc(r->buf, BUF_SIZE);
+		if (!nb) {
+			r->err = ENOMEM;
+			return SWL_ERR_IO;
+		}
+		r->buf = nb;
+		r->cap = BUF_SIZE;
+	}
+	size_t room = r->cap - r->end;
 	if (room == 0)
 		return 0;
 	for (;;) {
@@ -581,7 +593,8 @@ static int src_line(linesrc *r, const char **line, size_t *len, long *dropped)
 				*len = (size_t)(nl - *line);
 				r->start += *len + 1;
 				r->scanned = 0;
-				return GL_LINE;
+				/* The cap holds whatever the buffer happened to hold. */
+				return *len > LINE_CAP ? GL_LONG : GL_LINE;
 			}
 			r->scanned = avail;
 		}
@@ -745,7 +758,8 @@ static int reader_new(const char *name, int is_truth, recording_reader **out)
 	if (!r)
 		return SWL_ERR_MEM;
 	r->name = strdup(name ? name : "(stream)");
-	r->src.buf = malloc(BUF_SIZE);
+	r->src.cap = 64 * 1024;
+	r->src.buf = malloc(r->src.cap);
 	if (!r->name || !r->src.buf) {
 		free(r->name);
 		free(r->src.buf);
@@ -791,6 +805,15 @@ int recording_open(const char *path, int is_truth, recording_reader **out, char 
 	r->src.kind = SRC_FD;
 	r->src.fd = fd;
 	r->own_fd = 1;
+	/* Big files get the full read block at once. */
+	struct stat sb;
+	if (fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > (off_t)r->src.cap) {
+		char *nb = realloc(r->src.buf, BUF_SIZE);
+		if (nb) {
+			r->src.buf = nb;
+			r->src.cap = BUF_SIZE;
+		}
+	}
 	return reader_start(r, out, err, errlen);
 }
 
@@ -982,7 +1005,9 @@ static void *chunk_run(void *arg)
 	chunk *k = arg;
 	swl_sample s;
 	double q[4];
-	k->src.buf = malloc(BUF_SIZE);
+	off_t range = k->src.limit - k->src.pos;
+	k->src.cap = range < (off_t)BUF_SIZE ? (size_t)range + 1 : BUF_SIZE;
+	k->src.buf = malloc(k->src.cap);
 	if (!k->src.buf) {
 		k->rc = SWL_ERR_MEM;
 		return NULL;
@@ -990,6 +1015,8 @@ static void *chunk_run(void *arg)
 	/* A guess of the line count keeps reallocations few; chunk 0 makes
 	 * room for the whole file, so the merge grows it in place. */
 	size_t guess = (size_t)(k->guess_bytes / 80) + 16;
+	if (guess > ((size_t)1 << 20))
+		guess = (size_t)1 << 20; /* beyond, doubling (mremap) is cheap */
 	k->s = malloc(guess * sizeof *k->s);
 	k->cap = k->s ? guess : 0;
 	if (k->s)

@@ -575,7 +575,8 @@ static recording *load_streaming(const char *path)
 	const recording_event *ev;
 	rec->n_events = recording_events(r, &ev);
 	rec->events = malloc(((size_t)rec->n_events + 1) * sizeof *ev);
-	memcpy(rec->events, ev, (size_t)rec->n_events * sizeof *ev);
+	if (rec->n_events)
+		memcpy(rec->events, ev, (size_t)rec->n_events * sizeof *ev);
 	recording_close(r);
 	return rec;
 }
@@ -725,7 +726,90 @@ START_TEST(huge_line_streamed)
 	ck_assert_int_eq(rec->stats.dropped_bytes, 3L << 20);
 	ck_assert_str_eq(rec->stats.first_bad_msg, st.first_bad_msg);
 	recording_free(rec);
-	ck_assert_int_lt(peak_rss_kb() - before, 16 * 1024);
+	/* The loader reserves room for the samples such a file could hold;
+	 * untouched it costs no memory, but a sanitizer's shadow of it does:
+	 * allow for that, far below the 128 MB the line would take. */
+	ck_assert_int_lt(peak_rss_kb() - before, 48 * 1024);
+}
+END_TEST
+
+/* A pipe is not a regular file: recording_load streams it. */
+START_TEST(load_from_a_pipe)
+{
+	const char *p = tmp_path("fifo");
+	ck_assert_int_eq(mkfifo(p, 0600), 0);
+	size_t n;
+	char *text = read_all(SRC_PATH("tests/data/recording/bad.swrec"), &n);
+	pid_t pid = fork();
+	ck_assert_int_ge(pid, 0);
+	if (pid == 0) {
+		int fd = open(p, O_WRONLY);
+		size_t off = 0;
+		while (fd >= 0 && off < n) {
+			ssize_t k = write(fd, text + off, n - off > 100 ? 100 : n - off); /* in pieces */
+			if (k <= 0)
+				_exit(1);
+			off += (size_t)k;
+		}
+		_exit(fd < 0);
+	}
+	recording *rec;
+	char err[512], want[600];
+	ck_assert_msg(recording_load(p, &rec, err, sizeof err) == 0, "%s", err);
+	int status;
+	ck_assert_int_eq(waitpid(pid, &status, 0), pid);
+	ck_assert_uint_eq(rec->n_samples, 6);
+	ck_assert_int_eq(rec->stats.bad_lines, 3);
+	snprintf(want, sizeof want, "%s:14: expected 11 fields, found 9 (skipped)", p);
+	ck_assert_str_eq(rec->stats.first_bad_msg, want);
+	ck_assert_int_eq(rec->n_events, 1);
+	ck_assert_int_eq(rec->stats.dropped_bytes, 59);
+	recording_free(rec);
+	free(text);
+}
+END_TEST
+
+/* Lines of up to 65536 bytes are lines; one byte more is too long. Read
+ * from a stream (whose buffer starts small and must grow) and a file. */
+START_TEST(line_cap_boundary)
+{
+	const size_t cap = 65536;
+	size_t hl = strlen(HDR2), gl = strlen(GOOD1);
+	size_t n = hl + 2 * (cap + 2) + 2 * gl;
+	char *buf = malloc(n);
+	size_t at = hl;
+	memcpy(buf, HDR2, hl);
+	for (int k = 0; k < 2; k++) {
+		size_t len = cap + (size_t)k; /* a comment line of cap, then cap + 1 bytes */
+		buf[at] = '#';
+		memset(buf + at + 1, 'c', len - 1);
+		at += len;
+		buf[at++] = '\n';
+		memcpy(buf + at, GOOD1, gl);
+		at += gl;
+	}
+	char want[600];
+	const char *p = tmp_path("cap.swrec");
+	write_bytes(p, buf, at);
+	recording_stats st;
+	ck_assert_int_eq(stream_all(p, &st, NULL), 2);
+	ck_assert_int_eq(st.bad_lines, 1);
+	ck_assert_int_eq(st.first_bad_line, HDR2_LINES + 3);
+	snprintf(want, sizeof want, "%s:%d: line longer than 65536 bytes (skipped)", p, HDR2_LINES + 3);
+	ck_assert_str_eq(st.first_bad_msg, want);
+	FILE *fp = fmemopen(buf, at, "r");
+	recording_reader *r;
+	char err[512];
+	ck_assert_int_eq(recording_open_stream(fp, "s.swrec", 0, &r, err, sizeof err), 0);
+	swl_sample smp;
+	ck_assert_int_eq(recording_next(r, &smp), 1);
+	ck_assert_int_eq(recording_next(r, &smp), 1);
+	ck_assert_int_eq(recording_next(r, &smp), 0);
+	ck_assert_int_eq(recording_get_stats(r)->bad_lines, 1);
+	ck_assert_int_eq(recording_get_stats(r)->first_bad_line, HDR2_LINES + 3);
+	recording_close(r);
+	fclose(fp);
+	free(buf);
 }
 END_TEST
 
@@ -1314,6 +1398,8 @@ static Suite *recording_suite(void)
 	tcase_add_test(tc, garbage_never_crashes);
 	tcase_add_test(tc, parallel_load_equals_streaming);
 	tcase_add_test(tc, huge_line_streamed);
+	tcase_add_test(tc, line_cap_boundary);
+	tcase_add_test(tc, load_from_a_pipe);
 	tcase_add_test(tc, million_bad_lines);
 	suite_add_tcase(s, tc);
 
