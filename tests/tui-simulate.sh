@@ -5,7 +5,7 @@
 # CSV export holds the time history, and the robot runs from its form.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 7
+plan 9
 
 mkdir -p "$scratch/none"
 # head_speed_mps of the CLI, rounded as the screen shows it.
@@ -55,3 +55,13 @@ keys r
 if screen_is "Energy target E*" "Energy at impact" "Peak shoulder torque" && pane_lacks "failed"; then
 	ok "the robot runs from its form"
 else fail "the robot runs from its form"; fi
+
+keys t x
+if screen_is "tuning abandoned"; then ok "x abandons a tuning; the form is back"; else fail "x abandons a tuning; the form is back"; fi
+keys t
+if wait_for 60 pane_has "tuned in" && screen_is "tolerances met"; then
+	th1=$(pane | sed -n 's/.*impact at theta1 \(-*[0-9.]*\), theta2.*/\1/p' | head -n 1)
+	if [ -n "$th1" ] && screen_re "theta1 at impact +$th1 deg"; then
+		ok "t tunes the robot in a worker thread; the re-run shows the tuned impact posture ($th1 deg)"
+	else fail "t tunes the robot in a worker thread; the re-run shows the tuned impact posture ('$th1')"; fi
+else fail "t tunes the robot in a worker thread; the re-run shows the tuned impact posture"; fi

@@ -67,6 +67,7 @@ enum keys_action {
 	KEYS_COMPARE,     /* keep this swing to overlay it on another */
 	KEYS_SUMMARY,     /* session summary */
 	KEYS_BELL_TOGGLE, /* live: bell at impact, flash when a check fails */
+	KEYS_TUNE,        /* robot: tune the controller for the target speed */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT

@@ -9,6 +9,9 @@
 #include <config.h>
 
 #include <errno.h>
+#include <fcntl.h>
+#include <pthread.h>
+#include <unistd.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -45,6 +48,47 @@ struct field {
 	int n_choices;
 };
 
+/* A robot tuning (seconds of work) in a worker thread. The thread owns
+ * the job until it is done; then whoever comes second (the screen reading
+ * the pipe, or the thread finding the job abandoned) frees it. */
+struct tune_job {
+	swl_robot_params base;
+	double speed;
+	swl_robot_tune_opts o;
+	swl_robot_tune_result res;
+	int rc;
+	int pipe_r, pipe_w;
+	pthread_mutex_t mu;
+	int done, abandoned;
+};
+
+static void tune_job_free(struct tune_job *j)
+{
+	close(j->pipe_r);
+	close(j->pipe_w);
+	pthread_mutex_destroy(&j->mu);
+	free(j);
+}
+
+static void *tune_thread(void *arg)
+{
+	struct tune_job *j = arg;
+	int rc = swl_robot_tune(&j->base, j->speed, &j->o, &j->res);
+	pthread_mutex_lock(&j->mu);
+	j->rc = rc;
+	j->done = 1;
+	int abandoned = j->abandoned;
+	pthread_mutex_unlock(&j->mu);
+	if (abandoned) {
+		tune_job_free(j);
+		return NULL;
+	}
+	if (write(j->pipe_w, "t", 1) < 0) {
+		/* The screen polls the flag as well: nothing more to do. */
+	}
+	return NULL;
+}
+
 /* Columns of a time history: t plus up to 8 channels. */
 enum { P_T = 0, P_NCOL = 9 };
 
@@ -62,6 +106,7 @@ struct sim_state {
 	/* robot */
 	swl_robot_params rp;
 	double robot_speed;        /* m/s */
+	double energy_cmd;         /* E* from a tuning for robot_speed, 0: from the speed */
 	swl_robot_result rres;
 	/* last run */
 	int have;                  /* a result is shown */
@@ -71,6 +116,8 @@ struct sim_state {
 	int n;
 	/* sweep */
 	int sweeping, sweep_i, have_sweep;
+	struct tune_job *tune;     /* a tuning in progress, NULL none */
+	double tune_start;
 	double sweep_q[SIM_SWEEP_N], sweep_v[SIM_SWEEP_N];
 	char right[64];
 };
@@ -102,6 +149,8 @@ static const struct field robot_fields[] = {
 	{"Ke", "", F_NUM, OFF(rp.ke), 0, 100, 0.005, NULL, 0},
 	{"Kh", "", F_NUM, OFF(rp.kh), 0, 1000, 0.05, NULL, 0},
 	{"Initial wrist speed", "rad/s", F_NUM, OFF(rp.wrist_speed0), -10, 10, 0.01, NULL, 0},
+	{"Start arm angle", "deg", F_NUM, OFF(rp.theta1_0_deg), -360, 360, 5, NULL, 0},
+	{"Start wrist angle", "deg", F_NUM, OFF(rp.theta2_0_deg), -360, 360, 5, NULL, 0},
 	{"Finish arm angle", "deg", F_NUM, OFF(rp.finish1_deg), -360, 360, 5, NULL, 0},
 	{"Finish wrist angle", "deg", F_NUM, OFF(rp.finish2_deg), -360, 360, 5, NULL, 0},
 	{"Duration", "s", F_NUM, OFF(rp.duration), 0.2, 20, 0.5, NULL, 0},
@@ -133,6 +182,7 @@ static void defaults(struct sim_state *s)
 	swl_pend_config_default(&s->pc);
 	swl_robot_params_default(&s->rp);
 	s->robot_speed = swl_robot_speed_for_energy(&s->rp, s->rp.energy_target);
+	s->energy_cmd = 0;
 }
 
 static int sim_enter(app *a, void *state, const void *arg)
@@ -168,10 +218,25 @@ static int sim_enter(app *a, void *state, const void *arg)
 	return 0;
 }
 
+static void tune_abandon(app *a, struct sim_state *s)
+{
+	struct tune_job *j = s->tune;
+	if (!j)
+		return;
+	s->tune = NULL;
+	app_fd_remove(a, j->pipe_r);
+	pthread_mutex_lock(&j->mu);
+	int done = j->done;
+	j->abandoned = 1;
+	pthread_mutex_unlock(&j->mu);
+	if (done)
+		tune_job_free(j); /* finished meanwhile: the thread left it to us */
+}
+
 static void sim_leave(app *a, void *state)
 {
-	(void)a;
 	struct sim_state *s = state;
+	tune_abandon(a, s);
 	swl_pend_free(s->pd);
 	s->pd = NULL;
 	for (int c = 0; c < P_NCOL; c++) {
@@ -238,7 +303,9 @@ static void run(app *a, struct sim_state *s)
 				 swl_pend_error(s->pd) : swl_strerror(rc));
 		}
 	} else {
-		s->rp.energy_target = swl_robot_energy_for_speed(&s->rp, s->robot_speed);
+		/* A tuning may command another E* than eq 5.11 gives. */
+		s->rp.energy_target = s->energy_cmd > 0 ? s->energy_cmd :
+			swl_robot_energy_for_speed(&s->rp, s->robot_speed);
 		s->rp.sample_dt = 0.005;
 		int rc = swl_robot_run(&s->rp, collect_robot, s, &s->rres);
 		if (rc != 0) {
@@ -256,6 +323,10 @@ static void sim_tick(app *a, void *state, double now)
 {
 	(void)now;
 	struct sim_state *s = state;
+	if (s->tune) {
+		app_dirty(a);
+		return;
+	}
 	if (!s->sweeping)
 		return;
 	swl_pend_config c = s->pc;
@@ -271,6 +342,71 @@ static void sim_tick(app *a, void *state, double now)
 		app_message(a, "sweep done: %d downswings", SIM_SWEEP_N);
 	}
 	app_dirty(a);
+}
+
+static void tune_done(app *a, void *user, short revents)
+{
+	(void)revents;
+	struct sim_state *s = user;
+	struct tune_job *j = s->tune;
+	if (!j)
+		return;
+	char c;
+	if (read(j->pipe_r, &c, 1) != 1)
+		return;
+	s->tune = NULL;
+	app_fd_remove(a, j->pipe_r);
+	app_want_ticks(a, 0);
+	if (j->rc != 0) {
+		app_message(a, "tuning failed: %s", swl_strerror(j->rc));
+	} else {
+		s->rp.omega = j->res.omega;
+		s->rp.ke = j->res.ke;
+		s->rp.kh = j->res.kh;
+		s->rp.wrist_speed0 = j->res.wrist_speed0;
+		s->rp.theta1_0_deg = j->res.theta1_0_deg;
+		s->rp.theta2_0_deg = j->res.theta2_0_deg;
+		s->energy_cmd = j->res.energy_cmd;
+		run(a, s);
+		app_message(a, "tuned in %d simulations (%.1f s): %s; impact at theta1 %.2f, theta2 %.2f deg",
+			    j->res.evals, app_now() - s->tune_start, j->res.ok ? "tolerances met" : "tolerances NOT met",
+			    j->res.th1_impact_deg, j->res.th2_impact_deg);
+	}
+	tune_job_free(j);
+	app_dirty(a);
+}
+
+static void tune_start(app *a, struct sim_state *s)
+{
+	struct tune_job *j = calloc(1, sizeof *j);
+	int fds[2];
+	if (!j || pipe(fds) != 0) {
+		free(j);
+		app_message(a, "cannot start the tuning: %s", strerror(errno));
+		return;
+	}
+	j->pipe_r = fds[0];
+	j->pipe_w = fds[1];
+	fcntl(j->pipe_r, F_SETFL, fcntl(j->pipe_r, F_GETFL) | O_NONBLOCK);
+	pthread_mutex_init(&j->mu, NULL);
+	j->base = s->rp;
+	j->speed = s->robot_speed;
+	swl_robot_tune_opts_default(&j->o);
+	pthread_t th;
+	pthread_attr_t at;
+	pthread_attr_init(&at);
+	pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+	if (app_fd_add(a, j->pipe_r, POLLIN, tune_done, s) != 0 || pthread_create(&th, &at, tune_thread, j) != 0) {
+		app_fd_remove(a, j->pipe_r);
+		tune_job_free(j);
+		pthread_attr_destroy(&at);
+		app_message(a, "cannot start the tuning");
+		return;
+	}
+	pthread_attr_destroy(&at);
+	s->tune = j;
+	s->tune_start = app_now();
+	app_want_ticks(a, 1); /* the elapsed time moves on screen */
 }
 
 static int out_dir(const app *a, char *buf, size_t len)
@@ -400,6 +536,19 @@ static void draw_results(app *a, struct sim_state *s, plot_grid *g, int x, int y
 		app_printf(g, x, y + 2, w, THEME_DIM, "%d of %d downswings   x cancels", s->sweep_i, SIM_SWEEP_N);
 		return;
 	}
+	if (s->tune) {
+		double el = app_now() - s->tune_start;
+		app_printf(g, x, y, w, THEME_HEADING, "Tuning for %.3g m/s...", s->robot_speed);
+		/* No progress count comes out of swl_robot_tune: a moving bar
+		 * and the time, not a fake percentage. */
+		int bw = w - 2, pos = (int)(el * 8) % (bw > 0 ? bw : 1);
+		for (int k = 0; k < bw; k++)
+			plot_text(g, x + k, y + 1, 1, k >= pos && k < pos + 4 ? "#" : ".", k >= pos && k < pos + 4 ?
+				  THEME_GOOD : THEME_DIM);
+		app_printf(g, x, y + 2, w, THEME_DIM, "%.1f s, up to %d simulations  x abandons", el,
+			   s->tune->o.max_evals * (s->tune->o.restarts + 1));
+		return;
+	}
 	if (!s->have) {
 		plot_text(g, x, y, w, "r runs the model with these values.", THEME_DIM);
 		return;
@@ -480,8 +629,8 @@ static void draw_plots(app *a, struct sim_state *s, plot_grid *g, plot_rect area
 	}
 	if (!s->have || s->failed || s->n < 2)
 		return;
-	plot_rect pr[4];
-	int np = plot_layout_rows(area, s->have_sweep ? 4 : 3, 0, pr);
+	plot_rect pr[5];
+	int np = plot_layout_rows(area, s->have_sweep ? 5 : 4, 0, pr);
 	char lab[96];
 	double as = a->set.angle_unit == APP_DEG ? 1.0 : DEG;
 	snprintf(lab, sizeof lab, "angles (%s): arm theta1, club theta2", ang_unit(a));
@@ -493,9 +642,13 @@ static void draw_plots(app *a, struct sim_state *s, plot_grid *g, plot_rect area
 	if (np > 2)
 		panel(g, pr[2], s->model == APP_SIM_ROBOT ? "torques (N m): shoulder tau1, wrist tau2" :
 		      "torques (N m): shoulder Q1, wrist Q2", s->col[0], s->col[4], s->col[5], s->n, 1.0);
-	if (np > 3) {
+	if (np > 3)
+		panel(g, pr[3], s->model == APP_SIM_ROBOT ? "pseudo-energy E (rad^2/s^2)" :
+		      "kinetic energy (J): arm, club", s->col[0], s->col[6],
+		      s->model == APP_SIM_ROBOT ? NULL : s->col[7], s->n, 1.0);
+	if (np > 4) {
 		snprintf(lab, sizeof lab, "sweep: head speed (%s) vs shoulder torque", speed_unit(a));
-		panel(g, pr[3], lab, s->sweep_q, s->sweep_v, NULL, SIM_SWEEP_N, speed_val(a, 1.0));
+		panel(g, pr[4], lab, s->sweep_q, s->sweep_v, NULL, SIM_SWEEP_N, speed_val(a, 1.0));
 	}
 }
 
@@ -520,6 +673,8 @@ static void sim_draw(app *a, void *state, plot_grid *g)
 	x = app_hint(g, x, H - 1, "r", "run");
 	if (s->model == APP_SIM_RELEASE)
 		x = app_hint(g, x, H - 1, "w", "sweep");
+	else
+		x = app_hint(g, x, H - 1, "t", "tune");
 	x = app_hint(g, x, H - 1, "Left/Right", "change");
 	x = app_hint(g, x, H - 1, "0-9", "type");
 	x = app_hint(g, x, H - 1, "e", "CSV");
@@ -531,6 +686,8 @@ static void sim_draw(app *a, void *state, plot_grid *g)
 
 static void change(struct sim_state *s, const struct field *f, int dir)
 {
+	if (f->off == OFF(robot_speed) || f->off == OFF(rp.l1) || f->off == OFF(rp.l2))
+		s->energy_cmd = 0; /* a tuned E* belongs to the old speed */
 	if (f->kind == F_NUM) {
 		double *v = num_at(s, f);
 		double nv = *v + dir * f->step;
@@ -559,6 +716,8 @@ static int edit_key(app *a, struct sim_state *s, const struct field *f, int ch)
 			app_message(a, "%s: %g is outside %g..%g %s", f->label, v, f->lo, f->hi, f->unit);
 		} else {
 			*num_at(s, f) = v;
+			if (f->off == OFF(robot_speed) || f->off == OFF(rp.l1) || f->off == OFF(rp.l2))
+				s->energy_cmd = 0;
 		}
 	} else if (ch == 27) {
 		s->editing = 0;
@@ -581,6 +740,15 @@ static int sim_key(app *a, void *state, int action, int ch)
 	const struct field *f = fields(s, &n);
 	if (s->editing)
 		return edit_key(a, s, &f[s->sel], ch);
+	if (s->tune) {
+		if (action == KEYS_CANCEL || action == KEYS_QUIT) {
+			tune_abandon(a, s);
+			app_want_ticks(a, 0);
+			app_message(a, "tuning abandoned (its thread finishes in the background)");
+			app_dirty(a);
+		}
+		return 1; /* the form waits for the tuning */
+	}
 	if (s->sweeping) {
 		if (action == KEYS_CANCEL || action == KEYS_QUIT) {
 			s->sweeping = 0;
@@ -622,6 +790,11 @@ static int sim_key(app *a, void *state, int action, int ch)
 		s->sweep_i = 0;
 		s->have_sweep = 0;
 		app_want_ticks(a, 1);
+		break;
+	case KEYS_TUNE:
+		if (s->model != APP_SIM_ROBOT)
+			return 0;
+		tune_start(a, s);
 		break;
 	case KEYS_EXPORT: export_csv(a, s); break;
 	case KEYS_DEFAULTS:
