@@ -16,6 +16,7 @@
 #include "core/quat.h"
 #include "core/rng.h"
 #include "core/sample.h"
+#include "io/recording.h"
 
 #define DEG (M_PI / 180.0)
 #define RATE 200.0
@@ -85,9 +86,9 @@ static swl_vec3 rate_zero(double t, void *ctx)
 }
 
 /* Inclination error (deg): angle between the true and estimated up axes. */
-static double incl_err(swl_quat est, swl_quat truth)
+static double incl_err(swl_quat est, swl_quat q_true)
 {
-	swl_quat e = swl_quat_mul(est, swl_quat_conj(truth));
+	swl_quat e = swl_quat_mul(est, swl_quat_conj(q_true));
 	double v = sqrt(e.w * e.w + e.z * e.z);
 	if (v > 1.0)
 		v = 1.0;
@@ -95,9 +96,9 @@ static double incl_err(swl_quat est, swl_quat truth)
 }
 
 /* Heading error (deg) about world z. */
-static double head_err(swl_quat est, swl_quat truth)
+static double head_err(swl_quat est, swl_quat q_true)
 {
-	swl_quat e = swl_quat_mul(est, swl_quat_conj(truth));
+	swl_quat e = swl_quat_mul(est, swl_quat_conj(q_true));
 	return fabs(2.0 * atan(e.z / e.w)) / DEG;
 }
 
@@ -471,6 +472,46 @@ START_TEST(test_smooth_forward_backward)
 }
 END_TEST
 
+/* Regression on real data: BROAD trial 01 (slow rotation, undisturbed),
+ * BROAD's metric over the movement samples. Measured: 9D total 1.46 deg,
+ * inclination 0.60 deg (core/fusion defaults). */
+START_TEST(test_broad_trial01)
+{
+	const char *base = SHARED_DATA "/broad/01_undisturbed_slow_rotation_A";
+	char p1[512], p2[512], err[RECORDING_MSG_LEN];
+	snprintf(p1, sizeof p1, "%s.swrec", base);
+	snprintf(p2, sizeof p2, "%s.truth", base);
+	recording *rec = NULL;
+	truth *tr = NULL;
+	ck_assert_msg(recording_load(p1, &rec, err, sizeof err) == 0, "%s", err);
+	ck_assert_msg(truth_load(p2, &tr, err, sizeof err) == 0, "%s", err);
+	ck_assert_uint_eq(tr->n, rec->n_samples);
+	ck_assert_ptr_nonnull(tr->movement);
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(NULL, rec->session.rate_hz, rec->session.nodes[0].gyro_range_dps, &f), 0);
+	double st = 0, si = 0;
+	long n = 0;
+	for (size_t i = 0; i < rec->n_samples; i++) {
+		swl_fusion_update(f, &rec->samples[i]);
+		if (tr->movement[i] != 1.0 || isnan(tr->q[i][0]))
+			continue;
+		swl_quat qr = {tr->q[i][0], tr->q[i][1], tr->q[i][2], tr->q[i][3]};
+		swl_quat e = swl_quat_mul(swl_fusion_get_quat(f), swl_quat_conj(qr));
+		double t = 2.0 * acos(fmin(1.0, fabs(e.w))) / DEG;
+		double in = 2.0 * acos(fmin(1.0, sqrt(e.w * e.w + e.z * e.z))) / DEG;
+		st += t * t;
+		si += in * in;
+		n++;
+	}
+	ck_assert_int_gt(n, 10000);
+	ck_assert_double_lt(sqrt(st / n), 1.7);
+	ck_assert_double_lt(sqrt(si / n), 0.8);
+	swl_fusion_free(f);
+	recording_free(rec);
+	truth_free(tr);
+}
+END_TEST
+
 static Suite *fusion_suite(void)
 {
 	Suite *s = suite_create("fusion");
@@ -483,6 +524,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_saturation_bridge);
 	tcase_add_test(tc, test_missing_and_args);
 	tcase_add_test(tc, test_smooth_forward_backward);
+	tcase_add_test(tc, test_broad_trial01);
 	suite_add_tcase(s, tc);
 	return s;
 }

@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "core/error.h"
 #include "core/fusion.h"
@@ -51,7 +52,16 @@ static void usage(FILE *fp)
 		"                    north (default 90: facing north)\n"
 		"  --calib S         the address pose used for the calibration: the first S\n"
 		"                    seconds of the recording (default 0.5)\n"
-		"  --threads N       worker threads, 1..16 (default 2)\n");
+		"  --threads N       worker threads, 1..16 (default 2)\n"
+		"  --timing          print the wall time of each stage (read, fuse, joints,\n"
+		"                    format+write) and the samples on stderr\n");
+}
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* ---- fast fixed-point formatting --------------------------------------- */
@@ -287,11 +297,12 @@ int cmd_fuse(int argc, char **argv)
 		{"facing", required_argument, NULL, 'f'},
 		{"calib", required_argument, NULL, 'c'},
 		{"threads", required_argument, NULL, 't'},
+		{"timing", no_argument, NULL, 'T'},
 		{"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0},
 	};
 	const char *out_path = NULL;
-	int no_mag = 0, smooth = 0, joints = 0, c;
+	int no_mag = 0, smooth = 0, joints = 0, timing = 0, c;
 	double facing_deg = 90.0, calib_s = 0.5;
 	long threads = 2;
 	optind = 1;
@@ -313,6 +324,7 @@ int cmd_fuse(int argc, char **argv)
 			if (opts_long("fuse", "--threads", optarg, 1, MAX_THREADS, &threads) < 0)
 				return 2;
 			break;
+		case 'T': timing = 1; break;
 		case 'h': usage(stdout); return 0;
 		default: usage(stderr); return 2;
 		}
@@ -321,6 +333,7 @@ int cmd_fuse(int argc, char **argv)
 		usage(stderr);
 		return 2;
 	}
+	double t_start = now_s(), t_read = 0, t_fuse = 0, t_joint = 0;
 	if (joints && no_mag)
 		return opts_usage_error("fuse", "--joints needs the magnetometer heading to put the "
 				       "segments in one frame; drop --no-mag");
@@ -336,6 +349,7 @@ int cmd_fuse(int argc, char **argv)
 			rec->stats.bad_lines == 1 ? "" : "s", rec->stats.first_bad_msg);
 	const swl_session *ses = &rec->session;
 	size_t n = rec->n_samples;
+	t_read = now_s();
 	int ret = 1;
 	FILE *out = NULL;
 	swl_quat *q = malloc((n ? n : 1) * sizeof *q);
@@ -396,6 +410,7 @@ int cmd_fuse(int argc, char **argv)
 			if (!pthread_equal(th[k], pthread_self()))
 				pthread_join(th[k], NULL);
 	}
+	t_fuse = now_s();
 	long missing = 0, saturated = 0;
 	for (int k = 0; k < nj; k++) {
 		if (jobs[k].rc != 0) {
@@ -469,6 +484,7 @@ int cmd_fuse(int argc, char **argv)
 			}
 		}
 	}
+	t_joint = now_s();
 	out = out_path ? fopen(out_path, "w") : stdout;
 	if (!out) {
 		fprintf(stderr, "swinglab fuse: %s: %s\n", out_path, strerror(errno));
@@ -526,6 +542,13 @@ int cmd_fuse(int argc, char **argv)
 		fprintf(stderr, "swinglab fuse: %s: %ld sample%s with missing acc/gyro not fed; "
 			"%ld with a saturated gyroscope axis bridged\n", path, missing,
 			missing == 1 ? "" : "s", saturated);
+	if (timing) {
+		double t_end = now_s();
+		fprintf(stderr, "swinglab fuse: %zu samples: read %.3f s, fuse %.3f s (%.0f ns/sample), "
+			"joints %.3f s, format+write %.3f s, total %.3f s\n", n, t_read - t_start,
+			t_fuse - t_read, n ? (t_fuse - t_read) / (double)n * 1e9 : 0.0, t_joint - t_fuse,
+			t_end - t_joint, t_end - t_start);
+	}
 	ret = 0;
 done:
 	for (int k = 0; k < nf; k++)

@@ -1,0 +1,38 @@
+#!/bin/sh
+# swinglab fuse: one line per input sample in input order, unit quaternions,
+# accuracy against the truth of a bundled recording, joint columns, usage.
+. "$top_srcdir/tests/lib.sh"
+plan 9
+rec="$top_srcdir/recordings/novice-driver"
+out="$scratch/fused.csv"
+
+check "fuse --help exits 0" "$SWINGLAB" fuse --help
+"$SWINGLAB" fuse "$rec.swrec" -o "$out" 2>"$scratch/err"
+if [ $? -eq 0 ]; then ok "fuse a recording"; else fail "fuse a recording: $(cat "$scratch/err")"; fi
+
+# Same row count and the same t_s,node sequence as the input.
+grep -v '^#' "$rec.swrec" | tail -n +2 | cut -d, -f1,2 >"$scratch/in.keys"
+tail -n +2 "$out" | cut -d, -f1,2 >"$scratch/out.keys"
+if cmp -s "$scratch/in.keys" "$scratch/out.keys"; then ok "one line per sample, input order"
+else fail "rows differ from the input: $(wc -l <"$scratch/in.keys") in, $(wc -l <"$scratch/out.keys") out"; fi
+if [ "$(head -1 "$out")" = "t_s,node,qw,qx,qy,qz" ]; then ok "header"; else fail "header: $(head -1 "$out")"; fi
+
+# Unit quaternions and RMSE against the truth (every node, after 0.5 s).
+res=$(awk -F, 'NR == FNR { if ($1 ~ /^[0-9]/) { k = $1 "," $2; tw[k] = $3; tx[k] = $4; ty[k] = $5; tz[k] = $6 } next }
+	FNR > 1 { k = $1 "," $2; n2 = $3*$3 + $4*$4 + $5*$5 + $6*$6; if (n2 < 0.999999 || n2 > 1.000001) bad++
+		if ($1 > 0.5 && (k in tw)) { d = $3*tw[k] + $4*tx[k] + $5*ty[k] + $6*tz[k]; if (d < 0) d = -d; if (d > 1) d = 1
+			a = 2 * atan2(sqrt(1 - d*d), d) * 57.29578; s += a*a; n++ } }
+	END { printf "%d %.3f\n", bad, sqrt(s / n) }' "$rec.truth" "$out")
+set -- $res
+if [ "$1" = 0 ]; then ok "unit quaternions"; else fail "$1 rows not unit"; fi
+# Pooled over all nodes (measured 1.9 deg; the worst node, lead_thumb, 3.2).
+if awk "BEGIN { exit !($2 < 3.0) }"; then ok "RMSE over all nodes $2 deg < 3"; else fail "RMSE over all nodes $2 deg"; fi
+
+"$SWINGLAB" fuse --joints "$rec.swrec" -o "$scratch/j.csv" 2>/dev/null
+if head -1 "$scratch/j.csv" | grep -q 'lead_wrist_ulnar_dev_deg' && head -1 "$scratch/j.csv" | grep -q 'trail_hip_flexion_deg'
+then ok "--joints adds the wrist and hip columns"; else fail "--joints header: $(head -1 "$scratch/j.csv")"; fi
+
+"$SWINGLAB" fuse --threads 0 "$rec.swrec" >/dev/null 2>&1
+if [ $? -eq 2 ]; then ok "bad --threads exits 2"; else fail "bad --threads did not exit 2"; fi
+"$SWINGLAB" fuse "$scratch/none.swrec" >/dev/null 2>"$scratch/err2"
+if [ $? -eq 1 ] && grep -q none.swrec "$scratch/err2"; then ok "missing file: exit 1 naming it"; else fail "missing file"; fi
