@@ -19,6 +19,7 @@
 #include "core/pendulum.h"
 #include "core/synth.h"
 #include "core/fusion.h"
+#include "core/joints.h"
 #include "core/chain.h"
 #include "core/smooth.h"
 #include "core/smooth_study.h"
