@@ -1042,9 +1042,6 @@ static int golf_timeline(swl_synth *s)
 	int sw = 0;
 	int want = p->session_min > 0 ? 1000000 : p->swings;
 	double end_limit = p->session_min > 0 ? p->session_min * 60.0 : INFINITY;
-	s->impacts = malloc(sizeof(double) * (size_t)(p->session_min > 0 ? 2 + (int)(p->session_min * 60 / 8) : p->swings + 1));
-	if (!s->impacts)
-		return SWL_ERR_MEM;
 	while (sw < want) {
 		struct swing_shape w;
 		double ev[4];
@@ -1056,7 +1053,6 @@ static int golf_timeline(swl_synth *s)
 				swing_shape_from(s, &w, 1);
 				w.half = 1;
 				w.B *= 1.3;
-				w.D *= 1.0;
 				if ((rc = add_swing(s, t, &w, ev)) < 0)
 					return rc;
 				t = ev[3] + 0.6;
@@ -1081,6 +1077,10 @@ static int golf_timeline(swl_synth *s)
 		for (int e = 0; e < 4; e++)
 			if ((rc = add_event(s, names[e], ev[e])) < 0)
 				return rc;
+		double *imp = realloc(s->impacts, sizeof(double) * (size_t)(s->n_imp + 1));
+		if (!imp)
+			return SWL_ERR_MEM;
+		s->impacts = imp;
 		s->impacts[s->n_imp++] = ev[2];
 		t = ev[3] + p->finish_hold_s;
 		if ((rc = to_address(s, t, t + p->return_s)) < 0)
