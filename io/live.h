@@ -29,7 +29,7 @@
 #include "core/sample.h"
 #include "io/protocol.h"
 
-#define LIVE_HOLD_S 0.015  /* reorder window */
+#define LIVE_HOLD_S 0.01   /* reorder window */
 #define LIVE_RETRY_S 0.2   /* reopen interval while the port is gone */
 #define LIVE_MSG_LEN 320
 

@@ -7,7 +7,7 @@
  * 0.2 s have passed), or 1.5 s after the first sample at the latest. A
  * node that appears later, or whose INFO changes, gets a "# node" line.
  * t_s = 0 is the first sample; the note line says when that was (UTC and
- * unix time) and from which port. Lines reach the file every 25 ms (the
+ * unix time) and from which port. Lines reach the file every 10 ms (the
  * writer's own limit is 100 ms), so a crash loses less than 100 ms. When
  * the port goes away, the file stays open and the recording continues in
  * it once the port is back.
@@ -24,7 +24,7 @@
 #include "io/live.h"
 
 #define LIVEREC_HEADER_WAIT_S 1.5
-#define LIVEREC_FLUSH_S 0.025
+#define LIVEREC_FLUSH_S 0.01
 
 typedef struct liverec liverec;
 

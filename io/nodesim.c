@@ -19,6 +19,7 @@
 
 #define NODESIM_OUT 65536
 #define NODESIM_LONG_LINE 10240
+#define NODESIM_STALL_MS 2000
 
 struct nodesim {
 	const recording *rec;
@@ -37,6 +38,7 @@ struct nodesim {
 	uint8_t out[NODESIM_OUT];
 	size_t n_out;
 	uint64_t k; /* SAMPLE frames considered for faults, 1-based */
+	atomic_int *stop; /* of the running nodesim_run() */
 };
 
 void nodesim_opts_default(nodesim_opts *o)
@@ -158,11 +160,12 @@ void nodesim_free(nodesim *ns)
 	free(ns);
 }
 
-/* Write the pending bytes; what no reader takes within 50 ms is dropped. */
+/* Write the pending bytes. While a reader has the terminal open, wait for
+ * it (up to NODESIM_STALL_MS at a time: a test on a busy machine must not
+ * lose bytes); without a reader, drop them as a UART would. */
 static int flush_out(nodesim *ns)
 {
 	size_t off = 0;
-	int waited = 0;
 	while (off < ns->n_out) {
 		ssize_t w = write(ns->master, ns->out + off, ns->n_out - off);
 		if (w > 0) {
@@ -172,11 +175,20 @@ static int flush_out(nodesim *ns)
 		}
 		if (w < 0 && errno == EINTR)
 			continue;
-		if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) && !waited) {
-			struct pollfd p = {.fd = ns->master, .events = POLLOUT};
-			poll(&p, 1, 50);
-			waited = 1;
-			continue;
+		if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+			/* In 50 ms steps, so that a stop request is seen. */
+			int ready = 0;
+			for (int waited = 0; waited < NODESIM_STALL_MS && !ready; waited += 50) {
+				if (ns->stop && atomic_load(ns->stop))
+					break;
+				struct pollfd p = {.fd = ns->master, .events = POLLOUT};
+				int r = poll(&p, 1, 50);
+				if (r < 0 || (p.revents & POLLHUP))
+					break;
+				ready = r == 1 && (p.revents & POLLOUT);
+			}
+			if (ready)
+				continue;
 		}
 		if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EIO) {
 			ns->n_out = 0;
@@ -353,6 +365,7 @@ static int send_sample(nodesim *ns, const swl_sample *src, double el)
 int nodesim_run(nodesim *ns, atomic_int *stop)
 {
 	const recording *rec = ns->rec;
+	ns->stop = stop;
 	if (!ns->o.no_wait) {
 		/* The master reports POLLHUP until a reader opens the terminal. */
 		for (;;) {

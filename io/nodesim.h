@@ -7,9 +7,11 @@
  * Each node of the recording gets its own 32-bit microsecond clock (by
  * default starting at id * 1 s; wraps), its own seq, an INFO frame at the
  * start, about once a second (host time) and at the end, a STATUS frame
- * every 5 s, and one SAMPLE frame per data line, quantised with the node's ranges. Streaming starts when a
- * reader opens the terminal. Bytes that a reader does not take within
- * 50 ms are dropped and counted, as a UART without flow control would.
+ * every 5 s, and one SAMPLE frame per data line, quantised with the
+ * node's ranges. Streaming starts when a reader opens the terminal. A
+ * reader that falls behind is waited for (up to 2 s at a time, then the
+ * bytes are dropped); while no reader has the terminal open, bytes are
+ * dropped and counted, as a UART's would be.
  *
  * Faults for tests, each "every Nth SAMPLE frame" (0: off), deterministic
  * from the seed; the stats count exactly what was injected.

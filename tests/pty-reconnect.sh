@@ -18,9 +18,13 @@ before=$(data_lines "$scratch/rec.swrec")
 kill -TERM $NS_PID
 wait $NS_PID
 check "record reports the port gone" wait_for 5 grep -q "went away" "$scratch/rec.err"
+# The first simulator removed its link when it ended; time the reconnect
+# from the moment the second one has put it back.
+test -e "$link" && diag "the old link is still there"
+"$SWINGLAB" node-sim "$src" --speed 2 --link "$link" > "$scratch/b.out" 2> "$scratch/b.err" &
+NS_PID=$!
+wait_for 5 test -e "$link"
 t_start=$(date +%s.%N)
-start_nodesim "$scratch/b.out" "$scratch/b.err" "$src" --speed 2 --link "$link" \
-	|| { fail "second node-sim started"; exit 0; }
 wait_for 5 grep -q "reconnected" "$scratch/rec.err"
 t_back=$(date +%s.%N)
 took=$(awk -v a="$t_start" -v b="$t_back" 'BEGIN { printf "%.3f", b - a }')
