@@ -339,7 +339,7 @@ static void golf_pose(const swl_synth *s, int seg, double t, swl_quat *q, swl_ve
 	swl_vec3 along = swl_quat_rotate(qa, swl_vec3_make(0, 0, -1));
 	switch (seg) {
 	case SEG_UPPER_ARM:
-		*q = arm_quat(s, th, 0.5 * roll);
+		*q = arm_quat(s, th, 0.9 * roll);
 		*o = S;
 		break;
 	case SEG_FOREARM:

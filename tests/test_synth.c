@@ -279,10 +279,12 @@ START_TEST(peaks_in_published_ranges)
 		double pe = metric(s, "swing1.peak_speed_dps.pelvis");
 		double th = metric(s, "swing1.peak_speed_dps.thorax");
 		double ar = metric(s, "swing1.peak_speed_dps.lead_wrist");
+		double ua = metric(s, "swing1.peak_speed_dps.lead_upper_arm");
 		double ha = metric(s, "swing1.peak_speed_dps.lead_thumb");
 		ck_assert(pe >= 400 && pe <= 550);
 		ck_assert(th >= 600 && th <= 800);
 		ck_assert(ar >= 900 && ar <= 1100);
+		ck_assert(ua >= 900 && ua <= 1100);
 		ck_assert(ha >= 2000 && ha <= 3000);
 		ck_assert(metric(s, "swing1.peak_time_s.pelvis") < metric(s, "swing1.peak_time_s.thorax"));
 		ck_assert(metric(s, "swing1.peak_time_s.thorax") < metric(s, "swing1.peak_time_s.lead_wrist"));
