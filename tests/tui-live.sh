@@ -6,11 +6,11 @@
 # shows so and comes back.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 7
+plan 8
 
 demo="$top_srcdir/recordings/demo.swrec"
 if [ ! -f "$demo" ]; then
-	for i in 1 2 3 4 5 6 7; do skip "no recordings/demo.swrec"; done
+	for i in 1 2 3 4 5 6 7 8; do skip "no recordings/demo.swrec"; done
 	exit 0
 fi
 
@@ -20,6 +20,9 @@ if screen_is "Live" "demo: demo.swrec" "connected" "nodes 5" "node 1 lead_wrist"
 	ok "the demo streams 5 nodes through the port into a session file"
 else fail "the demo streams 5 nodes through the port into a session file"; fi
 if screen_re "frames [1-9][0-9]*  CRC errors 0  lost 0 .*latency [0-9]+ ms"; then ok "the status line counts frames, CRC errors, lost samples"; else fail "the status line counts frames, CRC errors, lost samples"; fi
+if screen_re "wrist flex -?[0-9]+ ulna -?[0-9]+ pron -?[0-9]+  hip flex -?[0-9]+ addu -?[0-9]+ rota -?[0-9]+  deg( |$)" && pane_lacks "not calibrated"; then
+	ok "joint angles of the wrist and the hip from node pairs, calibrated at address"
+else fail "joint angles of the wrist and the hip from node pairs, calibrated at address"; fi
 if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "PASS shoulder_turn_90" "swings 1"; then
 	ok "the demo shows a detected swing's card with its checks"
 else fail "the demo shows a detected swing's card with its checks"; pane | sed 's/^/# | /'; fi

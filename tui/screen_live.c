@@ -27,6 +27,7 @@
 #include <time.h>
 
 #include "core/fusion.h"
+#include "core/joints.h"
 #include "core/metrics.h"
 #include "core/phase.h"
 #include "io/live.h"
@@ -40,6 +41,16 @@
 #define LIVE_PANELS 4
 #define LIVE_RATE_PROBE 64   /* samples to estimate an unknown rate */
 #define RAD2DEG (180.0 / M_PI)
+/* The facing of the golfer at address for the joint calibration: ENU yaw
+ * 90 deg (north), the convention of the bundled recordings (core/joints.h
+ * states the assumption). */
+#define LIVE_FACING_RAD (M_PI / 2)
+
+struct live_joint {
+	int kind;              /* enum swl_joint_kind */
+	int prox, dist;        /* node indices */
+	swl_joint j;
+};
 
 struct live_node {
 	int used;
@@ -71,6 +82,9 @@ struct live_view {
 	struct live_node node[LIVE_NODES];
 	int n_nodes;
 	int driver;            /* index into node[] of the detector's node, -1 */
+	struct live_joint joint[SWL_JOINT_KIND_COUNT];
+	int n_joints;
+	int joints_nodes;      /* n_nodes when the joints were set up */
 	swl_phase *ph;
 	int phase;             /* enum swl_phase_state */
 	int have_card;
@@ -264,11 +278,50 @@ static int node_placement(const struct live_view *s, uint8_t id)
 	return pn ? pn->info.placement : SWL_PLACE_UNKNOWN;
 }
 
+/* The joints the nodes allow: wrist (lead), hip and knee (lead side
+ * first, else trail). Again whenever a node appears. */
+static void setup_joints(struct live_view *s)
+{
+	for (int i = 0; i < s->n_nodes; i++) {
+		const protocol_node *pn = live_node(s->src, s->node[i].id);
+		if (!pn || !pn->info_seen)
+			return; /* placements not all known yet */
+	}
+	s->joints_nodes = s->n_nodes;
+	static const int kinds[] = {SWL_JOINT_WRIST, SWL_JOINT_HIP, SWL_JOINT_KNEE};
+	s->n_joints = 0;
+	for (size_t ki = 0; ki < sizeof kinds / sizeof kinds[0]; ki++) {
+		for (int lead = 1; lead >= 0; lead--) {
+			int prox[2], dist[2], pi = -1, di = -1;
+			if (swl_joint_placements(kinds[ki], lead, prox, dist) != 0)
+				continue;
+			for (int i = 0; i < s->n_nodes; i++) {
+				int pl = node_placement(s, s->node[i].id);
+				if (pi < 0 && pl && (pl == prox[0] || pl == prox[1]))
+					pi = i;
+				if (di < 0 && pl && (pl == dist[0] || pl == dist[1]))
+					di = i;
+			}
+			struct live_joint *lj = &s->joint[s->n_joints];
+			int hand = s->demo_rec ? s->demo_rec->session.handedness : SWL_RIGHT_HANDED;
+			if (pi >= 0 && di >= 0 && swl_joint_init(&lj->j, kinds[ki], lead, hand) == 0) {
+				lj->kind = kinds[ki];
+				lj->prox = pi;
+				lj->dist = di;
+				s->n_joints++;
+				break;
+			}
+		}
+	}
+}
+
 /* The detector follows the node core/phase.h prefers, once the nodes
  * have told their placements. */
 static void pick_driver(struct live_view *s)
 {
-	if (s->driver >= 0)
+	/* Let every node of the port show up first (INFO comes at start and
+	 * about once a second). */
+	if (s->driver >= 0 || s->t_last < 0.5)
 		return;
 	swl_session ses;
 	swl_session_init(&ses);
@@ -331,6 +384,14 @@ static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev,
 			recording_writer_event(s->w, swl_event_name(e->type), e->t);
 		if (e->type == SWL_EVENT_IMPACT && s->bell)
 			beep();
+		if (e->type == SWL_EVENT_ADDRESS)
+			for (int k = 0; k < s->n_joints; k++) {
+				/* Zero at address: calibrate the strap-on there. */
+				struct live_joint *lj = &s->joint[k];
+				const struct live_node *p = &s->node[lj->prox], *d = &s->node[lj->dist];
+				if (p->n && d->n)
+					swl_joint_calibrate(&lj->j, p->q[p->n - 1], d->q[d->n - 1], LIVE_FACING_RAD);
+			}
 		if (e->type == SWL_EVENT_SWING) {
 			s->n_swings++;
 			swing_card(a, s, &e->swing);
@@ -405,6 +466,8 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 		}
 	}
 	pick_driver(s);
+	if (s->n_nodes != s->joints_nodes)
+		setup_joints(s);
 	if (s->ph && k == s->driver && nd->fu) {
 		swl_phase_event ev[8];
 		int n = swl_phase_add(s->ph, smp, q, ev, 8);
@@ -527,7 +590,7 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	big_phase(g, W - card_w + 1, 2, card_w - 2, s->phase);
 	/* Per node: placement, fused orientation, speed plot. */
 	int np = s->n_nodes < LIVE_PANELS ? s->n_nodes : LIVE_PANELS;
-	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 3};
+	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 4};
 	plot_rect pr[LIVE_PANELS];
 	np = plot_layout_rows(area, np, 0, pr);
 	double t1 = s->t_last, t0 = t1 - s->window;
@@ -563,6 +626,23 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		draw_card(a, s, g, W - card_w + 1, 6, card_w - 2, H - 3);
 	else
 		plot_text(g, W - card_w + 1, 6, card_w - 2, "the card of each swing shows here", THEME_DIM);
+	/* Joint angles from pairs of nodes, zero at address. */
+	int jx = 1;
+	for (int k = 0; k < s->n_joints; k++) {
+		const struct live_joint *lj = &s->joint[k];
+		const struct live_node *p = &s->node[lj->prox], *d = &s->node[lj->dist];
+		if (!p->n || !d->n)
+			continue;
+		double ang[3];
+		swl_joint_angles(&lj->j, p->q[p->n - 1], d->q[d->n - 1], ang);
+		/* The three ISB angles by their names (4 letters: room). */
+		jx += app_printf(g, jx, H - 4, 0, THEME_NORMAL, "%s %.4s %.0f %.4s %.0f %.4s %.0f", swl_joint_name(lj->kind),
+				 swl_joint_angle_name(lj->kind, 0), ang[0] * as, swl_joint_angle_name(lj->kind, 1),
+				 ang[1] * as, swl_joint_angle_name(lj->kind, 2), ang[2] * as) + 2;
+	}
+	if (s->n_joints > 0)
+		app_printf(g, jx, H - 4, W - card_w - jx, THEME_DIM, "%s%s", as == 1.0 ? "rad" : "deg",
+			   s->joint[0].j.calibrated ? "" : " (not calibrated: waits for an address)");
 	/* Status line: counters and the file. */
 	if (s->newest_host > 0) {
 		double lat = live_now() - s->newest_host;
