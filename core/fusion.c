@@ -893,9 +893,17 @@ static int run_pass(swl_fusion *f, const swl_sample *s, size_t n, int backward,
 		size_t i = backward ? n - 1 - k : k;
 		swl_sample x = s[i];
 		if (backward) {
-			x.gyro[0] = -x.gyro[0];
-			x.gyro[1] = -x.gyro[1];
-			x.gyro[2] = -x.gyro[2];
+			/* The rate of sample i+1 turns the orientation at t_(i+1)
+			 * back into the one at t_i, where acc and mag of i belong. */
+			const uint32_t gmask = SWL_FLAG_GYRO_MISSING | SWL_FLAG_GYRO_SAT_ANY;
+			if (i + 1 < n) {
+				for (int a = 0; a < 3; a++)
+					x.gyro[a] = -s[i + 1].gyro[a];
+				x.flags = (x.flags & ~gmask) | (s[i + 1].flags & gmask);
+			} else {
+				x.gyro[0] = x.gyro[1] = x.gyro[2] = 0.0;
+				x.flags &= ~gmask;
+			}
 		}
 		if (swl_fusion_update(f, &x)) {
 			last = swl_fusion_get_quat(f);
@@ -953,8 +961,18 @@ int swl_fusion_smooth(const swl_fusion_params *p, double rate_hz, double gyro_ra
 		for (size_t i = 0; i < n; i++)
 			qb[i] = swl_quat_mul(rz, qb[i]);
 	}
-	for (size_t i = 0; i < n; i++)
-		out[i] = swl_quat_slerp(out[i], qb[i], wb[i] / (wf[i] + wb[i]));
+	int nine_d = used_mag && f->used_mag;
+	for (size_t i = 0; i < n; i++) {
+		swl_quat qf = out[i];
+		out[i] = swl_quat_slerp(qf, qb[i], wb[i] / (wf[i] + wb[i]));
+		if (nine_d) {
+			/* 9D: the backward pass' heading drifts more on real data
+			 * (BROAD: 7 deg vs 2 deg on trial 01), so the heading stays the
+			 * forward filter's and only the inclination is blended. */
+			swl_quat e = swl_quat_mul(qf, swl_quat_conj(out[i]));
+			out[i] = swl_quat_mul(swl_quat_from_yaw(2.0 * atan2(e.z, e.w)), out[i]);
+		}
+	}
 	free(qb);
 	free(wf);
 	free(wb);

@@ -156,7 +156,8 @@ const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f);
  * (a pass is trusted little in its first tau_acc seconds, and each weight
  * is lowered after a saturation gap until that pass has re-converged).
  * In 6D the backward heading is first aligned to the forward one (one
- * constant offset). out[i] gets the orientation of s[i]; missing samples
+ * constant offset; in 9D the heading stays the forward pass', only the
+ * inclination is blended). out[i] gets the orientation of s[i]; missing samples
  * get the previous estimate. st (may be NULL) gets the forward pass'
  * counters. Allocates O(n) temporary memory. Returns 0, SWL_ERR_ARG or
  * SWL_ERR_MEM. */
