@@ -1,0 +1,88 @@
+#!/bin/sh
+# Every numeric option of every command rejects a non-number, NaN, an
+# infinity, an overflowing literal and an out-of-range value: exit 2 with a
+# message naming the option, never a crash or a run. The options are read
+# from each command's --help (every option followed by an upper-case value
+# placeholder that is not a file, name or list), so a new option is tested
+# as soon as it is documented. The plan comes at the end (TAP allows it).
+. "$top_srcdir/tests/lib.sh"
+
+demo="$top_srcdir/recordings/demo.swrec"
+c3d=$(ls "$SHARED_DATA"/*/*.c3d "$SHARED_DATA"/*.c3d 2>/dev/null | head -n 1)
+[ -n "$c3d" ] || c3d=$demo
+# command | the arguments that make it runnable apart from the option
+commands="analyze|$demo
+fuse|$demo -o $scratch/out.csv
+markers|$c3d
+smooth|$c3d -o $scratch/out.csv
+synth|-o $scratch/syn
+record|-p tty:$scratch/none -o $scratch/rec.swrec
+node-sim|$demo
+simulate release|
+simulate robot|
+tui|
+demo|
+replay|$demo"
+# Placeholders that are not numbers, and options whose placeholder is a file.
+not_numeric=" FILE PREFIX NAME LIST PATH TEXT OUT LEVEL DIR PORT MODEL CSV PARAM C A P "
+not_numeric_opts=" --shoulder-profile "
+
+# numeric_options CMD...: the numeric options of the command's --help.
+numeric_options() {
+	"$SWINGLAB" "$@" --help 2>/dev/null | awk -v skip="$not_numeric" -v skipo="$not_numeric_opts" '
+	/^[ \t]+-/ {
+		n = split($0, w, /[ \t]+/); pend = ""
+		for (i = 1; i <= n; i++) {
+			t = w[i]; sub(/,$/, "", t)
+			if (t == "") continue
+			if (t ~ /^--?[a-z0-9][-a-z0-9]*$/) { if (t ~ /^--/) pend = pend " " t; continue }
+			if (t ~ /^[A-Z][A-Z0-9_]*$/) {
+				if (index(skip, " " t " ") == 0) {
+					m = split(pend, o, " ")
+					for (k = 1; k <= m; k++) if (index(skipo, " " o[k] " ") == 0 && !seen[o[k]]++) print o[k]
+				}
+				pend = ""; continue
+			}
+			break
+		}
+	}'
+}
+
+# try EXPECT-DESC CMDARGS OPT VALUE: one case.
+try() {
+	local cmd=$1 args=$2 opt=$3 val=$4
+	# shellcheck disable=SC2086
+	timeout 20 "$SWINGLAB" $cmd $args "$opt" "$val" </dev/null >"$scratch/out" 2>"$scratch/err"
+	echo $? >"$scratch/rc"
+}
+echo "$commands" | while IFS='|' read -r cmd args; do
+	# shellcheck disable=SC2086
+	opts=$(numeric_options $cmd)
+	if [ -z "$opts" ]; then
+		diag "$cmd: no numeric options in its --help"
+		continue
+	fi
+	for opt in $opts; do
+		for val in abc nan inf 1e999; do
+			try "$cmd" "$args" "$opt" "$val"
+			rc=$(cat "$scratch/rc")
+			if [ "$rc" -eq 2 ] && grep -q -- "$opt" "$scratch/err"; then
+				ok "$cmd $opt $val: exit 2 naming the option"
+			else
+				fail "$cmd $opt $val: exit 2 naming the option (exit $rc: $(head -c 200 "$scratch/err"))"
+			fi
+		done
+		# Out of range: 1e12, or -1e12 where 1e12 is allowed (seeds).
+		r=""
+		for val in 1e12 -1e12; do
+			try "$cmd" "$args" "$opt" "$val"
+			rc=$(cat "$scratch/rc")
+			if [ "$rc" -eq 2 ] && grep -q -- "$opt" "$scratch/err"; then r=$val; break; fi
+			[ "$rc" -ge 124 ] && break
+		done
+		if [ -n "$r" ]; then ok "$cmd $opt out of range ($r): exit 2 naming the option"
+		else fail "$cmd $opt out of range (1e12 and -1e12 accepted or crashed: exit $rc: $(head -c 200 "$scratch/err"))"; fi
+	done
+done >"$scratch/tap"
+cat "$scratch/tap"
+plan "$(grep -c '^\(not \)\{0,1\}ok ' "$scratch/tap")"
