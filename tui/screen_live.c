@@ -636,9 +636,9 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		double ang[3];
 		swl_joint_angles(&lj->j, p->q[p->n - 1], d->q[d->n - 1], ang);
 		/* The three ISB angles by their names (4 letters: room). */
-		jx += app_printf(g, jx, H - 4, 0, THEME_NORMAL, "%s %.4s %.0f %.4s %.0f %.4s %.0f", swl_joint_name(lj->kind),
-				 swl_joint_angle_name(lj->kind, 0), ang[0] * as, swl_joint_angle_name(lj->kind, 1),
-				 ang[1] * as, swl_joint_angle_name(lj->kind, 2), ang[2] * as) + 2;
+		jx += app_printf(g, jx, H - 4, 0, THEME_NORMAL, "%s %.4s %ld %.4s %ld %.4s %ld", swl_joint_name(lj->kind),
+				 swl_joint_angle_name(lj->kind, 0), lround(ang[0] * as), swl_joint_angle_name(lj->kind, 1),
+				 lround(ang[1] * as), swl_joint_angle_name(lj->kind, 2), lround(ang[2] * as)) + 2;
 	}
 	if (s->n_joints > 0)
 		app_printf(g, jx, H - 4, W - card_w - jx, THEME_DIM, "%s%s", as == 1.0 ? "rad" : "deg",
