@@ -172,6 +172,25 @@ static void *fuse_node(void *arg)
 	return NULL;
 }
 
+typedef struct fuse_queue {
+	node_job *jobs;
+	int n, next;
+	pthread_mutex_t lock;
+} fuse_queue;
+
+static void *fuse_worker(void *arg)
+{
+	fuse_queue *q = arg;
+	for (;;) {
+		pthread_mutex_lock(&q->lock);
+		int k = q->next < q->n ? q->next++ : -1;
+		pthread_mutex_unlock(&q->lock);
+		if (k < 0)
+			return NULL;
+		fuse_node(&q->jobs[k]);
+	}
+}
+
 /* Rate of a node from the header, else from the median time step. */
 static double node_rate(const recording *rec, const size_t *idx, size_t n)
 {
@@ -397,18 +416,18 @@ int cmd_fuse(int argc, char **argv)
 		j->q_out = q;
 		j->valid = valid;
 	}
-	/* Fuse: nodes spread over the threads. */
-	for (int b = 0; b < nj; b += (int)threads) {
+	/* Fuse: the threads take the nodes from a shared queue. */
+	{
+		fuse_queue fq = {jobs, nj, 0, PTHREAD_MUTEX_INITIALIZER};
 		pthread_t th[MAX_THREADS];
 		int m = 0;
-		for (int k = b; k < nj && k < b + threads; k++, m++)
-			if (pthread_create(&th[m], NULL, fuse_node, &jobs[k]) != 0) {
-				fuse_node(&jobs[k]);
-				th[m] = pthread_self();
-			}
+		for (int k = 0; k < threads && k < nj; k++)
+			if (pthread_create(&th[m], NULL, fuse_worker, &fq) == 0)
+				m++;
+		if (m == 0)
+			fuse_worker(&fq);
 		for (int k = 0; k < m; k++)
-			if (!pthread_equal(th[k], pthread_self()))
-				pthread_join(th[k], NULL);
+			pthread_join(th[k], NULL);
 	}
 	t_fuse = now_s();
 	long missing = 0, saturated = 0;
