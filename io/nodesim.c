@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -39,6 +40,7 @@ struct nodesim {
 	size_t n_out;
 	uint64_t k; /* SAMPLE frames considered for faults, 1-based */
 	atomic_int *stop; /* of the running nodesim_run() */
+	int sock;         /* master is a socket (nodesim_new_fd): send() */
 };
 
 void nodesim_opts_default(nodesim_opts *o)
@@ -61,6 +63,29 @@ static void nap(double s)
 		return;
 	struct timespec ts = {(time_t)s, (long)((s - floor(s)) * 1e9)};
 	nanosleep(&ts, NULL);
+}
+
+/* Per node: its info (from the header, else the protocol defaults), its
+ * clock's start, in order of first appearance. */
+static void setup_nodes(nodesim *ns)
+{
+	const recording *rec = ns->rec;
+	const nodesim_opts *o = &ns->o;
+	const swl_session *ses = &rec->session;
+	for (size_t i = 0; i < rec->n_samples; i++) {
+		uint8_t id = rec->samples[i].node;
+		if (ns->info[id])
+			continue;
+		const swl_node_info *inf = swl_session_node(ses, id);
+		if (!inf) {
+			swl_node_info_default(&ns->defaults[id], id);
+			inf = &ns->defaults[id];
+		}
+		ns->info[id] = inf;
+		ns->clock0[id] = o->clock_set ? o->clock_start_us + 1000u * id : 1000000u * id;
+		if (ns->n_ids < SWL_MAX_NODES)
+			ns->ids[ns->n_ids++] = id;
+	}
 }
 
 int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char *err, size_t errlen)
@@ -118,21 +143,36 @@ int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char
 		}
 		snprintf(ns->link, sizeof ns->link, "%s", o->link);
 	}
-	const swl_session *ses = &rec->session;
-	for (size_t i = 0; i < rec->n_samples; i++) {
-		uint8_t id = rec->samples[i].node;
-		if (ns->info[id])
-			continue;
-		const swl_node_info *inf = swl_session_node(ses, id);
-		if (!inf) {
-			swl_node_info_default(&ns->defaults[id], id);
-			inf = &ns->defaults[id];
-		}
-		ns->info[id] = inf;
-		ns->clock0[id] = o->clock_set ? o->clock_start_us + 1000u * id : 1000000u * id;
-		if (ns->n_ids < SWL_MAX_NODES)
-			ns->ids[ns->n_ids++] = id;
+	setup_nodes(ns);
+	*out = ns;
+	return 0;
+}
+
+int nodesim_new_fd(const recording *rec, const nodesim_opts *o, int fd, nodesim **out, char *err,
+		   size_t errlen)
+{
+	*out = NULL;
+	if (!rec || rec->n_samples == 0) {
+		snprintf(err, errlen, "node-sim: the recording has no samples");
+		return SWL_ERR_DATA;
 	}
+	nodesim *ns = calloc(1, sizeof *ns);
+	if (!ns) {
+		snprintf(err, errlen, "node-sim: out of memory");
+		return SWL_ERR_MEM;
+	}
+	ns->rec = rec;
+	ns->o = *o;
+	ns->o.no_wait = 1;
+	ns->o.link = NULL;
+	if (!(ns->o.speed > 0))
+		ns->o.speed = 1;
+	swl_rng_seed(&ns->rng, o->seed);
+	ns->master = fd;
+	ns->sock = 1;
+	int fl = fcntl(fd, F_GETFL);
+	fcntl(fd, F_SETFL, fl | O_NONBLOCK);
+	setup_nodes(ns);
 	*out = ns;
 	return 0;
 }
@@ -167,7 +207,9 @@ static int flush_out(nodesim *ns)
 {
 	size_t off = 0;
 	while (off < ns->n_out) {
-		ssize_t w = write(ns->master, ns->out + off, ns->n_out - off);
+		/* A socket whose reader left must not raise SIGPIPE. */
+		ssize_t w = ns->sock ? send(ns->master, ns->out + off, ns->n_out - off, MSG_NOSIGNAL)
+				     : write(ns->master, ns->out + off, ns->n_out - off);
 		if (w > 0) {
 			off += (size_t)w;
 			ns->st.bytes += (uint64_t)w;
@@ -190,7 +232,8 @@ static int flush_out(nodesim *ns)
 			if (ready)
 				continue;
 		}
-		if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EIO) {
+		if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EIO && errno != EPIPE &&
+		    errno != ECONNRESET) {
 			ns->n_out = 0;
 			return SWL_ERR_IO;
 		}

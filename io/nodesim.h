@@ -76,7 +76,14 @@ typedef struct nodesim nodesim;
  * Returns 0 and *out, or a negative SWL_ERR_* with err set. */
 int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char *err, size_t errlen);
 
-/* The slave side's path, "/dev/pts/N" (static until nodesim_free). */
+/* Serve rec on fd instead (a stream socket; nodesim takes it over and
+ * closes it at nodesim_free). No terminal, no link, no wait for a reader:
+ * the file: transport (io/transport_file.c) reads the other end. */
+int nodesim_new_fd(const recording *rec, const nodesim_opts *o, int fd, nodesim **out, char *err,
+		   size_t errlen);
+
+/* The slave side's path, "/dev/pts/N" ("" for nodesim_new_fd; valid until
+ * nodesim_free). */
 const char *nodesim_path(const nodesim *ns);
 
 /* Stream; see the top. Returns 0 at the end of the recording (or on

@@ -19,7 +19,7 @@ struct transport {
 	char name[TRANSPORT_MSG_LEN];
 };
 
-static const transport_backend *const backends[] = {&serial_backend, &tty_backend};
+static const transport_backend *const backends[] = {&serial_backend, &tty_backend, &file_backend};
 
 static int open_with(const transport_backend *be, const char *path, int baud,
 		     transport **out, char *err, size_t errlen)
@@ -74,7 +74,7 @@ int transport_open(const char *port, int baud, transport **out, char *err, size_
 			return open_with(backends[i], port + pl, baud, out, err, errlen);
 	}
 	if (strchr(port, ':') && port[0] != '/' && port[0] != '.') {
-		snprintf(err, errlen, "%s: unknown transport (use serial:NAME, tty:PATH or a device path)", port);
+		snprintf(err, errlen, "%s: unknown transport (use serial:NAME, tty:PATH, file:PATH or a device path)", port);
 		return SWL_ERR_ARG;
 	}
 	/* A plain path: libserialport first, then termios for what it cannot

@@ -6,6 +6,9 @@
  *   tty:PATH      POSIX termios (io/tty.c): pseudo-terminals and pipes,
  *                 which libserialport cannot open on Linux (it looks ports
  *                 up in sysfs)
+ *   file:PATH     a recording played as if live: node protocol v1 frames
+ *                 in real time from a player thread (io/transport_file.c);
+ *                 end of file at the end, from the start when reopened
  *   PATH          libserialport first; a path it cannot open but that is a
  *                 terminal (or a FIFO) falls back to tty:
  *

@@ -1,6 +1,6 @@
 /*
  * swinglab io: the interface between io/transport.c and its backends
- * (io/serial.c, io/tty.c). Internal to io/.
+ * (io/serial.c, io/tty.c, io/transport_file.c). Internal to io/.
  *
  * Each backend opens a path non-blocking and returns a state it owns and
  * a descriptor for poll(). read() follows transport_read(): count,
@@ -27,6 +27,7 @@ typedef struct transport_backend {
 
 extern const transport_backend serial_backend;
 extern const transport_backend tty_backend;
+extern const transport_backend file_backend;
 
 /* libserialport's port list (io/serial.c). */
 int serial_list_ports(transport_port_info **out, char *err, size_t errlen);

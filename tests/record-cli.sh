@@ -3,7 +3,7 @@
 # missing ports, and a plain pty path falling back from libserialport to tty:.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 11
+plan 12
 
 "$SWINGLAB" ports > "$scratch/ports" 2> "$scratch/ports.err"
 check "ports exits 0" test $? -eq 0
@@ -33,5 +33,11 @@ kill -TERM $NS_PID 2>/dev/null
 wait $NS_PID
 check "a plain pty path records through the tty: fallback" \
 	sh -c "test $st -eq 0 && grep -q 'tty:$NS_PTY' '$scratch/err' && test \$(grep -c '^[0-9]' '$scratch/plain.swrec') -gt 100"
+make_source "$scratch/one.swrec" 1
+"$SWINGLAB" record -p "file:$scratch/one.swrec" -o "$scratch/file.swrec" --seconds 1.6 2> "$scratch/err"
+st=$?
+"$COMPARE" "$scratch/one.swrec" "$scratch/file.swrec" > "$scratch/cmp"
+check "file: plays a recording as if live, through the parser" \
+	sh -c "test $st -eq 0 && test $(kv "$scratch/cmp" matched) -eq 600 && test $(kv "$scratch/cmp" mismatched) -eq 0"
 "$SWINGLAB" node-sim "$scratch/missing.swrec" > "$scratch/out" 2> "$scratch/err"
 check "node-sim on a missing file: exit 1 naming it" sh -c "test $? -eq 1 && grep -q missing.swrec '$scratch/err'"

@@ -37,8 +37,9 @@ static void usage(FILE *fp)
 		"options:\n"
 		"  -p, --port PORT   a device (/dev/ttyUSB0, through libserialport, or termios\n"
 		"                    if it is a terminal libserialport cannot open),\n"
-		"                    serial:NAME (libserialport) or tty:PATH (termios: pseudo-\n"
-		"                    terminals, pipes)\n"
+		"                    serial:NAME (libserialport), tty:PATH (termios: pseudo-\n"
+		"                    terminals, pipes), or file:REC.swrec (a recording played\n"
+		"                    in real time as if live, from the start again at its end)\n"
 		"  -o, --output FILE the recording to write (replaced if it exists)\n"
 		"  --baud N          line speed (default %d; USB CDC ignores it)\n"
 		"  --seconds S       stop after S seconds\n",
