@@ -6,6 +6,9 @@
  * and everything into the session file (io/recording.h writer). When a
  * swing is complete its card (core/metrics.h) shows, checks green or red.
  *
+ * Under the plots a phase band: the detector's state over the same time
+ * axis, A address, B backswing, D downswing, F follow-through, = finish.
+ *
  * The demo is the same path fed by a simulated node (io/nodesim.h) that
  * plays a bundled recording as protocol v1 frames on a pseudo-terminal,
  * from a worker thread: the screen only sees the port.
@@ -64,6 +67,7 @@ struct live_node {
 	swl_quat *q;
 	swl_vec3 *gyro, *acc;
 	uint32_t *flags;
+	uint8_t *phase;        /* detector state after each sample (driver only) */
 	long saturated;
 	int declared;          /* its INFO went into the session file */
 };
@@ -127,6 +131,7 @@ static void free_nodes(struct live_view *s)
 		free(nd->gyro);
 		free(nd->acc);
 		free(nd->flags);
+		free(nd->phase);
 		memset(nd, 0, sizeof *nd);
 	}
 	s->n_nodes = 0;
@@ -165,7 +170,8 @@ static int alloc_node(struct live_node *nd)
 	nd->gyro = malloc(LIVE_HIST * sizeof *nd->gyro);
 	nd->acc = malloc(LIVE_HIST * sizeof *nd->acc);
 	nd->flags = malloc(LIVE_HIST * sizeof *nd->flags);
-	return nd->t && nd->speed && nd->q && nd->gyro && nd->acc && nd->flags ? 0 : -1;
+	nd->phase = malloc(LIVE_HIST * sizeof *nd->phase);
+	return nd->t && nd->speed && nd->q && nd->gyro && nd->acc && nd->flags && nd->phase ? 0 : -1;
 }
 
 /* Open the session file in the user's folder. */
@@ -437,6 +443,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 		memmove(nd->gyro, nd->gyro + h, h * sizeof *nd->gyro);
 		memmove(nd->acc, nd->acc + h, h * sizeof *nd->acc);
 		memmove(nd->flags, nd->flags + h, h * sizeof *nd->flags);
+		memmove(nd->phase, nd->phase + h, h * sizeof *nd->phase);
 		nd->n = h;
 	}
 	size_t j = nd->n++;
@@ -445,6 +452,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 	nd->gyro[j] = swl_vec3_make(smp->gyro[0], smp->gyro[1], smp->gyro[2]);
 	nd->acc[j] = swl_vec3_make(smp->acc[0], smp->acc[1], smp->acc[2]);
 	nd->flags[j] = smp->flags;
+	nd->phase[j] = SWL_PHASE_IDLE;
 	nd->speed[j] = smp->flags & SWL_FLAG_GYRO_MISSING ? NAN :
 		sqrt(smp->gyro[0] * smp->gyro[0] + smp->gyro[1] * smp->gyro[1] + smp->gyro[2] * smp->gyro[2]);
 	if (smp->flags & SWL_FLAG_SAT_ANY)
@@ -472,6 +480,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 		swl_phase_event ev[8];
 		int n = swl_phase_add(s->ph, smp, q, ev, 8);
 		s->phase = swl_phase_get_state(s->ph);
+		nd->phase[j] = (uint8_t)s->phase;
 		phase_events(a, s, ev, n);
 	}
 }
@@ -590,7 +599,7 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	big_phase(g, W - card_w + 1, 2, card_w - 2, s->phase);
 	/* Per node: placement, fused orientation, speed plot. */
 	int np = s->n_nodes < LIVE_PANELS ? s->n_nodes : LIVE_PANELS;
-	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 4};
+	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 5};
 	plot_rect pr[LIVE_PANELS];
 	np = plot_layout_rows(area, np, 0, pr);
 	double t1 = s->t_last, t0 = t1 - s->window;
@@ -626,6 +635,32 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		draw_card(a, s, g, W - card_w + 1, 6, card_w - 2, H - 3);
 	else
 		plot_text(g, W - card_w + 1, 6, card_w - 2, "the card of each swing shows here", THEME_DIM);
+	/* The phase band under the plots: the detector's state over the
+	 * same time axis, one letter per column. */
+	if (s->driver >= 0 && np > 0) {
+		static const char letter[SWL_PHASE_COUNT] = {' ', 'A', 'B', 'D', 'F', '='};
+		static const int lrole[SWL_PHASE_COUNT] = {THEME_DIM, THEME_GOOD, THEME_WARN, THEME_BAD, THEME_MARK,
+							   THEME_GOOD};
+		const struct live_node *dn = &s->node[s->driver];
+		int bx = pr[0].x + 7, bw = pr[0].w - 7, by = H - 5;
+		plot_text(g, pr[0].x, by, 6, "phase", THEME_DIM);
+		for (int c = 0; c < bw && dn->n > 0; c++) {
+			double tc = t0 + (c + 0.5) * (t1 - t0) / bw;
+			size_t lo = 0, hi = dn->n;
+			while (lo < hi) {
+				size_t mid = lo + (hi - lo) / 2;
+				if (dn->t[mid] <= tc)
+					lo = mid + 1;
+				else
+					hi = mid;
+			}
+			if (lo == 0)
+				continue;
+			int ph = dn->phase[lo - 1] < SWL_PHASE_COUNT ? dn->phase[lo - 1] : 0;
+			char ch[2] = {letter[ph], 0};
+			plot_text(g, bx + c, by, 1, ch, lrole[ph]);
+		}
+	}
 	/* Joint angles from pairs of nodes, zero at address. */
 	int jx = 1;
 	for (int k = 0; k < s->n_joints; k++) {
