@@ -593,13 +593,6 @@ static int run_sweep_club(const swl_pend_config *c, int param, int json, const c
 
 /* ---- options ------------------------------------------------------------------ */
 
-typedef struct num_opt {
-	const char *name;
-	double *dst;
-	double lo, hi;
-	int open; /* bounds excluded */
-} num_opt;
-
 int cmd_simulate_release(int argc, char **argv)
 {
 	swl_pend_config c;
@@ -611,7 +604,7 @@ int cmd_simulate_release(int argc, char **argv)
 	int json = 0, sweep_onset = 0, sweep_param = -1, method = 0, jconv = 0;
 	const char *csv = NULL, *profile = NULL;
 	double dt = 0.001;
-	const num_opt nums[] = {
+	const opts_num nums[] = {
 		{"--shoulder-torque", &c.q1, -1e4, 1e4, 0},
 		{"--shoulder-slope", &c.shoulder_slope, 0, 1e6, 0},
 		{"--cock-angle", &c.cock_deg, 0, 180, 1},
@@ -657,18 +650,10 @@ int cmd_simulate_release(int argc, char **argv)
 			return usage_error();
 		}
 		const char *v = argv[i + 1];
-		int done = 0;
-		for (size_t k = 0; k < sizeof nums / sizeof nums[0]; k++) {
-			if (strcmp(a, nums[k].name) != 0)
-				continue;
-			int r = nums[k].open ? opts_double_open(CMD, a, v, nums[k].lo, nums[k].hi, nums[k].dst)
-					     : opts_double(CMD, a, v, nums[k].lo, nums[k].hi, nums[k].dst);
-			if (r < 0)
-				return usage_error();
-			done = 1;
-			break;
-		}
-		if (done) {
+		int taken = opts_num_table(CMD, nums, sizeof nums / sizeof nums[0], a, v);
+		if (taken < 0)
+			return usage_error();
+		if (taken) {
 			i++;
 			continue;
 		}

@@ -104,13 +104,6 @@ static int usage_error(void)
 	return 2;
 }
 
-typedef struct num_opt {
-	const char *name;
-	double *dst;
-	double lo, hi;
-	int open; /* bounds exclusive */
-} num_opt;
-
 typedef struct csv_out {
 	FILE *fp;
 } csv_out;
@@ -343,7 +336,7 @@ int cmd_simulate_robot(int argc, char **argv)
 	int json = 0, tune = 0, passive = 0;
 	const char *csv = NULL;
 	double speed = -1, energy = -1, evals = to.max_evals;
-	const num_opt nums[] = {
+	const opts_num nums[] = {
 		{"--speed", &speed, 0, 200, 1},
 		{"--energy", &energy, 0, 1e6, 1},
 		{"--l1", &p.l1, 0, 10, 1},
@@ -402,18 +395,10 @@ int cmd_simulate_robot(int argc, char **argv)
 			return usage_error();
 		}
 		const char *v = argv[i + 1];
-		int done = 0;
-		for (size_t k = 0; k < sizeof nums / sizeof nums[0]; k++) {
-			if (strcmp(a, nums[k].name) != 0)
-				continue;
-			int r = nums[k].open ? opts_double_open(CMD, a, v, nums[k].lo, nums[k].hi, nums[k].dst)
-					     : opts_double(CMD, a, v, nums[k].lo, nums[k].hi, nums[k].dst);
-			if (r < 0)
-				return usage_error();
-			done = 1;
-			break;
-		}
-		if (done) {
+		int taken = opts_num_table(CMD, nums, sizeof nums / sizeof nums[0], a, v);
+		if (taken < 0)
+			return usage_error();
+		if (taken) {
 			i++;
 			continue;
 		}
