@@ -78,9 +78,10 @@ if [ -f "$demo" ] && [ -n "$PYTHON3" ]; then
 	tui_start "$SWINGLAB replay $demo"
 	screen_is "demo.swrec" >/dev/null
 	keys '>'
-	if screen_is "t    $imp s" "event: impact (swing 1)" "Swing 1 of " "PASS shoulder_turn_90"; then
-		ok "> jumps to the first swing's impact ($imp s, as analyze) and shows its card"
-	else fail "> jumps to the first swing's impact ($imp s, as analyze) and shows its card"; fi
+	if screen_is "t    $imp s" "event: impact (swing 1)" "Swing 1 of " "PASS shoulder_turn_90" &&
+		screen_re "phase +B+D+F+"; then
+		ok "> jumps to the first swing's impact ($imp s, as analyze) and shows its card and phases"
+	else fail "> jumps to the first swing's impact ($imp s, as analyze) and shows its card and phases"; fi
 	shown=$(pane | sed -n 's/.*tempo  *\([0-9.]*\) : 1.*/\1/p' | head -n 1)
 	if [ -n "$shown" ] && awk -v a="$shown" -v b="$tempo" 'BEGIN { d = a - b; exit !(d < 0.006 && d > -0.006) }'; then
 		ok "the card's tempo $shown is analyze's $tempo"

@@ -528,11 +528,31 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		t0 = r->t_first;
 	t1 = t0 + r->window;
 	int np = r->n_nodes < REPLAY_PANELS ? r->n_nodes : REPLAY_PANELS;
-	plot_rect area = {1, 3, W - 2 - card_w, H - 3 - 4};
+	int band = card_w > 0; /* a phase band when swings were found */
+	plot_rect area = {1, 3, W - 2 - card_w, H - 3 - 4 - band};
 	plot_rect panels[REPLAY_PANELS];
 	np = plot_layout_rows(area, np, 0, panels);
 	for (int k = 0; k < np; k++)
 		draw_panel(a, r, g, panels[k], k, t0, t1);
+	if (band && np > 0) {
+		/* The detected phases on the plots' time axis, as in live:
+		 * B backswing, D downswing, F follow-through. */
+		int bx = panels[0].x + 9, bw = panels[0].w - 9, by = H - 5;
+		plot_text(g, panels[0].x, by, 8, "phase", THEME_DIM);
+		for (int c = 0; c < bw; c++) {
+			double tc = t0 + (c + 0.5) * (t1 - t0) / bw;
+			for (int k = 0; k < r->an->n_swings; k++) {
+				const swl_swing *sw = &r->an->swings[k].ev;
+				const char *ch = tc >= sw->takeaway && tc < sw->top ? "B" :
+					tc >= sw->top && tc < sw->impact ? "D" :
+					tc >= sw->impact && tc < sw->finish ? "F" : NULL;
+				if (ch) {
+					plot_text(g, bx + c, by, 1, ch, *ch == 'B' ? THEME_WARN : *ch == 'D' ? THEME_BAD : THEME_MARK);
+					break;
+				}
+			}
+		}
+	}
 	int axis_y = H - 4;
 	app_printf(g, 10, axis_y, 0, THEME_DIM, "%.3f s", t0 - r->t_first);
 	char rt[32];
