@@ -597,16 +597,16 @@ static void golf_tables(const char *dir)
 		}
 		node_data nd[SWL_MAX_NODES];
 		int nn = split_nodes(rec, tr, nd);
-		swl_quat *est[SWL_MAX_NODES];
+		swl_quat *q_est[SWL_MAX_NODES];
 		double worst = 0;
 		printf("| %s |", names[r]);
 		for (int k = 0; k < nn; k++) {
 			int mag = nd[k].info.has_mag;
-			est[k] = malloc(nd[k].n * sizeof(swl_quat));
+			q_est[k] = malloc(nd[k].n * sizeof(swl_quat));
 			swl_quat *sm = malloc(nd[k].n * sizeof(swl_quat));
-			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 0, est[k]);
+			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 0, q_est[k]);
 			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 1, sm);
-			double e = rms_angle(est[k], nd[k].truth, nd[k].n, !mag);
+			double e = rms_angle(q_est[k], nd[k].truth, nd[k].n, !mag);
 			double es = rms_angle(sm, nd[k].truth, nd[k].n, !mag);
 			long sat = 0;
 			for (size_t i = 0; i < nd[k].n; i++)
@@ -634,14 +634,14 @@ static void golf_tables(const char *dir)
 					di = swl_session_find_placement(&rec->session, dp[1]);
 				if (pi < 0 || di < 0 || nd[pi].n != nd[di].n || !nd[pi].info.has_mag)
 					continue;
-				jstat js = joint_compare(kind, lead, rec->session.handedness, est[pi], est[di],
+				jstat js = joint_compare(kind, lead, rec->session.handedness, q_est[pi], q_est[di],
 							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n);
 				printf(" %s %s %.2f / %.2f / %.2f;", lead ? "lead" : "trail", swl_joint_name(kind),
 				       js.rmse[0], js.rmse[1], js.rmse[2]);
 			}
 		printf(" |\n");
 		for (int k = 0; k < nn; k++) {
-			free(est[k]);
+			free(q_est[k]);
 			free(nd[k].s);
 			free(nd[k].truth);
 		}
