@@ -965,6 +965,7 @@ typedef struct chunk {
 	swl_sample *s;
 	size_t n, cap;
 	off_t guess_bytes;     /* bytes whose samples the first array holds */
+	double line_len;       /* their estimated mean line length */
 	int rc;
 } chunk;
 
@@ -988,7 +989,7 @@ static void hint_huge(void *p, size_t bytes)
 static int chunk_push(chunk *k, const swl_sample *s)
 {
 	if (k->n == k->cap) {
-		size_t cap = k->cap ? k->cap * 2 : 4096;
+		size_t cap = k->cap ? k->cap + k->cap / 2 : 4096;
 		swl_sample *ns = realloc(k->s, cap * sizeof *ns);
 		if (!ns)
 			return SWL_ERR_MEM;
@@ -1013,10 +1014,8 @@ static void *chunk_run(void *arg)
 		return NULL;
 	}
 	/* A guess of the line count keeps reallocations few; chunk 0 makes
-	 * room for the whole file, so the merge grows it in place. */
-	size_t guess = (size_t)(k->guess_bytes / 80) + 16;
-	if (guess > ((size_t)1 << 20))
-		guess = (size_t)1 << 20; /* beyond, doubling (mremap) is cheap */
+	 * room for the whole file, so the merge needs no reallocation. */
+	size_t guess = (size_t)((double)k->guess_bytes / k->line_len * 1.05) + 1024;
 	k->s = malloc(guess * sizeof *k->s);
 	k->cap = k->s ? guess : 0;
 	if (k->s)
@@ -1081,6 +1080,23 @@ static off_t next_line_start(int fd, off_t pos, off_t limit)
 		pos += n;
 	}
 	return -1;
+}
+
+/* Mean line length of the first 64 KiB of data, for sizing the sample
+ * arrays; at least the shortest data line ("0,1,,,,,,,,,\n"), so that
+ * garbage of blank lines cannot ask for absurd arrays. */
+static double mean_line_len(int fd, off_t from, off_t to)
+{
+	char b[65536];
+	size_t want = to - from < (off_t)sizeof b ? (size_t)(to - from) : sizeof b;
+	ssize_t n = want ? pread(fd, b, want, from) : 0;
+	if (n <= 0)
+		return 64;
+	long lines = 0;
+	for (const char *p = b, *e = b + n; (p = memchr(p, '\n', (size_t)(e - p))) != NULL; p++)
+		lines++;
+	double len = lines ? (double)n / (double)lines : (double)n + 1;
+	return len < 13 ? 13 : len;
 }
 
 static int events_append(recording *rec, const recording_event *ev, int n)
@@ -1150,9 +1166,11 @@ static int load_chunks(recording_reader *r, int nthreads, recording *rec, char *
 		set_err(err, errlen, "%s: out of memory", r->name);
 		return SWL_ERR_MEM;
 	}
+	double line_len = mean_line_len(fd, data_off, size);
 	for (int i = 0; i < nch; i++) {
 		chunk_setup(&ks[i], &r->c, fd, cut[i], cut[i + 1], -1);
 		ks[i].guess_bytes = i == 0 ? size - data_off : cut[i + 1] - cut[i];
+		ks[i].line_len = line_len;
 	}
 	for (int i = 1; i < nch; i++)
 		started[i] = pthread_create(&th[i], NULL, chunk_run, &ks[i]) == 0;
@@ -1181,6 +1199,7 @@ static int load_chunks(recording_reader *r, int nthreads, recording *rec, char *
 			chunk_free(&ks[i]);
 			chunk_setup(&ks[i], &state, fd, cut[i], cut[i + 1], line_base);
 			ks[i].guess_bytes = cut[i + 1] - cut[i];
+			ks[i].line_len = line_len;
 			chunk_run(&ks[i]);
 		}
 		if (ks[i].rc < 0) {

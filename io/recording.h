@@ -12,6 +12,19 @@
  * "# event NAME T" (collected) and "# node ..." (a late node declaration,
  * as `record` writes when a node appears mid-session).
  *
+ * Details the spec leaves open, decided here: a line longer than 65536
+ * bytes is a bad line (streamed past, never held in memory); blank lines
+ * and a trailing '\r' (CRLF files) are ignored; a malformed known header
+ * line ("# rate_hz fast", "# node 0 ...") or "# event"/"# metric" line is
+ * counted like a bad data line; a node line with a placement this version
+ * does not know is accepted (SWL_PLACE_UNKNOWN), invalid range values keep
+ * the protocol defaults; the data line's field count must equal the
+ * column line's; text in an extra column reads as nan; truth rows need no
+ * node declarations. At most 2^20 events and 2^20 metrics are kept.
+ * Saturated: |value| >= full scale * (32766.5 / 32768), i.e. the value
+ * rounds to the protocol's raw +32767 or -32768 (acc_range_g * 9.80665
+ * m/s^2, gyro_range_dps in rad/s).
+ *
  * Numbers are parsed locale-independently. No function prints: messages
  * for people are returned in caller-supplied buffers as
  * "FILE:LINE: cause".
