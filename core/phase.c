@@ -136,8 +136,9 @@ swl_phase *swl_phase_new(double rate_hz, const swl_phase_params *params)
 	ph->rate = rate_hz;
 	ph->dt = 1.0 / rate_hz;
 	ph->lag = ph->p.sample_delay * ph->dt;
-	/* History long enough to look back from a decision to its event. */
-	ph->cap = (int)ceil(rate_hz * 2.0) + 8;
+	/* History long enough to look back from a decision to its event: a
+	 * whole backswing (the top is searched back to the takeaway). */
+	ph->cap = (int)ceil(rate_hz * (ph->p.max_backswing_s + 1.0)) + 8;
 	ph->ring = calloc((size_t)ph->cap, sizeof *ph->ring);
 	ph->scratch = calloc((size_t)ph->cap, sizeof *ph->scratch);
 	if (!ph->ring || !ph->scratch) {
