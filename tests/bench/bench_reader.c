@@ -428,7 +428,7 @@ int main(int argc, char **argv)
 	loadavg(la, sizeof la);
 	printf("Load average before the runs: %s. MB/s is wall clock; MB/CPU-s is per CPU-second (user + sys,\n"
 	       "all threads), which a busy machine disturbs less.\n\n", la);
-	printf("| reader | MB/s | MB/CPU-s | samples | peak RSS |\n|---|---:|---:|---:|---:|\n");
+	printf("| reader | MB/s | MB/CPU-s | samples | peak RSS | target |\n|---|---:|---:|---:|---:|---|\n");
 	long n0 = -1;
 	double sum0 = 0;
 	for (int w = 0; w < R_COUNT; w++) {
@@ -447,8 +447,9 @@ int main(int argc, char **argv)
 		} else if (n != n0 || fabs(sum - sum0) > 1e-6 * fabs(sum0) + 1e-6) {
 			die(rname[w], "read different samples than the streaming reader");
 		}
-		printf("| %s | %.0f | %.0f | %ld | %.1f MB |\n", rname[w], median(v, runs), median(c, runs), n,
-		       child_peak_mb(w, path));
+		printf("| %s | %.0f | %.0f | %ld | %.1f MB | %s |\n", rname[w], median(v, runs), median(c, runs), n,
+		       child_peak_mb(w, path),
+		       w == R_STREAM ? ">= 50 MB/s, constant memory (issue 2)" : "");
 		fflush(stdout);
 	}
 	unlink(path);
