@@ -77,6 +77,7 @@ static off_t file_size(const char *p)
 	return stat(p, &sb) == 0 ? sb.st_size : -1;
 }
 
+static void die(const char *what, const char *msg) __attribute__((noreturn));
 static void die(const char *what, const char *msg)
 {
 	fprintf(stderr, "bench_reader: %s: %s\n", what, msg);
