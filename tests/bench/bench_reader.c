@@ -430,6 +430,11 @@ int main(int argc, char **argv)
 	printf("Load average before the runs: %s. MB/s is wall clock; MB/CPU-s is per CPU-second (user + sys,\n"
 	       "all threads), which a busy machine disturbs less.\n\n", la);
 	printf("| reader | MB/s | MB/CPU-s | samples | peak RSS | target |\n|---|---:|---:|---:|---:|---|\n");
+	/* Peak RSS first, from children of a parent that has read nothing
+	 * yet (a child's maxrss starts from what it inherits). */
+	double rss[R_COUNT];
+	for (int w = 0; w < R_COUNT; w++)
+		rss[w] = child_peak_mb(w, path);
 	long n0 = -1;
 	double sum0 = 0;
 	for (int w = 0; w < R_COUNT; w++) {
@@ -449,7 +454,7 @@ int main(int argc, char **argv)
 			die(rname[w], "read different samples than the streaming reader");
 		}
 		printf("| %s | %.0f | %.0f | %ld | %.1f MB | %s |\n", rname[w], median(v, runs), median(c, runs), n,
-		       child_peak_mb(w, path),
+		       rss[w],
 		       w == R_STREAM ? ">= 50 MB/s, constant memory (issue 2)" : "");
 		fflush(stdout);
 	}
