@@ -12,6 +12,7 @@
 #include "io/transport.h"
 #include "tui/app.h"
 #include "tui/commands.h"
+#include "tui/demo.h"
 #include "tui/opts.h"
 
 struct dirs {
@@ -29,7 +30,8 @@ static void usage(FILE *fp, const char *cmd)
 			    "The live interface fed by a simulated node that plays the bundled\n"
 			    "recordings/demo.swrec as protocol v1 frames over a pseudo-terminal,\n"
 			    "through the same transport and frame parser as hardware (--speed X plays\n"
-			    "it X times faster). The session is recorded to the user's folder.\n\n");
+			    "it X times faster). The session is recorded to the user's folder.\n"
+			    "'swinglab demo --headless --help': the same without the interface.\n\n");
 	else if (strcmp(cmd, "replay") == 0)
 		fprintf(fp, "usage: swinglab replay FILE [OPTIONS]\n\n"
 			    "The interface opened on the recording FILE (.swrec).\n\n");
@@ -111,7 +113,7 @@ static int find_demo(const struct dirs *d, char *out, size_t len)
 		if (access(out, R_OK) == 0)
 			return 0;
 	}
-	return -1;
+	return demo_find_recording(out, len); /* $SWINGLAB_RECORDINGS, installed */
 }
 
 static int run(int argc, char **argv, int mode)
@@ -236,5 +238,10 @@ int cmd_replay(int argc, char **argv)
 
 int cmd_demo(int argc, char **argv)
 {
+	/* Without the interface, the same pipeline prints counters
+	 * (tui/cmd_demo.c). */
+	for (int i = 1; i < argc; i++)
+		if (strcmp(argv[i], "--headless") == 0)
+			return demo_headless(argc, argv);
 	return run(argc, argv, MODE_DEMO);
 }
