@@ -140,44 +140,55 @@ static int need_msg(const parse_ctx *c)
 	return c->first_bad_local == 0;
 }
 
+/* Room for one more element in a list of at most MAX_LIST: 1 if there is
+ * (*out: the list, maybe moved), 0 if the list is full, SWL_ERR_MEM. */
+static int list_room(void *list, int n, int *cap, size_t elem, void **out)
+{
+	*out = list;
+	if (n >= MAX_LIST)
+		return 0;
+	if (n == *cap) {
+		int nc = *cap ? 2 * *cap : 16;
+		void *nl = realloc(list, (size_t)nc * elem);
+		if (!nl)
+			return SWL_ERR_MEM;
+		*out = nl;
+		*cap = nc;
+	}
+	return 1;
+}
+
+/* Copy a name span into a fixed buffer, cut to fit. */
+static void copy_name(char *dst, size_t dlen, const char *name, size_t nlen)
+{
+	if (nlen >= dlen)
+		nlen = dlen - 1;
+	memcpy(dst, name, nlen);
+	dst[nlen] = '\0';
+}
+
 static int add_event(parse_ctx *c, const char *name, size_t nlen, double t)
 {
-	if (c->n_ev >= MAX_LIST)
-		return 0;
-	if (c->n_ev == c->cap_ev) {
-		int cap = c->cap_ev ? 2 * c->cap_ev : 16;
-		recording_event *ev = realloc(c->ev, (size_t)cap * sizeof *ev);
-		if (!ev)
-			return SWL_ERR_MEM;
-		c->ev = ev;
-		c->cap_ev = cap;
-	}
+	void *nl;
+	int rc = list_room(c->ev, c->n_ev, &c->cap_ev, sizeof *c->ev, &nl);
+	c->ev = nl;
+	if (rc <= 0)
+		return rc;
 	recording_event *e = &c->ev[c->n_ev++];
-	if (nlen >= sizeof e->name)
-		nlen = sizeof e->name - 1;
-	memcpy(e->name, name, nlen);
-	e->name[nlen] = '\0';
+	copy_name(e->name, sizeof e->name, name, nlen);
 	e->t = t;
 	return 0;
 }
 
 static int add_metric(parse_ctx *c, const char *name, size_t nlen, double v)
 {
-	if (c->n_met >= MAX_LIST)
-		return 0;
-	if (c->n_met == c->cap_met) {
-		int cap = c->cap_met ? 2 * c->cap_met : 16;
-		recording_metric *m = realloc(c->met, (size_t)cap * sizeof *m);
-		if (!m)
-			return SWL_ERR_MEM;
-		c->met = m;
-		c->cap_met = cap;
-	}
+	void *nl;
+	int rc = list_room(c->met, c->n_met, &c->cap_met, sizeof *c->met, &nl);
+	c->met = nl;
+	if (rc <= 0)
+		return rc;
 	recording_metric *m = &c->met[c->n_met++];
-	if (nlen >= sizeof m->name)
-		nlen = sizeof m->name - 1;
-	memcpy(m->name, name, nlen);
-	m->name[nlen] = '\0';
+	copy_name(m->name, sizeof m->name, name, nlen);
 	m->value = v;
 	return 0;
 }
