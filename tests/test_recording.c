@@ -1181,6 +1181,42 @@ static double mono_s(void)
 	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
+/* Lines wait in memory for at most 100 ms: add() writes once 100 ms have
+ * passed, tick() does it for an idle caller, flush() at once. */
+START_TEST(writer_buffers_at_most_100ms)
+{
+	swl_session ses;
+	test_session(&ses);
+	const char *p = tmp_path("tick.swrec");
+	recording_writer *w;
+	char err[512];
+	struct stat sb;
+	double t0 = mono_s();
+	ck_assert_int_eq(recording_writer_open(p, &ses, NULL, &w, err, sizeof err), 0);
+	ck_assert_int_eq(stat(p, &sb), 0);
+	off_t header = sb.st_size;
+	ck_assert_int_gt(header, 100); /* the header is written at open */
+	swl_sample s = {.t = 0.5, .node = 1, .acc = {1, 2, 3}, .gyro = {4, 5, 6}, .mag = {7, 8, 9}};
+	ck_assert_int_eq(recording_writer_add(w, &s), 0);
+	ck_assert_int_eq(recording_writer_tick(w), 0);
+	ck_assert_int_eq(stat(p, &sb), 0);
+	if (mono_s() - t0 < 0.05) /* not descheduled for long: still buffered */
+		ck_assert_int_eq(sb.st_size, header);
+	struct timespec pause = {0, 120000000};
+	nanosleep(&pause, NULL);
+	ck_assert_int_eq(recording_writer_tick(w), 0);
+	ck_assert_int_eq(stat(p, &sb), 0);
+	off_t one = sb.st_size;
+	ck_assert_int_gt(one, header);
+	s.t = 0.6;
+	ck_assert_int_eq(recording_writer_add(w, &s), 0);
+	ck_assert_int_eq(recording_writer_flush(w), 0);
+	ck_assert_int_eq(stat(p, &sb), 0);
+	ck_assert_int_eq(sb.st_size - one, one - header);
+	ck_assert_int_eq(recording_writer_close(w), 0);
+}
+END_TEST
+
 /* kill -9 while recording loses at most the last 100 ms. */
 START_TEST(kill_9_loses_at_most_100ms)
 {
@@ -1411,6 +1447,7 @@ static Suite *recording_suite(void)
 	tcase_add_test(tc, comma_locale);
 	tcase_add_test(tc, writer_disk_full);
 	tcase_add_test(tc, writer_file_too_large);
+	tcase_add_test(tc, writer_buffers_at_most_100ms);
 	tcase_add_test(tc, kill_9_loses_at_most_100ms);
 	suite_add_tcase(s, tc);
 
