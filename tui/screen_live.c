@@ -82,6 +82,7 @@ struct live_view {
 	int ns_running;
 	atomic_int ns_stop;
 	double known_rate;     /* rate of the demo recording, 0 unknown */
+	double time_scale;     /* session time per host second (demo speed), 0 = 1 */
 	/* nodes and analysis */
 	struct live_node node[LIVE_NODES];
 	int n_nodes;
@@ -227,9 +228,12 @@ static int live_enter(app *a, void *state, const void *arg)
 		nodesim_opts o;
 		nodesim_opts_default(&o);
 		o.speed = a->opt.speed > 0 ? a->opt.speed : 1;
-		/* Played X times faster, the node looks like an X times faster
-		 * node: that is the rate of what arrives (and is recorded). */
-		s->known_rate = s->demo_rec->session.rate_hz * o.speed;
+		/* Played X times faster, the samples keep the recording's own
+		 * time axis (host time times X): the same rates over a fraction
+		 * of the time would be a fraction of the motion, and a full
+		 * swing would look like a half swing. */
+		s->known_rate = s->demo_rec->session.rate_hz;
+		s->time_scale = o.speed;
 		o.loop = 1;
 		if (nodesim_new(s->demo_rec, &o, &s->ns, err, sizeof err) != 0) {
 			app_message(a, "demo: %s", err);
@@ -414,7 +418,8 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 		s->t0 = smp->t;
 	if (smp->t > s->newest_host)
 		s->newest_host = smp->t;
-	smp->t -= s->t0; /* the session's time axis starts at its first sample */
+	/* The session's time axis starts at its first sample. */
+	smp->t = (smp->t - s->t0) * (s->time_scale > 0 ? s->time_scale : 1.0);
 	s->t_last = smp->t;
 	int k = node_index(s, smp->node);
 	if (k < 0)
