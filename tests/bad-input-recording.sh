@@ -11,7 +11,7 @@ hl=$(grep -n '^t_s,' "$demo" | head -n 1 | cut -d: -f1) # header lines
 first=$((hl + 1))
 offsets="0 1 10 21 22 50 100 150 200 250 300 350 400 450 500 600 700 800 1000 1500 2000 3000 4000 5000 6001 7003 8191 10007 16384 20011 32768 50021 65536 100003"
 n_off=$(echo $offsets | wc -w)
-plan $((n_off + 12))
+plan $((n_off + 11))
 
 # samples N of analyze's first output line
 samples_of() { sed -n '1s/.* \([0-9][0-9]*\) samples at .*/\1/p' "$1"; }
