@@ -38,6 +38,7 @@ struct live {
 	swl_sample *q; /* ring, sorted by t from head */
 	int64_t *qn;   /* node clocks of q */
 	size_t cap, head, count;
+	double last_out;  /* time of the last sample delivered */
 };
 
 double live_now(void)
@@ -56,6 +57,7 @@ int live_open(const char *port, int baud, size_t queue, live **out, char *err, s
 		return SWL_ERR_MEM;
 	}
 	l->cap = queue ? queue : 16384;
+	l->last_out = -INFINITY;
 	l->q = malloc(l->cap * sizeof *l->q);
 	l->qn = malloc(l->cap * sizeof *l->qn);
 	l->ps = protocol_stream_new(8192);
@@ -242,6 +244,12 @@ int live_next(live *l, double now, int flush, swl_sample *s, int64_t *node_us)
 	if (!flush && h->t + LIVE_HOLD_S > now && l->count < l->cap / 2)
 		return 0;
 	*s = *h;
+	/* Delivered times never go back: a sample mapped before one already
+	 * out (a clock re-anchored after a reconnect, a node later than the
+	 * hold) leaves at the last time, so recordings stay in time order. */
+	if (s->t < l->last_out)
+		s->t = l->last_out;
+	l->last_out = s->t;
 	if (node_us)
 		*node_us = l->qn[l->head];
 	l->head = (l->head + 1) % l->cap;
