@@ -8,7 +8,10 @@ if [ -z "$PYTHON3" ]; then
 	plan 1; fail "python3 is needed for this test (./bootstrap installs it)"; exit 0
 fi
 files=$(ls "$top_srcdir"/recordings/*.swrec)
-[ -f "$top_builddir/recordings/long-session.swrec" ] && files="$files $top_builddir/recordings/long-session.swrec"
+# The generated long session is in the build tree (the same folder as the
+# bundled ones when building in the source tree).
+long=$top_builddir/recordings/long-session.swrec
+[ -f "$long" ] && [ "$(cd "$top_builddir" && pwd -P)" != "$(cd "$top_srcdir" && pwd -P)" ] && files="$files $long"
 out="$scratch/out"
 : > "$out"
 for f in $files; do
