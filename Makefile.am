@@ -84,6 +84,7 @@ include $(srcdir)/core/smooth.am
 include $(srcdir)/tui/tui.am
 include $(srcdir)/tests/bench/bench.am
 include $(srcdir)/tests/fuzz/fuzz.am
+include $(srcdir)/tests/hardening.am
 
 # `make bench`: every performance figure README quotes, medians of runs.
 bench: all $(bench_bins)

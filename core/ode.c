@@ -56,13 +56,18 @@ static void err_handler(int code, const char *module, const char *function, char
 	(void)module;
 	if (code >= 0)
 		return; /* warnings */
-	snprintf(ode->err, sizeof ode->err, "%s in %s: %s", CVodeGetReturnFlagName(code), function, msg);
+	char *flag = CVodeGetReturnFlagName(code); /* malloc'd by SUNDIALS */
+	snprintf(ode->err, sizeof ode->err, "%s in %s: %s", flag ? flag : "CV_?", function, msg);
+	free(flag);
 }
 
 static int fail(swl_ode *ode, int flag, const char *what)
 {
-	if (!ode->err[0])
-		snprintf(ode->err, sizeof ode->err, "%s: %s", what, CVodeGetReturnFlagName(flag));
+	if (!ode->err[0]) {
+		char *name = CVodeGetReturnFlagName(flag); /* malloc'd by SUNDIALS */
+		snprintf(ode->err, sizeof ode->err, "%s: %s", what, name ? name : "CV_?");
+		free(name);
+	}
 	return SWL_ERR_SOLVER;
 }
 

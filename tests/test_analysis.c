@@ -207,12 +207,14 @@ static void synth_run(swl_synth_params *p, struct synth_run *r)
 	r->n_ev = swl_synth_events(sy, &ev);
 	if (r->n_ev > 256)
 		r->n_ev = 256;
-	memcpy(r->ev, ev, (size_t)r->n_ev * sizeof *ev);
+	if (r->n_ev > 0)
+		memcpy(r->ev, ev, (size_t)r->n_ev * sizeof *ev);
 	const swl_synth_metric *m;
 	r->n_m = swl_synth_metrics(sy, &m);
 	if (r->n_m > 512)
 		r->n_m = 512;
-	memcpy(r->m, m, (size_t)r->n_m * sizeof *m);
+	if (r->n_m > 0)
+		memcpy(r->m, m, (size_t)r->n_m * sizeof *m);
 	swl_synth_free(sy);
 }
 

@@ -296,6 +296,9 @@ int cmd_analyze(int argc, char **argv)
 	if (rec->stats.bad_lines > 0)
 		fprintf(stderr, "swinglab analyze: %ld bad line%s skipped; first: %s\n", rec->stats.bad_lines,
 			rec->stats.bad_lines == 1 ? "" : "s", rec->stats.first_bad_msg);
+	if (rec->stats.dropped_bytes > 0)
+		fprintf(stderr, "swinglab analyze: %s: the last line is cut off (%ld bytes dropped)\n", path,
+			rec->stats.dropped_bytes);
 	if (rec->n_samples == 0) {
 		fprintf(stderr, "swinglab analyze: %s: no samples\n", path);
 		recording_free(rec);
