@@ -9,7 +9,9 @@ AM_LDFLAGS = $(SAN_CFLAGS)
 
 EXTRA_DIST = bootstrap README.md .ci/run swingcore.pc.in
 CLEANFILES =
-DISTCLEANFILES =
+# configure's exit trap runs `rm -f core ... && rm -f confdefs.h`; with the
+# core/ folder of this layout the first rm fails and confdefs.h stays.
+DISTCLEANFILES = confdefs.h
 BUILT_SOURCES =
 noinst_PROGRAMS =
 noinst_LTLIBRARIES =
