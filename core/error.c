@@ -25,6 +25,17 @@ const char *swl_strerror(int err)
 	}
 }
 
+int swl_err_arg(char *msg, size_t n, const char *fmt, ...)
+{
+	if (msg && n) {
+		va_list ap;
+		va_start(ap, fmt);
+		vsnprintf(msg, n, fmt, ap);
+		va_end(ap);
+	}
+	return SWL_ERR_ARG;
+}
+
 /* The one piece of process-wide state: where log lines go. It is set once
  * by the front end before any other call, like sp_set_debug_handler(). */
 static swl_log_handler log_fn;

@@ -10,6 +10,7 @@
 #define SWL_ERROR_H
 
 #include <stdarg.h>
+#include <stddef.h>
 
 enum swl_error {
 	SWL_OK = 0,
@@ -26,6 +27,15 @@ enum swl_error {
 	SWL_ERR_UNSUPP = -11,  /* not supported by this build or device */
 	SWL_ERR_EOF = -12,     /* end of input */
 };
+
+/* Write a printf-style message for a rejected argument into msg (n
+ * bytes; nothing when msg is NULL or n is 0) and return SWL_ERR_ARG, for
+ * `return swl_err_arg(msg, n, "...")` in parameter checks. */
+int swl_err_arg(char *msg, size_t n, const char *fmt, ...)
+#if defined(__GNUC__)
+	__attribute__((format(printf, 3, 4)))
+#endif
+	;
 
 /* A short English description of an SWL_ERR_* code; never NULL, static. */
 const char *swl_strerror(int err);

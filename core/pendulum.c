@@ -86,22 +86,6 @@ void swl_pend_config_default(swl_pend_config *c)
 	c->t_max = 3.0;
 }
 
-static int bad(char *msg, size_t n, const char *fmt, ...)
-#if defined(__GNUC__)
-	__attribute__((format(printf, 3, 4)))
-#endif
-	;
-
-static int bad(char *msg, size_t n, const char *fmt, ...)
-{
-	if (msg && n) {
-		va_list ap;
-		va_start(ap, fmt);
-		vsnprintf(msg, n, fmt, ap);
-		va_end(ap);
-	}
-	return SWL_ERR_ARG;
-}
 
 int swl_pend_config_check(const swl_pend_config *c, char *msg, size_t n)
 {
@@ -119,48 +103,48 @@ int swl_pend_config_check(const swl_pend_config *c, char *msg, size_t n)
 		msg[0] = '\0';
 	for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
 		if (!isfinite(f[i].v))
-			return bad(msg, n, "%s must be a finite number", f[i].name);
+			return swl_err_arg(msg, n, "%s must be a finite number", f[i].name);
 		if (f[i].positive ? !(f[i].v > 0) : !(f[i].v >= 0))
-			return bad(msg, n, "%s must be %s (got %g)", f[i].name,
+			return swl_err_arg(msg, n, "%s must be %s (got %g)", f[i].name,
 				   f[i].positive ? "positive" : "non-negative", f[i].v);
 	}
 	if (!isfinite(p->plane_deg) || p->plane_deg < 0 || p->plane_deg > 90)
-		return bad(msg, n, "the swing plane must be in [0, 90] deg (got %g)", p->plane_deg);
+		return swl_err_arg(msg, n, "the swing plane must be in [0, 90] deg (got %g)", p->plane_deg);
 	if (!isfinite(c->cock_deg) || !(c->cock_deg > 0 && c->cock_deg < 180))
-		return bad(msg, n, "the cock angle must be in (0, 180) deg (got %g)", c->cock_deg);
+		return swl_err_arg(msg, n, "the cock angle must be in (0, 180) deg (got %g)", c->cock_deg);
 	if (!isfinite(c->top_deg) || c->top_deg < -360 || c->top_deg > 360)
-		return bad(msg, n, "the top angle must be in [-360, 360] deg (got %g)", c->top_deg);
+		return swl_err_arg(msg, n, "the top angle must be in [-360, 360] deg (got %g)", c->top_deg);
 	if (!isfinite(c->q1) || !isfinite(c->shoulder_slope) || !isfinite(c->wrist_torque) ||
 	    !isfinite(c->hold_limit))
-		return bad(msg, n, "torques must be finite numbers");
+		return swl_err_arg(msg, n, "torques must be finite numbers");
 	if (!(c->hold_limit < 0))
-		return bad(msg, n, "the hold limit must be negative (got %g N m)", c->hold_limit);
+		return swl_err_arg(msg, n, "the hold limit must be negative (got %g N m)", c->hold_limit);
 	if (c->shoulder < SWL_PEND_SHOULDER_CONSTANT || c->shoulder > SWL_PEND_SHOULDER_TABLE)
-		return bad(msg, n, "unknown shoulder torque pattern %d", c->shoulder);
+		return swl_err_arg(msg, n, "unknown shoulder torque pattern %d", c->shoulder);
 	if (c->wrist < SWL_PEND_WRIST_NATURAL || c->wrist > SWL_PEND_WRIST_DELAYED_ACTIVE)
-		return bad(msg, n, "unknown wrist action %d", c->wrist);
+		return swl_err_arg(msg, n, "unknown wrist action %d", c->wrist);
 	if (c->criterion != SWL_PEND_IMPACT_VERTICAL && c->criterion != SWL_PEND_IMPACT_MAX_SPEED)
-		return bad(msg, n, "unknown impact criterion %d", c->criterion);
+		return swl_err_arg(msg, n, "unknown impact criterion %d", c->criterion);
 	if (c->shoulder == SWL_PEND_SHOULDER_TABLE) {
 		if (c->table_n < 1 || c->table_n > SWL_PEND_TABLE_MAX)
-			return bad(msg, n, "the shoulder torque table needs 1 to %d points (got %d)",
+			return swl_err_arg(msg, n, "the shoulder torque table needs 1 to %d points (got %d)",
 				   SWL_PEND_TABLE_MAX, c->table_n);
 		for (int i = 0; i < c->table_n; i++) {
 			if (!isfinite(c->table_t[i]) || !isfinite(c->table_q[i]))
-				return bad(msg, n, "shoulder torque table point %d is not finite", i + 1);
+				return swl_err_arg(msg, n, "shoulder torque table point %d is not finite", i + 1);
 			if (i > 0 && !(c->table_t[i] > c->table_t[i - 1]))
-				return bad(msg, n, "shoulder torque table: times must increase (point %d)", i + 1);
+				return swl_err_arg(msg, n, "shoulder torque table: times must increase (point %d)", i + 1);
 		}
 	}
 	double angles[3] = {c->release_deg, c->onset_deg, c->offset_deg};
 	for (int i = 0; i < 3; i++)
 		if (isinf(angles[i]))
-			return bad(msg, n, "release/onset/offset angles must be finite or unset");
+			return swl_err_arg(msg, n, "release/onset/offset angles must be finite or unset");
 	if (!isnan(c->onset_deg) && !isnan(c->offset_deg) && !(c->offset_deg > c->onset_deg))
-		return bad(msg, n, "the offset angle (%g) must be beyond the onset angle (%g)",
+		return swl_err_arg(msg, n, "the offset angle (%g) must be beyond the onset angle (%g)",
 			   c->offset_deg, c->onset_deg);
 	if (c->top_deg - c->cock_deg >= 270.0)
-		return bad(msg, n, "the shaft is already past vertical at the top (top %g - cock %g >= 270)",
+		return swl_err_arg(msg, n, "the shaft is already past vertical at the top (top %g - cock %g >= 270)",
 			   c->top_deg, c->cock_deg);
 	return 0;
 }

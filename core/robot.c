@@ -93,22 +93,6 @@ double swl_robot_speed_for_energy(const swl_robot_params *p, double e)
 	return (p->l1 + p->l2) * sqrt(2.0 * (e > 0 ? e : 0.0));
 }
 
-static int bad(char *msg, size_t n, const char *fmt, ...)
-#if defined(__GNUC__)
-	__attribute__((format(printf, 3, 4)))
-#endif
-	;
-
-static int bad(char *msg, size_t n, const char *fmt, ...)
-{
-	if (msg && n) {
-		va_list ap;
-		va_start(ap, fmt);
-		vsnprintf(msg, n, fmt, ap);
-		va_end(ap);
-	}
-	return SWL_ERR_ARG;
-}
 
 static double passive_a1(const swl_robot_params *p, double th2)
 {
@@ -151,7 +135,7 @@ int swl_robot_check(const swl_robot_params *p, char *msg, size_t msglen)
 			       "duration", "rtol", "atol"};
 	for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
 		if (!(pos[i] > 0) || !isfinite(pos[i]))
-			return bad(msg, msglen, "%s must be a positive number", names[i]);
+			return swl_err_arg(msg, msglen, "%s must be a positive number", names[i]);
 	const double nonneg[] = {p->r1, p->r2, p->i1, p->i2, p->motor_inertia, p->g, p->ke, p->kh,
 				 p->kp1, p->kd1, p->kp2, p->kd2, p->energy_target, p->stop_k,
 				 p->stop_c, p->sample_dt};
@@ -160,24 +144,24 @@ int swl_robot_check(const swl_robot_params *p, char *msg, size_t msglen)
 				  "sample_dt"};
 	for (size_t i = 0; i < sizeof nonneg / sizeof nonneg[0]; i++)
 		if (!(nonneg[i] >= 0) || !isfinite(nonneg[i]))
-			return bad(msg, msglen, "%s must be a non-negative number", nn_names[i]);
+			return swl_err_arg(msg, msglen, "%s must be a non-negative number", nn_names[i]);
 	if (p->r1 > p->l1 || p->r2 > p->l2)
-		return bad(msg, msglen, "a centre of mass lies beyond its link (r1 <= l1, r2 <= l2)");
+		return swl_err_arg(msg, msglen, "a centre of mass lies beyond its link (r1 <= l1, r2 <= l2)");
 	if (p->i2 + p->m2 * p->r2 * p->r2 <= 0)
-		return bad(msg, msglen, "link 2 has no inertia about the wrist");
+		return swl_err_arg(msg, msglen, "link 2 has no inertia about the wrist");
 	if (!(p->plane_deg >= 0 && p->plane_deg <= 90))
-		return bad(msg, msglen, "plane_deg must be within 0..90");
+		return swl_err_arg(msg, msglen, "plane_deg must be within 0..90");
 	if (p->tau1_max < p->tau1_cont)
-		return bad(msg, msglen, "tau1_max (intermittent) must be >= tau1_cont (continuous)");
+		return swl_err_arg(msg, msglen, "tau1_max (intermittent) must be >= tau1_cont (continuous)");
 	if (!(p->wrist_stop_deg < 0 && p->wrist_stop_deg > -175))
-		return bad(msg, msglen, "wrist_stop_deg must be within -175..0");
+		return swl_err_arg(msg, msglen, "wrist_stop_deg must be within -175..0");
 	if (!(p->wrist_stop_hi_deg > 0 && p->wrist_stop_hi_deg < 175))
-		return bad(msg, msglen, "wrist_stop_hi_deg must be within 0..175");
+		return swl_err_arg(msg, msglen, "wrist_stop_hi_deg must be within 0..175");
 	if (p->theta2_0_deg <= p->wrist_stop_deg || p->theta2_0_deg >= p->wrist_stop_hi_deg ||
 	    !isfinite(p->theta1_0_deg))
-		return bad(msg, msglen, "the start posture must have the wrist inside its stop");
+		return swl_err_arg(msg, msglen, "the start posture must have the wrist inside its stop");
 	if (!isfinite(p->wrist_speed0) || !isfinite(p->finish1_deg) || !isfinite(p->finish2_deg))
-		return bad(msg, msglen, "start speed and finish angles must be finite");
+		return swl_err_arg(msg, msglen, "start speed and finish angles must be finite");
 	if (p->passive_wrist) {
 		/* Eq 5.12 is one equation a1 tau1 + a2 tau2 = (...) for two
 		 * torques; eq 5.13 fixes tau1 by the energy law, and eq 5.14
