@@ -24,12 +24,13 @@ pid=$(prog_pid)
 i=0
 while [ $i -lt 40 ]; do
 	T resize-window -t t -x $((40 + (i * 37) % 140)) -y $((10 + (i * 13) % 50))
-	keys -l "$(printf '%s' 'jkhl?  tab' | cut -c$((i % 10 + 1)))"
+	# Keys that do not leave the live view (? opens help, Esc asks to
+	# stop recording): what the storm tests is drawing, not navigation.
+	keys -l "$(printf '%s' 'jkhl   tab' | cut -c$((i % 10 + 1)))"
 	keys Left Right Up Down
 	i=$((i + 1))
 done
 T resize-window -t t -x 100 -y 30
-keys Escape
 check "resize and key storm: the interface is still running" kill -0 "$pid"
 if screen_is "Live" "connected"; then ok "resize and key storm: the live view still shows the stream at 100x30"; else fail "resize and key storm: the live view still shows the stream at 100x30"; fi
 n1=$(data_lines "$(session)")
