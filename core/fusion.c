@@ -21,6 +21,7 @@
 
 #define DEG (M_PI / 180.0)
 #define HIST 64 /* per-axis history of unclipped gyroscope samples */
+#define HI_STEP_COS 0.99965732497555726 /* cos(3 deg / 2): hard-iron fit spacing */
 
 /* 2nd-order Butterworth low-pass, direct form II transposed, with the
  * first tau seconds averaged to start without a transient. */
@@ -153,6 +154,19 @@ struct swl_fusion {
 	long sat_len[3];        /* clipped samples of the finished clip */
 	double since_sat;       /* s since the last saturated sample (large: none) */
 	int recovering;
+	/* accelerometer clipping: inclination corrections held until quiet */
+	int acc_hold;
+	double acc_hold_t, acc_quiet_t;
+	double acc_quiet_gyr2;
+	/* hard-iron fit: normal equations of x = (b, c), |m|^2 = 2 m.b + c,
+	 * each row scaled by 1 / (2 H) (H: field norm) so that its residual
+	 * is in uT; upper triangle of the 4x4 matrix, row-major */
+	double hi_a[10], hi_g[4];
+	double hi_b[3], hi_h;   /* offset estimate (uT), fitted field norm */
+	swl_quat hi_q;          /* q_gyr when the last field sample was fed */
+	double hi_mm;           /* forgotten mean of |m|^2 of the fed samples */
+	double hi_wsum;         /* forgotten number of fed samples */
+	double k_hi;            /* forgetting factor per block */
 	swl_fusion_stats stats;
 };
 
@@ -192,6 +206,15 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->sat_max_factor = 2.0;
 	p->tau_acc_recover = 3.0; /* = tau_acc: off (a swing's follow-through follows) */
 	p->recover_s = 1.5;
+	p->mag_hi_tau = 300.0;
+	p->mag_hi_sigma = 3.0;
+	p->mag_hi_noise = 8.0;
+	p->mag_hi_robust = 3.0;
+	p->mag_hi_follow = 1.0;
+	p->acc_hold_max_s = 3.0;
+	p->acc_quiet_s = 0.1;
+	p->acc_quiet_gyr = 10.0;
+	p->acc_quiet_acc = 1.0;
 }
 
 static double gain_from_tau(double tau, double ts)
@@ -252,6 +275,14 @@ void swl_fusion_reset(swl_fusion *f)
 	memset(f->sat_pending, 0, sizeof f->sat_pending);
 	f->since_sat = 1e30;
 	f->recovering = 0;
+	f->acc_hold = 0;
+	f->acc_hold_t = f->acc_quiet_t = 0.0;
+	memset(f->hi_a, 0, sizeof f->hi_a);
+	memset(f->hi_g, 0, sizeof f->hi_g);
+	memset(f->hi_b, 0, sizeof f->hi_b);
+	f->hi_h = 0.0;
+	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
+	f->hi_mm = f->hi_wsum = 0.0;
 	memset(&f->stats, 0, sizeof f->stats);
 }
 
@@ -261,7 +292,10 @@ static int params_ok(const swl_fusion_params *p)
 	       p->bias_forget_s > 0.0 && p->bias_sigma_init > 0.0 &&
 	       p->bias_sigma_motion > 0.0 && p->bias_sigma_rest > 0.0 &&
 	       p->mag_ref_tau > 0.0 && p->sat_fit_s >= 0.0 && p->sat_max_factor >= 1.0 &&
-	       p->tau_acc_recover > 0.0 && p->recover_s >= 0.0 && p->block_hz > 0.0;
+	       p->tau_acc_recover > 0.0 && p->recover_s >= 0.0 && p->block_hz > 0.0 &&
+	       p->mag_hi_tau >= 0.0 && p->mag_hi_sigma > 0.0 && p->mag_hi_noise > 0.0 &&
+	       p->mag_hi_robust > 0.0 && p->acc_hold_max_s >= 0.0 && p->acc_quiet_s >= 0.0 &&
+	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0;
 }
 
 int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
@@ -289,6 +323,8 @@ int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range
 	f->ts_blk = f->blk_m * f->ts;
 	f->k_mag = gain_from_tau(p->tau_mag, f->ts_blk);
 	f->k_mag_ref = gain_from_tau(p->mag_ref_tau, f->ts_blk);
+	f->k_hi = p->mag_hi_tau > 0.0 ? exp(-f->ts_blk / p->mag_hi_tau) : 0.0;
+	f->acc_quiet_gyr2 = pow(p->acc_quiet_gyr * DEG, 2);
 	/* Bias covariances in units of (0.01 deg/s)^2, as in VQF. */
 	f->bias_p0 = pow(p->bias_sigma_init * 100.0, 2);
 	f->bias_v = pow(0.1 * 100.0, 2) * f->ts_blk / p->bias_forget_s;
@@ -575,6 +611,36 @@ static void block_step(swl_fusion *f, int bias_frozen)
 	double ai[3] = {f->blk_ai[0] * kn, f->blk_ai[1] * kn, f->blk_ai[2] * kn};
 	f->blk_ai[0] = f->blk_ai[1] = f->blk_ai[2] = 0.0;
 	f->blk_n = 0;
+	if (f->acc_hold) {
+		/* The accelerometer clipped: its mean in I lost part of the
+		 * swing's velocity change and points away from gravity. Hold the
+		 * inclination (gyroscope only) until the node is quiet (or
+		 * acc_hold_max_s), then start the average in I afresh there. */
+		f->acc_hold_t += f->ts_blk;
+		double g2 = 0.0, an2 = 0.0;
+		for (int i = 0; i < 3; i++) {
+			double wi = f->w_last[i];
+			g2 += wi * wi;
+			an2 += ai[i] * ai[i];
+		}
+		if (g2 < f->acc_quiet_gyr2 && fabs(sqrt(an2) - SWL_GRAVITY) < p->acc_quiet_acc)
+			f->acc_quiet_t += f->ts_blk;
+		else
+			f->acc_quiet_t = 0.0;
+		if (f->acc_quiet_t >= p->acc_quiet_s || f->acc_hold_t >= p->acc_hold_max_s) {
+			/* Restart the low-pass in I at the gravity the current
+			 * inclination implies: later samples correct it with
+			 * tau_acc, the clipped past is forgotten. */
+			swl_quat qi = swl_quat_conj(f->q_inc);
+			double up[3] = {0.0, 0.0, SWL_GRAVITY};
+			qrot(qi, up, f->acc_i_lp);
+			f->acc_lp.count = -1;
+			for (int i = 0; i < 3; i++)
+				lp2_steady(&f->acc_lp, i, f->acc_i_lp[i]);
+			f->acc_hold = 0;
+		}
+		return;
+	}
 	double ae[3];
 	lp2_step(&f->acc_lp, ai, f->acc_i_lp);
 	qrot(f->q_inc, f->acc_i_lp, ae);
@@ -657,11 +723,106 @@ static double wrap_pi(double a)
 	return a;
 }
 
-static void mag_step(swl_fusion *f, const double mag[3])
+/* One field sample into the hard-iron fit, then the offset from the
+ * regularised normal equations (4x4 Cholesky). */
+static void hard_iron_step(swl_fusion *f, const double m[3])
 {
 	const swl_fusion_params *p = &f->p;
-	if (mag[0] == 0.0 && mag[1] == 0.0 && mag[2] == 0.0)
+	double mm = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
+	double h = f->hi_h > 0.0 ? f->hi_h : sqrt(mm);
+	if (!(h > 1e-3) || !(mm > 1e-6))
 		return;
+	/* Only samples after the sensor has turned by HI_STEP since the last
+	 * one fed: at rest a noise cluster would fit a tiny sphere around it. */
+	swl_quat q = f->q_gyr, o = f->hi_q;
+	if (fabs(q.w * o.w + q.x * o.x + q.y * o.y + q.z * o.z) > HI_STEP_COS)
+		return;
+	f->hi_q = q;
+	double d0 = m[0] - f->hi_b[0], d1 = m[1] - f->hi_b[1], d2 = m[2] - f->hi_b[2];
+	double r = (sqrt(d0 * d0 + d1 * d1 + d2 * d2) - h) / p->mag_hi_robust;
+	double k2 = 1.0 / (2.0 * h);
+	double phi[4] = {m[0] * 2.0 * k2, m[1] * 2.0 * k2, m[2] * 2.0 * k2, k2};
+	double y = mm * k2;
+	double w = 1.0 / ((1.0 + r * r) * p->mag_hi_noise * p->mag_hi_noise);
+	double lam = f->k_hi;
+	f->hi_mm = lam * f->hi_mm + mm;
+	f->hi_wsum = lam * f->hi_wsum + 1.0;
+	for (int i = 0, t = 0; i < 4; i++) {
+		f->hi_g[i] = lam * f->hi_g[i] + w * phi[i] * y;
+		for (int j = i; j < 4; j++, t++)
+			f->hi_a[t] = lam * f->hi_a[t] + w * phi[i] * phi[j];
+	}
+	/* Cholesky of A + diag(prior, prior, prior, 0) */
+	double pw = 1.0 / (p->mag_hi_sigma * p->mag_hi_sigma);
+	double a[4][4], l[4][4] = {{0}}, z[4], x[4];
+	for (int i = 0, t = 0; i < 4; i++)
+		for (int j = i; j < 4; j++, t++)
+			a[i][j] = a[j][i] = f->hi_a[t];
+	for (int i = 0; i < 3; i++)
+		a[i][i] += pw;
+	/* and c = H^2 - |b|^2 near the mean |m|^2 (same prior std, in the
+	 * row's units): without it a cluster of samples fits a tiny sphere */
+	double pc = pw * k2 * k2;
+	a[3][3] += pc;
+	double gc = f->hi_g[3] + pc * f->hi_mm / f->hi_wsum;
+	for (int j = 0; j < 4; j++) {
+		double sdiag = a[j][j];
+		for (int k = 0; k < j; k++)
+			sdiag -= l[j][k] * l[j][k];
+		if (!(sdiag > 1e-30))
+			return;
+		l[j][j] = sqrt(sdiag);
+		for (int i = j + 1; i < 4; i++) {
+			double v = a[i][j];
+			for (int k = 0; k < j; k++)
+				v -= l[i][k] * l[j][k];
+			l[i][j] = v / l[j][j];
+		}
+	}
+	for (int i = 0; i < 4; i++) {
+		double v = i < 3 ? f->hi_g[i] : gc;
+		for (int k = 0; k < i; k++)
+			v -= l[i][k] * z[k];
+		z[i] = v / l[i][i];
+	}
+	for (int i = 3; i >= 0; i--) {
+		double v = z[i];
+		for (int k = i + 1; k < 4; k++)
+			v -= l[k][i] * x[k];
+		x[i] = v / l[i][i];
+	}
+	double hh = x[3] + x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+	if (!(hh > 0.0))
+		return;
+	memcpy(f->hi_b, x, sizeof f->hi_b);
+	f->hi_h = sqrt(hh);
+}
+
+static void mag_step(swl_fusion *f, const double mag_raw[3])
+{
+	const swl_fusion_params *p = &f->p;
+	if (mag_raw[0] == 0.0 && mag_raw[1] == 0.0 && mag_raw[2] == 0.0)
+		return;
+	if (p->mag_hi_tau > 0.0) {
+		double b0[3] = {f->hi_b[0], f->hi_b[1], f->hi_b[2]};
+		hard_iron_step(f, mag_raw);
+		if (p->mag_hi_follow > 0.0 && f->used_mag && f->k_mag_init == 0.0 && !f->mag_dist &&
+		    (b0[0] != f->hi_b[0] || b0[1] != f->hi_b[1] || b0[2] != f->hi_b[2])) {
+			/* The heading offset has followed the field corrected with the
+			 * old offset: move it by the change the new one makes now. */
+			double m0[3], m1[3], e0[3], e1[3];
+			swl_quat q6 = swl_quat_mul(f->q_inc, f->q_gyr);
+			for (int i = 0; i < 3; i++) {
+				m0[i] = mag_raw[i] - b0[i];
+				m1[i] = mag_raw[i] - f->hi_b[i];
+			}
+			qrot(q6, m0, e0);
+			qrot(q6, m1, e1);
+			double dh = wrap_pi(atan2(e1[0], e1[1]) - atan2(e0[0], e0[1]));
+			f->delta = wrap_pi(f->delta + p->mag_hi_follow * dh);
+		}
+	}
+	double mag[3] = {mag_raw[0] - f->hi_b[0], mag_raw[1] - f->hi_b[1], mag_raw[2] - f->hi_b[2]};
 	double me[3], mc[3] = {mag[0], mag[1], mag[2]};
 	if (p->mag_delay_s > 0.0) {
 		/* The field was sensed mag_delay_s ago: carry it into the current
@@ -805,7 +966,12 @@ void swl_fusion_update_raw(swl_fusion *f, const double acc[3], const double gyro
 			f->recovering = 0;
 		}
 	}
-	int bias_frozen = f->since_sat < f->p.recover_s + f->p.tau_acc;
+	if ((sat & SWL_FUSION_SAT_ACC_ALL) && f->p.acc_hold_max_s > 0.0) {
+		f->acc_hold = 1;
+		f->acc_hold_t = f->acc_quiet_t = 0.0;
+		f->stats.acc_saturated++;
+	}
+	int bias_frozen = f->since_sat < f->p.recover_s + f->p.tau_acc || f->acc_hold;
 	sample_step(f, g, acc);
 	if (mag && f->p.use_mag) {
 		memcpy(f->mag_buf, mag, sizeof f->mag_buf);
@@ -831,9 +997,12 @@ int swl_fusion_update(swl_fusion *f, const swl_sample *s)
 		return 0;
 	}
 	unsigned sat = 0;
-	for (int i = 0; i < 3; i++)
+	for (int i = 0; i < 3; i++) {
 		if (s->flags & SWL_FLAG_GYRO_SAT(i))
 			sat |= 1u << i;
+		if (s->flags & SWL_FLAG_ACC_SAT(i))
+			sat |= SWL_FUSION_SAT_ACC(i);
+	}
 	const double *mag = (s->flags & SWL_FLAG_MAG_MISSING) ? NULL : s->mag;
 	if (mag && !(isfinite(mag[0]) && isfinite(mag[1]) && isfinite(mag[2])))
 		mag = NULL;
@@ -852,6 +1021,11 @@ swl_quat swl_fusion_get_quat(const swl_fusion *f)
 	if (!f->used_mag)
 		return q6;
 	return swl_quat_mul(f->q_head, q6);
+}
+
+void swl_fusion_get_mag_bias(const swl_fusion *f, double b[3])
+{
+	memcpy(b, f->hi_b, sizeof f->hi_b);
 }
 
 void swl_fusion_get_bias(const swl_fusion *f, double bias[3])

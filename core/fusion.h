@@ -87,12 +87,34 @@ typedef struct swl_fusion_params {
 	double sat_max_factor;   /* bridged rate at most this x full scale (2) */
 	double tau_acc_recover;  /* s, tau_acc right after saturation (3: off) */
 	double recover_s;        /* s, how long the faster tau is used (1.5) */
+	/* Online hard-iron (magnetometer offset) estimate: a sphere fit
+	 * |m - b| = const over the recent field samples, least squares with
+	 * exponential forgetting, a Gaussian prior b ~ N(0, mag_hi_sigma^2)
+	 * per axis (directions the rotations have not excited stay near 0)
+	 * and Cauchy weights of the fit residual (disturbances count little). */
+	double mag_hi_tau;       /* s, forgetting time of the fit (300; 0: off) */
+	double mag_hi_sigma;     /* uT, prior std of the offset per axis (3) */
+	double mag_hi_noise;     /* uT, assumed std of the fit residual (8: field
+				  * inhomogeneity over the room, not sensor noise) */
+	double mag_hi_robust;    /* uT, Cauchy scale of the residual weight (3) */
+	double mag_hi_follow;    /* 1: when the offset estimate changes, the heading
+				  * moves by the change it makes to the current field
+				  * sample's heading (0: the slow correction only) */
+	/* A clipped accelerometer axis (SWL_FLAG_ACC_SAT) holds the inclination
+	 * correction until the node is quiet (rate < acc_quiet_gyr and |acc|
+	 * within acc_quiet_acc of g for acc_quiet_s) or for acc_hold_max_s,
+	 * then the average in I restarts there. */
+	double acc_hold_max_s;   /* s, longest hold (3; 0: off) */
+	double acc_quiet_s;      /* s (0.1) */
+	double acc_quiet_gyr;    /* deg/s (10) */
+	double acc_quiet_acc;    /* m/s^2 (1) */
 } swl_fusion_params;
 
 typedef struct swl_fusion_stats {
 	long fed;              /* samples integrated */
 	long missing;          /* samples not fed: acc or gyro missing */
 	long gyro_saturated;   /* fed samples with a bridged (saturated) axis */
+	long acc_saturated;    /* fed samples with a clipped accelerometer axis */
 	long mag_used;         /* magnetometer samples used */
 	long mag_disturbed;    /* magnetometer samples judged disturbed */
 	long rest;             /* samples during detected rest */
@@ -124,8 +146,14 @@ void swl_fusion_reset(swl_fusion *f);
  * scale. Constant time, no allocation. */
 int swl_fusion_update(swl_fusion *f, const swl_sample *s);
 
+/* Bits of the sat mask of swl_fusion_update_raw: gyroscope axis i is bit
+ * i (1u << i), accelerometer axis i is SWL_FUSION_SAT_ACC(i). */
+#define SWL_FUSION_SAT_ACC(axis) (1u << (3 + (axis)))
+#define SWL_FUSION_SAT_ACC_ALL (7u << 3)
+
 /* Raw update without a swl_sample: acc (m/s^2), gyro (rad/s), mag (uT or
- * NULL for none), sat = bit mask of saturated gyro axes (bit i = axis i). */
+ * NULL for none), sat = bit mask of saturated axes: bit i = gyroscope
+ * axis i, SWL_FUSION_SAT_ACC(i) = accelerometer axis i. */
 void swl_fusion_update_raw(swl_fusion *f, const double acc[3], const double gyro[3],
 			   const double mag[3], unsigned sat);
 
@@ -135,6 +163,10 @@ swl_quat swl_fusion_get_quat(const swl_fusion *f);
 
 /* Orientation without the magnetometer's heading correction. */
 swl_quat swl_fusion_get_quat6d(const swl_fusion *f);
+
+/* Estimated magnetometer hard-iron offset (uT, sensor frame), subtracted
+ * from every field sample before use (zeros when mag_hi_tau is 0). */
+void swl_fusion_get_mag_bias(const swl_fusion *f, double b[3]);
 
 /* Estimated gyroscope bias, rad/s, sensor frame. */
 void swl_fusion_get_bias(const swl_fusion *f, double bias[3]);

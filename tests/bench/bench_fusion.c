@@ -163,7 +163,9 @@ static int set_param(swl_fusion_params *p, const char *kv)
 		P(rest_tau), P(rest_th_gyr), P(rest_th_acc), P(mag_current_tau), P(mag_ref_tau),
 		P(mag_norm_th), P(mag_dip_th), P(mag_new_s), P(mag_new_first_s), P(mag_new_min_gyr),
 		P(mag_min_undisturbed_s), P(mag_max_reject_s), P(mag_reject_factor), P(mag_gyr_ref), P(mag_delay_s), P(mag_init_s), P(block_hz), P(sat_fit_s),
-		P(sat_max_factor), P(tau_acc_recover), P(recover_s),
+		P(sat_max_factor), P(tau_acc_recover), P(recover_s), P(mag_hi_tau), P(mag_hi_sigma),
+		P(mag_hi_noise), P(mag_hi_robust), P(mag_hi_follow),
+		P(acc_hold_max_s), P(acc_quiet_s), P(acc_quiet_gyr), P(acc_quiet_acc),
 #undef P
 	};
 	const char *eq = strchr(kv, '=');
@@ -226,14 +228,14 @@ static int run_est(const est *e, const swl_session *ses, const swl_sample *s, si
 
 /* ---- BROAD's metric ------------------------------------------------------ */
 
-typedef struct errs { double total, heading, incl; long n; } errs;
+typedef struct errs { double total, heading, incl, hmean; long n; } errs;
 
 /* RMS errors over mask (NULL: all) where the reference is known; with
  * remove_heading, one constant heading offset (circular mean) first. */
 static errs broad_metric(const swl_quat *est_q, const double (*ref)[4], const double *mask, size_t n,
 			 int remove_heading)
 {
-	errs r = {0, 0, 0, 0};
+	errs r = {0, 0, 0, 0, 0};
 	swl_quat off = SWL_QUAT_IDENTITY;
 	if (remove_heading) {
 		double c = 0, sn = 0;
@@ -265,6 +267,8 @@ static errs broad_metric(const swl_quat *est_q, const double (*ref)[4], const do
 		if (v > 1.0)
 			v = 1.0;
 		double in = 2.0 * acos(v);
+		if (getenv("BENCH_DIAG2"))
+			r.hmean += 2.0 * atan(e.z / e.w) / DEG;
 		st += t * t;
 		sh += h * h;
 		si += in * in;
@@ -274,6 +278,8 @@ static errs broad_metric(const swl_quat *est_q, const double (*ref)[4], const do
 		r.total = sqrt(st / r.n) / DEG;
 		r.heading = sqrt(sh / r.n) / DEG;
 		r.incl = sqrt(si / r.n) / DEG;
+		if (getenv("BENCH_DIAG2"))
+			fprintf(stderr, "mean signed heading error %.2f deg\n", r.hmean / r.n);
 	}
 	return r;
 }
@@ -422,7 +428,7 @@ static void trace_trial(const trial *t)
 	const swl_session *ses = &t->rec->session;
 	swl_fusion_new(NULL, ses->rate_hz, ses->nodes[0].gyro_range_dps, &f);
 	long every = (long)(0.5 * ses->rate_hz);
-	printf("t_s,head_err_deg,incl_err_deg,mag_dist,rest,movement\n");
+	printf("t_s,head_err_deg,incl_err_deg,mag_dist,rest,movement,mag_bias_x,mag_bias_y,mag_bias_z\n");
 	for (size_t i = 0; i < t->rec->n_samples; i++) {
 		swl_fusion_update(f, &t->rec->samples[i]);
 		if (i % every || isnan(t->tr->q[i][0]))
@@ -431,8 +437,11 @@ static void trace_trial(const trial *t)
 		swl_quat e = swl_quat_mul(swl_fusion_get_quat(f), swl_quat_conj(qr));
 		double h = 2.0 * atan(e.z / e.w) / DEG;
 		double in = 2.0 * acos(fmin(1.0, sqrt(e.w * e.w + e.z * e.z))) / DEG;
-		printf("%.1f,%.2f,%.2f,%d,%d,%g\n", t->rec->samples[i].t, h, in, swl_fusion_get_mag_disturbed(f),
-		       swl_fusion_get_rest(f), t->tr->movement ? t->tr->movement[i] : 1.0);
+		double mb[3];
+		swl_fusion_get_mag_bias(f, mb);
+		printf("%.1f,%.2f,%.2f,%d,%d,%g,%.2f,%.2f,%.2f\n", t->rec->samples[i].t, h, in,
+		       swl_fusion_get_mag_disturbed(f), swl_fusion_get_rest(f),
+		       t->tr->movement ? t->tr->movement[i] : 1.0, mb[0], mb[1], mb[2]);
 	}
 	swl_fusion_free(f);
 }
@@ -482,10 +491,12 @@ static void integrate_only(const node_data *d, double rate, swl_quat *q)
 	}
 }
 
+/* Parameters of the golf and thesis tables (the defaults unless --param). */
+static swl_fusion_params golf_params;
+
 static void fuse_node_data(const node_data *d, double rate, int use_mag, int smooth, swl_quat *q)
 {
-	swl_fusion_params p;
-	swl_fusion_params_default(&p);
+	swl_fusion_params p = golf_params;
 	p.use_mag = use_mag;
 	if (smooth) {
 		swl_fusion_smooth(&p, rate, d->info.gyro_range_dps, d->s, d->n, q, NULL);
@@ -496,6 +507,20 @@ static void fuse_node_data(const node_data *d, double rate, int use_mag, int smo
 	for (size_t i = 0; i < d->n; i++) {
 		swl_fusion_update(f, &d->s[i]);
 		q[i] = swl_fusion_get_quat(f);
+	}
+	if (getenv("BENCH_DIAG")) {
+		double mb[3];
+		const char *tn = getenv("BENCH_TRACE_NODE");
+		if (tn && !strcmp(tn, swl_placement_name(d->info.placement)))
+			for (size_t i = 0; i < d->n; i += (size_t)(rate / 20))
+				fprintf(stderr, "T %.2f err %.2f |w| %.0f sat %u\n", d->s[i].t,
+					swl_quat_angle_between(q[i], d->truth[i]) / DEG,
+					sqrt(d->s[i].gyro[0] * d->s[i].gyro[0] + d->s[i].gyro[1] * d->s[i].gyro[1] +
+					     d->s[i].gyro[2] * d->s[i].gyro[2]) / DEG,
+					(unsigned)(d->s[i].flags & SWL_FLAG_GYRO_SAT_ANY));
+		swl_fusion_get_mag_bias(f, mb);
+		fprintf(stderr, "%s mag bias %.2f %.2f %.2f\n", swl_placement_name(d->info.placement), mb[0], mb[1],
+			mb[2]);
 	}
 	swl_fusion_free(f);
 }
@@ -521,6 +546,33 @@ static double rms_angle(const swl_quat *e, const swl_quat *t, size_t n, int remo
 		s2 += a * a;
 	}
 	return n ? sqrt(s2 / n) : NAN;
+}
+
+/* Diagnostics (BENCH_DIAG): heading and inclination RMSE of one node, and
+ * the error in the first second and in the last second. */
+static void golf_diag(const char *name, const node_data *d, const swl_quat *e, double rate)
+{
+	double sh = 0, si = 0, a0 = 0, a1 = 0;
+	size_t n1 = (size_t)rate, c0 = 0, c1 = 0;
+	for (size_t i = 0; i < d->n; i++) {
+		swl_quat x = swl_quat_mul(e[i], swl_quat_conj(d->truth[i]));
+		double h = 2.0 * atan(x.z / x.w) / DEG;
+		double in = 2.0 * acos(fmin(1.0, sqrt(x.w * x.w + x.z * x.z))) / DEG;
+		sh += h * h;
+		si += in * in;
+		double a = swl_quat_angle_between(e[i], d->truth[i]) / DEG;
+		if (i < n1) {
+			a0 += a * a;
+			c0++;
+		}
+		if (i + n1 >= d->n) {
+			a1 += a * a;
+			c1++;
+		}
+	}
+	fprintf(stderr, "%s %s: heading %.2f incl %.2f first-1s %.2f last-1s %.2f\n", name,
+		swl_placement_name(d->info.placement), sqrt(sh / d->n), sqrt(si / d->n), sqrt(a0 / c0),
+		sqrt(a1 / c1));
 }
 
 typedef struct jstat { double rmse[3], r[3]; } jstat;
@@ -608,6 +660,8 @@ static void golf_tables(const char *dir)
 			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 1, sm);
 			double e = rms_angle(q_est[k], nd[k].truth, nd[k].n, !mag);
 			double es = rms_angle(sm, nd[k].truth, nd[k].n, !mag);
+			if (getenv("BENCH_DIAG"))
+				golf_diag(names[r], &nd[k], q_est[k], rec->session.rate_hz);
 			long sat = 0;
 			for (size_t i = 0; i < nd[k].n; i++)
 				sat += (nd[k].s[i].flags & SWL_FLAG_GYRO_SAT_ANY) != 0;
@@ -737,6 +791,7 @@ static void usage(FILE *fp)
 		    "  --beta B      Madgwick beta of the baseline (default: 0.1 and the best of a scan)\n"
 		    "  --param K=V   override a swl_fusion_params field (tuning experiments)\n"
 		    "  --quick       only the causal filter (with --param, for tuning)\n"
+		    "  --golf-only   only the synthesized recordings' table\n"
 		    "  --trace K     print a CSV trace of trial K (0-5) instead\n");
 }
 
@@ -750,6 +805,7 @@ int main(int argc, char **argv)
 	swl_fusion_params fp;
 	swl_fusion_params_default(&fp);
 	double beta = -1;
+	swl_fusion_params_default(&golf_params);
 	for (int i = 1; i < argc; i++) {
 		if (!strcmp(argv[i], "--broad") && i + 1 < argc)
 			snprintf(broad_dir, sizeof broad_dir, "%s", argv[++i]);
@@ -760,11 +816,13 @@ int main(int argc, char **argv)
 		else if (!strcmp(argv[i], "--beta") && i + 1 < argc)
 			beta = atof(argv[++i]);
 		else if (!strcmp(argv[i], "--param") && i + 1 < argc) {
-			if (set_param(&fp, argv[++i]) != 0) {
+			if (set_param(&fp, argv[++i]) != 0 || set_param(&golf_params, argv[i]) != 0) {
 				fprintf(stderr, "bench_fusion: unknown parameter %s\n", argv[i]);
 				return 2;
 			}
-		} else if (!strcmp(argv[i], "--quick"))
+		} else if (!strcmp(argv[i], "--golf-only"))
+			quick = 2;
+		else if (!strcmp(argv[i], "--quick"))
 			quick = 1;
 		else if (!strcmp(argv[i], "--trace") && i + 1 < argc)
 			trace = atoi(argv[++i]);
@@ -831,6 +889,10 @@ int main(int argc, char **argv)
 			{EST_MADGWICK, 1, 0.1, lb1, NULL},
 			{EST_MADGWICK, 1, best_beta, lb2, NULL},
 		};
+		if (quick == 2) {
+			golf_tables(golf_dir);
+			return 0;
+		}
 		broad_table(tri, nt, e9, quick ? 1 : 4, 0);
 		est e6[] = {
 			{EST_OURS, 0, 0, "swinglab fusion 6D (causal)", &fp},
