@@ -10,6 +10,12 @@
  * Ownership: swl_ode_new() returns a solver owned by the caller, freed with
  * swl_ode_free(). State arrays passed in are copied; arrays passed out are
  * the caller's. No allocation after swl_ode_new(). Nothing blocks.
+ *
+ * Speed: for the handful of states of our models a CVODE step costs mostly
+ * per-call overhead. The solver's vectors are SUNDIALS serial vectors whose
+ * arithmetic operations, the error weights and the fixed-point corrector
+ * are implemented in ode.c (same algorithms as SUNDIALS' own), and the
+ * solver is reused across runs with swl_ode_reinit (no allocation).
  */
 #ifndef SWL_ODE_H
 #define SWL_ODE_H
@@ -27,6 +33,9 @@ typedef struct swl_ode_opts {
 	int fixed_point;  /* 1: fixed-point iteration; 0: Newton + dense LU (default) */
 	double max_step;  /* 0: no limit */
 	long max_steps;   /* per advance call; 0: 100000 */
+	double eta_fixed; /* keep the step size while CVODE's proposed change is
+			   * below this factor (CVodeSetEtaFixedStepBounds upper
+			   * bound, > 1); 0: CVODE's default 1.5 */
 } swl_ode_opts;
 
 typedef struct swl_ode swl_ode;

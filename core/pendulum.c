@@ -34,6 +34,14 @@ struct swl_pend {
 	/* the run in progress */
 	const swl_pend_config *c;
 	double j1s, gphi, alpha;
+	/* constants of the run's model (set by set_model) */
+	double k_h;       /* m2 L1 R2 */
+	double k_m22;     /* J2 + m2 R2^2 */
+	double k_m11;     /* J1s + J2 + m2 (L1^2 + R2^2) */
+	double k_g1, k_g2; /* g_phi (m1 R1 + m2 L1), g_phi m2 R2 */
+	double q1_const;  /* the shoulder torque when constant (NaN otherwise) */
+	/* sin and cos of the last th2 seen (constant through phase 1) */
+	double trig_th2, trig_s2, trig_c2;
 	int phase;        /* 1 or 2 */
 	int hold_root;    /* ROOT_HOLD active in phase 1 */
 	double hold_target;
@@ -203,34 +211,55 @@ typedef struct dyn_out {
 	double a1, a2, q1, q2, q2hold;
 } dyn_out;
 
-/* Accelerations and torques of the current phase at (t, y). */
-static void dynamics(const swl_pend *pd, double t, const double *y, dyn_out *d)
+/* The run's model constants. */
+static void set_model(swl_pend *pd, const swl_pend_config *c)
 {
-	const swl_pend_config *c = pd->c;
 	const swl_pend_params *p = &c->p;
+	pd->c = c;
+	pd->j1s = swl_pend_j1_shoulder(p);
+	pd->gphi = p->gravity ? p->g * cos(p->plane_deg * DEG) : 0.0;
+	pd->k_h = p->m2 * p->l1 * p->r2;
+	pd->k_m22 = p->j2 + p->m2 * p->r2 * p->r2;
+	pd->k_m11 = pd->j1s + pd->k_m22 + p->m2 * p->l1 * p->l1;
+	pd->k_g1 = pd->gphi * (p->m1 * p->r1 + p->m2 * p->l1);
+	pd->k_g2 = pd->gphi * p->m2 * p->r2;
+	pd->q1_const = c->shoulder == SWL_PEND_SHOULDER_CONSTANT ? c->q1 : NAN;
+	pd->trig_th2 = NAN;
+}
+
+/* Accelerations and torques of the current phase at (t, y): the equations
+ * of pendulum.h with the run's constants (mass_matrix, G1, G2 expanded). */
+static void dynamics(swl_pend *pd, double t, const double *y, dyn_out *d)
+{
 	double th1 = y[0], th2 = y[1], w1 = y[2], w2 = y[3];
-	double s2 = sin(th2), c2 = cos(th2);
-	double m[4];
-	mass_matrix(p, pd->j1s, c2, m);
-	double h = p->m2 * p->l1 * p->r2 * s2;
+	if (th2 != pd->trig_th2) { /* phase 1 holds th2 fixed: computed once */
+		pd->trig_th2 = th2;
+		pd->trig_s2 = sin(th2);
+		pd->trig_c2 = cos(th2);
+	}
+	double s2 = pd->trig_s2, c2 = pd->trig_c2;
+	double s1 = sin(th1), c1 = cos(th1);
+	double a = pd->k_h * c2;
+	double m11 = pd->k_m11 + 2 * a, m12 = pd->k_m22 + a, m22 = pd->k_m22;
+	double h = pd->k_h * s2;
+	double c12 = c1 * c2 - s1 * s2; /* cos(th1 + th2) */
 	double C1 = -h * (2 * w1 * w2 + w2 * w2);
 	double C2 = h * w1 * w1;
-	double c12 = cos(th1 + th2);
-	double G1 = pd->gphi * ((p->m1 * p->r1 + p->m2 * p->l1) * cos(th1) + p->m2 * p->r2 * c12);
-	double G2 = pd->gphi * p->m2 * p->r2 * c12;
-	d->q1 = swl_pend_shoulder_torque(c, t);
+	double G1 = pd->k_g1 * c1 + pd->k_g2 * c12;
+	double G2 = pd->k_g2 * c12;
+	d->q1 = isnan(pd->q1_const) ? swl_pend_shoulder_torque(pd->c, t) : pd->q1_const;
 	if (pd->phase == 1) {
-		d->a1 = (d->q1 - C1 - G1) / m[0];
+		d->a1 = (d->q1 - C1 - G1) / m11;
 		d->a2 = 0;
-		d->q2hold = m[1] * d->a1 + C2 + G2;
+		d->q2hold = m12 * d->a1 + C2 + G2;
 		d->q2 = d->q2hold;
 	} else {
-		d->q2 = pd->torque_on ? c->wrist_torque : 0.0;
+		d->q2 = pd->torque_on ? pd->c->wrist_torque : 0.0;
 		d->q2hold = NAN;
 		double b1 = d->q1 - C1 - G1, b2 = d->q2 - C2 - G2;
-		double det = m[0] * m[3] - m[1] * m[2];
-		d->a1 = (m[3] * b1 - m[1] * b2) / det;
-		d->a2 = (m[0] * b2 - m[2] * b1) / det;
+		double det = m11 * m22 - m12 * m12;
+		d->a1 = (m22 * b1 - m12 * b2) / det;
+		d->a2 = (m11 * b2 - m12 * b1) / det;
 	}
 }
 
@@ -486,9 +515,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 		return SWL_ERR_ARG;
 	}
 	const swl_pend_params *p = &c->p;
-	pd->c = c;
-	pd->j1s = swl_pend_j1_shoulder(p);
-	pd->gphi = p->gravity ? p->g * cos(p->plane_deg * DEG) : 0.0;
+	set_model(pd, c);
 	pd->alpha = c->cock_deg * DEG;
 	pd->phase = 1;
 	pd->th1r = c->release_deg * DEG;
