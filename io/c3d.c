@@ -187,9 +187,14 @@ static void get_label(const struct ctx *c, const struct param *p, int idx, char 
 int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *info,
 	      char *err, size_t errlen)
 {
-	struct ctx *c = calloc(1, sizeof *c);
+	/* 47 kB of parameter slots, read only below nparams / ngroups: not
+	 * cleared (calloc's memset was a quarter of a fuzzing run's time) */
+	struct ctx *c = malloc(sizeof *c);
 	if (!c)
 		return SWL_ERR_MEM;
+	c->nparams = 0;
+	c->ngroups = 0;
+	c->proc = 0;
 	c->b = buf;
 	c->len = len;
 	c->err = err;
@@ -278,6 +283,18 @@ int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *in
 	}
 	size_t wsize = inf.is_float ? 4 : 2;
 	size_t fsize = (4 * (size_t)npoints + (size_t)analog) * wsize;
+	/* A frame larger than the whole file: the header's point or analog
+	 * count is corrupt (a truncated file still holds its header's frame
+	 * size). Checked before anything is allocated per point, so a
+	 * damaged count word cannot cost 65535 labels. */
+	if (fsize > len) {
+		if (c->errlen)
+			snprintf(c->err, c->errlen,
+				 "byte 2: header claims %d points and %d analog values a frame (%zu bytes), "
+				 "more than the whole file (%zu bytes)", npoints, analog, fsize, len);
+		rc = SWL_ERR_DATA;
+		goto done;
+	}
 	size_t avail = 0;
 	if (fsize > 0 && doff <= len)
 		avail = (len - doff) / fsize;

@@ -38,7 +38,8 @@ typedef struct c3d_info {
 /* Decode a whole C3D file held in buf[0..len). On success fills *m (and
  * *info if not NULL) and returns 0. Errors: SWL_ERR_FORMAT (not a C3D
  * file, unknown processor), SWL_ERR_DATA (corrupt header or parameter
- * section, data section missing), SWL_ERR_MEM; err receives a message with
+ * section, data section missing, a frame larger than the
+ * whole file), SWL_ERR_MEM; err receives a message with
  * the byte offset ("byte 1536: parameter record runs past the section"). */
 int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *info,
 	      char *err, size_t errlen);

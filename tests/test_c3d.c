@@ -173,6 +173,26 @@ START_TEST(corrupt_files)
 	memcpy(c, b, len);
 	c[16] = 0xff; c[17] = 0x7f; /* data start far past the end */
 	ck_assert_int_eq(c3d_parse(c, len, &m, &info, err, sizeof err), SWL_ERR_DATA);
+	/* a damaged point count (61712, a fuzzing input that cost 130 ms in
+	 * per-point labels): one frame would be larger than the whole file,
+	 * rejected before any per-point allocation; the same for the analog
+	 * count, also in a copy cut inside the data */
+	memcpy(c, b, len);
+	c[2] = 0x10; c[3] = 0xf1;
+	ck_assert_int_eq(c3d_parse(c, len, &m, &info, err, sizeof err), SWL_ERR_DATA);
+	ck_assert_msg(strstr(err, "byte 2: header claims 61712 points") == err, "%s", err);
+	ck_assert_ptr_nonnull(strstr(err, "more than the whole file"));
+	memcpy(c, b, len);
+	c[4] = 0x00; c[5] = 0x40; /* 16384 analog values a frame: 33 kB */
+	ck_assert_int_eq(c3d_parse(c, 20 * 512, &m, &info, err, sizeof err), SWL_ERR_DATA);
+	ck_assert_msg(strstr(err, "16384 analog values") != NULL, "%s", err);
+	/* the largest frame that fits is still a truncated file, not an error */
+	memcpy(c, b, len);
+	c[2] = 0x00; c[3] = 0x01; /* 256 points: 2176 bytes a frame */
+	ck_assert_int_eq(c3d_parse(c, 10 * 512, &m, &info, err, sizeof err), 0);
+	ck_assert_int_eq(m.n_points, 256);
+	ck_assert_int_eq(m.n_frames, 0);
+	swl_markers_free(&m);
 	/* random damage in the header and parameter section: any outcome but a
 	 * crash or a read out of bounds (the sanitizer build checks that) */
 	swl_rng r;
