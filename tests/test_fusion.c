@@ -37,6 +37,8 @@ typedef struct sim {
 	swl_vec3 bias;       /* rad/s */
 	swl_vec3 mag_dist;   /* world-fixed disturbance added to B, uT */
 	double range_dps;    /* gyro full scale; clip and flag above it (0: none) */
+	swl_vec3 mag_bias;   /* hard-iron offset in the sensor frame, uT */
+	double acc_range;    /* accelerometer full scale, m/s^2 (0: none) */
 } sim;
 
 static void sim_init(sim *s, swl_quat q0, uint64_t seed)
@@ -66,7 +68,7 @@ static void sim_step(sim *s, rate_fn wf, accel_fn af, void *ctx, swl_sample *out
 	out->node = 1;
 	double wv[3] = {w.x + s->bias.x, w.y + s->bias.y, w.z + s->bias.z};
 	double fv[3] = {fs.x, fs.y, fs.z};
-	double mv[3] = {ms.x, ms.y, ms.z};
+	double mv[3] = {ms.x + s->mag_bias.x, ms.y + s->mag_bias.y, ms.z + s->mag_bias.z};
 	for (int i = 0; i < 3; i++) {
 		out->gyro[i] = wv[i] + s->gyro_noise * swl_rng_normal(&s->rng);
 		out->acc[i] = fv[i] + s->acc_noise * swl_rng_normal(&s->rng);
@@ -74,6 +76,10 @@ static void sim_step(sim *s, rate_fn wf, accel_fn af, void *ctx, swl_sample *out
 		if (s->range_dps > 0.0 && fabs(out->gyro[i]) > s->range_dps * DEG) {
 			out->gyro[i] = copysign(s->range_dps * DEG, out->gyro[i]);
 			out->flags |= SWL_FLAG_GYRO_SAT(i);
+		}
+		if (s->acc_range > 0.0 && fabs(out->acc[i]) > s->acc_range) {
+			out->acc[i] = copysign(s->acc_range, out->acc[i]);
+			out->flags |= SWL_FLAG_ACC_SAT(i);
 		}
 	}
 }
@@ -512,6 +518,106 @@ START_TEST(test_broad_trial01)
 }
 END_TEST
 
+static swl_vec3 rate_tumble(double t, void *ctx)
+{
+	(void)ctx;
+	/* Rotations about every axis (a node on a moving limb). */
+	return swl_vec3_make(1.2 * sin(0.9 * t), 1.0 * cos(0.6 * t), 0.8 * sin(0.4 * t + 1.0));
+}
+
+/* Tumbling for 60 s with a hard-iron offset: *err gets the largest
+ * per-axis error of the learnt offset (uT), the return value the RMS
+ * heading error (deg) over the last 20 s. */
+static double run_hard_iron(double hi_tau, double *err)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.mag_hi_tau = hi_tau;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 9);
+	s.mag_bias = swl_vec3_make(1.5, -2.0, 1.0);
+	swl_sample x;
+	double sh = 0.0;
+	int n = 0;
+	for (int k = 0; k < (int)(60 * RATE); k++) {
+		sim_step(&s, rate_tumble, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		if (s.t > 40.0) {
+			double e = head_err(swl_fusion_get_quat(f), s.q);
+			sh += e * e;
+			n++;
+		}
+	}
+	double b[3];
+	swl_fusion_get_mag_bias(f, b);
+	*err = fmax(fabs(b[0] - 1.5), fmax(fabs(b[1] + 2.0), fabs(b[2] - 1.0)));
+	swl_fusion_free(f);
+	return sqrt(sh / n);
+}
+
+START_TEST(test_hard_iron)
+{
+	double e_on, e_off;
+	double h_on = run_hard_iron(300.0, &e_on);
+	double h_off = run_hard_iron(0.0, &e_off);
+	fprintf(stderr, "hard iron: offset error %.3f uT, heading %.2f deg (%.2f without)\n", e_on, h_on, h_off);
+	ck_assert_double_lt(e_on, 0.3);
+	ck_assert_double_eq(e_off, 2.0); /* off: the estimate stays 0 */
+	ck_assert_double_lt(h_on, 0.5);
+	ck_assert_double_gt(h_off, 1.8 * h_on);
+}
+END_TEST
+
+/* Swings whose motion acceleration clips a 2 g accelerometer: the
+ * inclination between the swings, with the hold (the default) and
+ * without it; returns the RMS inclination error (deg) at rest, *nsat the
+ * clipped samples counted. */
+static double run_acc_clip(double hold_s, long *nsat)
+{
+	swing w = {150 * DEG, 1.2, 5.0, 0.8, 2.0};
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.use_mag = 0;
+	p.acc_hold_max_s = hold_s;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 10);
+	s.acc_range = 2.0 * SWL_GRAVITY;
+	swl_sample x;
+	double si = 0.0;
+	int n = 0;
+	for (int k = 0; k < (int)(32 * RATE); k++) {
+		sim_step(&s, rate_swing, acc_swing, &w, &x);
+		swl_fusion_update(f, &x);
+		double u = fmod(s.t - w.t0, w.period);
+		if (s.t > w.t0 && u > w.dur + 0.5) {
+			double e = incl_err(swl_fusion_get_quat(f), s.q);
+			si += e * e;
+			n++;
+		}
+	}
+	*nsat = swl_fusion_get_stats(f)->acc_saturated;
+	swl_fusion_free(f);
+	return sqrt(si / n);
+}
+
+START_TEST(test_acc_clip_hold)
+{
+	long n1, n0;
+	double e1 = run_acc_clip(3.0, &n1);
+	double e0 = run_acc_clip(0.0, &n0);
+	fprintf(stderr, "acc clip: inclination at rest %.2f deg with the hold, %.2f without; %ld clipped\n", e1,
+		e0, n1);
+	ck_assert_int_gt(n1, 100);
+	ck_assert_int_eq(n0, 0); /* hold off: not counted */
+	ck_assert_double_lt(e1, 0.5);
+	ck_assert_double_gt(e0, 3.0 * e1);
+}
+END_TEST
+
 static Suite *fusion_suite(void)
 {
 	Suite *s = suite_create("fusion");
@@ -525,6 +631,8 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_missing_and_args);
 	tcase_add_test(tc, test_smooth_forward_backward);
 	tcase_add_test(tc, test_broad_trial01);
+	tcase_add_test(tc, test_hard_iron);
+	tcase_add_test(tc, test_acc_clip_hold);
 	suite_add_tcase(s, tc);
 	return s;
 }
