@@ -10,6 +10,17 @@
 #include "core/analysis.h"
 #include "core/error.h"
 
+/* The incremental use (swl_analysis_begin): options, rate, a filter and
+ * counts per node, and the capacity of each track. */
+struct swl_analysis_feed {
+	swl_analysis_opts opts;
+	double rate;
+	size_t expect;
+	size_t cap[SWL_MAX_NODES];
+	swl_fusion *f[SWL_MAX_NODES];
+	long missing[SWL_MAX_NODES], saturated[SWL_MAX_NODES];
+};
+
 static const char *const sm_names[SWL_SM_COUNT] = {
 	"backswing_s", "downswing_s", "tempo_ratio", "shoulder_turn_deg",
 	"hip_turn_deg", "thigh_turn_deg", "turn_ratio", "x_factor_deg",
@@ -47,6 +58,10 @@ void swl_analysis_free(swl_analysis *a)
 	for (int i = 0; i < a->n_legs; i++)
 		free(a->legs[i].strides);
 	free(a->swings);
+	if (a->feed)
+		for (int i = 0; i < SWL_MAX_NODES; i++)
+			swl_fusion_free(a->feed->f[i]);
+	free(a->feed);
 	free(a);
 }
 
@@ -93,6 +108,28 @@ struct fuse_job {
 	int err;
 };
 
+/* Fuse samples [from, to) of a track with the causal filter f: a sample
+ * without acc or gyro keeps the orientation before it. */
+static void fuse_range(swl_node_track *nt, swl_fusion *f, int use_mag, size_t from, size_t to)
+{
+	for (size_t i = from; i < to; i++) {
+		unsigned sat = 0;
+		for (int k = 0; k < 3; k++)
+			if (nt->flags[i] & SWL_FLAG_GYRO_SAT(k))
+				sat |= 1u << k;
+		if (nt->flags[i] & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING)) {
+			nt->q[i] = i > 0 ? nt->q[i - 1] : SWL_QUAT_IDENTITY;
+			continue;
+		}
+		int mag = use_mag && !(nt->flags[i] & SWL_FLAG_MAG_MISSING);
+		const double acc[3] = {nt->acc[i].x, nt->acc[i].y, nt->acc[i].z};
+		const double gyr[3] = {nt->gyro[i].x, nt->gyro[i].y, nt->gyro[i].z};
+		const double mg[3] = {nt->mag[i].x, nt->mag[i].y, nt->mag[i].z};
+		swl_fusion_update_raw(f, acc, gyr, mag ? mg : NULL, sat);
+		nt->q[i] = swl_fusion_get_quat(f);
+	}
+}
+
 static int fuse_node(swl_node_track *nt, double rate, const swl_analysis_opts *o)
 {
 	swl_fusion_params p;
@@ -118,22 +155,7 @@ static int fuse_node(swl_node_track *nt, double rate, const swl_analysis_opts *o
 	int rc = swl_fusion_new(&p, rate, nt->info.gyro_range_dps, &f);
 	if (rc < 0)
 		return rc;
-	for (size_t i = 0; i < nt->n; i++) {
-		unsigned sat = 0;
-		for (int k = 0; k < 3; k++)
-			if (nt->flags[i] & SWL_FLAG_GYRO_SAT(k))
-				sat |= 1u << k;
-		if (nt->flags[i] & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING)) {
-			nt->q[i] = i > 0 ? nt->q[i - 1] : SWL_QUAT_IDENTITY;
-			continue;
-		}
-		int mag = p.use_mag && !(nt->flags[i] & SWL_FLAG_MAG_MISSING);
-		const double acc[3] = {nt->acc[i].x, nt->acc[i].y, nt->acc[i].z};
-		const double gyr[3] = {nt->gyro[i].x, nt->gyro[i].y, nt->gyro[i].z};
-		const double mg[3] = {nt->mag[i].x, nt->mag[i].y, nt->mag[i].z};
-		swl_fusion_update_raw(f, acc, gyr, mag ? mg : NULL, sat);
-		nt->q[i] = swl_fusion_get_quat(f);
-	}
+	fuse_range(nt, f, p.use_mag, 0, nt->n);
 	nt->fusion = *swl_fusion_get_stats(f);
 	swl_fusion_free(f);
 	return 0;
@@ -400,6 +422,17 @@ static void summarise(swl_analysis *a)
 	free(v);
 }
 
+/* Swings, gait and the session statistics of the fused tracks. */
+static int detect_all(swl_analysis *a, double rate, const swl_analysis_opts *o)
+{
+	int rc = detect_swings(a, rate, o);
+	if (rc == 0)
+		rc = detect_gait(a);
+	if (rc == 0)
+		summarise(a);
+	return rc;
+}
+
 int swl_analysis_run(const swl_session *s, const swl_sample *samples, size_t n,
 		     const swl_analysis_opts *opts, swl_analysis **out)
 {
@@ -425,14 +458,138 @@ int swl_analysis_run(const swl_session *s, const swl_sample *samples, size_t n,
 	if (rc == 0)
 		rc = fuse_all(a, rate, opts);
 	if (rc == 0)
-		rc = detect_swings(a, rate, opts);
-	if (rc == 0)
-		rc = detect_gait(a);
+		rc = detect_all(a, rate, opts);
 	if (rc < 0) {
 		swl_analysis_free(a);
 		return rc;
 	}
-	summarise(a);
 	*out = a;
 	return 0;
+}
+
+int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size_t expect,
+		       swl_analysis **out)
+{
+	*out = NULL;
+	if (!s || !(s->rate_hz > 0))
+		return SWL_ERR_ARG;
+	swl_analysis *a = calloc(1, sizeof *a);
+	if (!a || !(a->feed = calloc(1, sizeof *a->feed))) {
+		free(a);
+		return SWL_ERR_MEM;
+	}
+	if (opts)
+		a->feed->opts = *opts;
+	else
+		swl_analysis_opts_default(&a->feed->opts);
+	a->feed->rate = s->rate_hz;
+	a->feed->expect = expect;
+	a->session = *s;
+	a->driver = -1;
+	int rc = swl_analysis_add_session(a, s);
+	if (rc < 0) {
+		swl_analysis_free(a);
+		return rc;
+	}
+	*out = a;
+	return 0;
+}
+
+/* Room for `need` samples in track k. */
+static int track_reserve(swl_analysis *a, int k, size_t need)
+{
+	size_t *cap = &a->feed->cap[k];
+	if (need <= *cap && *cap > 0)
+		return 0;
+	size_t nc = *cap + *cap / 2;
+	if (nc < need)
+		nc = need;
+	if (nc < 1)
+		nc = 1;
+	swl_node_track *nt = &a->nodes[k];
+	/* The six arrays, each pointer read and written with memcpy (no
+	 * aliasing of double * as void *). */
+	void *arr[6] = {&nt->t, &nt->q, &nt->gyro, &nt->acc, &nt->mag, &nt->flags};
+	const size_t elem[6] = {sizeof *nt->t, sizeof *nt->q, sizeof *nt->gyro, sizeof *nt->acc,
+				sizeof *nt->mag, sizeof *nt->flags};
+	for (int i = 0; i < 6; i++) {
+		void *old, *p;
+		memcpy(&old, arr[i], sizeof old);
+		if (!(p = realloc(old, nc * elem[i])))
+			return SWL_ERR_MEM;
+		memcpy(arr[i], &p, sizeof p);
+	}
+	*cap = nc;
+	return 0;
+}
+
+int swl_analysis_add_session(swl_analysis *a, const swl_session *s)
+{
+	for (int k = a->n_nodes; k < s->n_nodes; k++) {
+		a->nodes[k].info = s->nodes[k];
+		a->n_nodes = k + 1;
+		if (track_reserve(a, k, a->feed->expect) < 0)
+			return SWL_ERR_MEM;
+	}
+	return 0;
+}
+
+int swl_analysis_add(swl_analysis *a, int k, const swl_sample *s, size_t n)
+{
+	struct swl_analysis_feed *fd = a->feed;
+	if (k < 0 || k >= a->n_nodes)
+		return SWL_ERR_ARG;
+	swl_node_track *nt = &a->nodes[k];
+	size_t from = nt->n;
+	if (track_reserve(a, k, from + n) < 0)
+		return SWL_ERR_MEM;
+	for (size_t i = 0; i < n; i++) {
+		size_t j = from + i;
+		nt->t[j] = s[i].t;
+		nt->gyro[j] = swl_vec3_from(s[i].gyro);
+		nt->acc[j] = swl_vec3_from(s[i].acc);
+		nt->mag[j] = swl_vec3_from(s[i].mag);
+		nt->flags[j] = s[i].flags;
+		if (s[i].flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))
+			fd->missing[k]++;
+		if (s[i].flags & SWL_FLAG_SAT_ANY)
+			fd->saturated[k]++;
+	}
+	nt->n = from + n;
+	if (fd->opts.smooth)
+		return 0; /* fused as a whole at the end */
+	int use_mag = fd->opts.use_mag && nt->info.has_mag;
+	if (!fd->f[k]) {
+		swl_fusion_params p;
+		swl_fusion_params_default(&p);
+		p.use_mag = use_mag;
+		int rc = swl_fusion_new(&p, fd->rate, nt->info.gyro_range_dps, &fd->f[k]);
+		if (rc < 0)
+			return rc;
+	}
+	fuse_range(nt, fd->f[k], use_mag, from, nt->n);
+	return 0;
+}
+
+int swl_analysis_end(swl_analysis *a, const swl_session *s, long samples)
+{
+	struct swl_analysis_feed *fd = a->feed;
+	int rc = swl_analysis_add_session(a, s);
+	if (rc < 0)
+		return rc;
+	a->session = *s;
+	a->samples = samples;
+	for (int k = 0; k < a->n_nodes; k++) {
+		a->nodes[k].info = s->nodes[k];
+		a->missing_samples += fd->missing[k];
+		a->saturated_samples += fd->saturated[k];
+		if (fd->f[k]) {
+			a->nodes[k].fusion = *swl_fusion_get_stats(fd->f[k]);
+			swl_fusion_free(fd->f[k]);
+			fd->f[k] = NULL;
+		}
+	}
+	if (fd->opts.smooth && (rc = fuse_all(a, fd->rate, &fd->opts)) < 0)
+		return rc;
+	return detect_all(a, fd->rate, &fd->opts);
 }

@@ -75,6 +75,7 @@ typedef struct swl_analysis {
 	swl_leg_gait legs[2];
 	swl_stat summary[SWL_SM_COUNT];
 	long samples, missing_samples, saturated_samples;
+	struct swl_analysis_feed *feed; /* private: state of the incremental use */
 } swl_analysis;
 
 /* Analyse samples[0..n-1] of session s. Returns 0 and *out, SWL_ERR_ARG
@@ -85,6 +86,23 @@ int swl_analysis_run(const swl_session *s, const swl_sample *samples, size_t n,
 		     const swl_analysis_opts *opts, swl_analysis **out);
 
 void swl_analysis_free(swl_analysis *a);
+
+/* The same analysis fed in pieces (a reader that parses a file in parallel
+ * blocks, io/recording.h's recording_scan): _begin with the session
+ * (rate_hz > 0 needed: SWL_ERR_ARG otherwise) and the expected samples per
+ * node (a capacity hint, 0 if unknown); _add_session when the session
+ * gained nodes (never concurrently with _add); _add one node's next samples
+ * in time order: the causal filter fuses them at once (--smooth: at the
+ * end); calls for different node indices may run in parallel threads, calls
+ * for one node must not overlap; _end with the final session and the count
+ * of all samples read (nodes outside the session included) runs the
+ * detectors. The result equals swl_analysis_run's on the same samples.
+ * Returns 0 or SWL_ERR_MEM / SWL_ERR_ARG; after a failure only _free. */
+int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size_t expect,
+		       swl_analysis **out);
+int swl_analysis_add_session(swl_analysis *a, const swl_session *s);
+int swl_analysis_add(swl_analysis *a, int node_index, const swl_sample *s, size_t n);
+int swl_analysis_end(swl_analysis *a, const swl_session *s, long samples);
 
 /* Build a metrics track (core/metrics.h) over one node's samples. */
 void swl_analysis_track(const swl_analysis *a, int node_index, swl_track *tr);

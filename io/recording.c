@@ -1349,6 +1349,366 @@ void recording_free(recording *rec)
 	free(rec);
 }
 
+/* ---- whole file in blocks: the parallel streaming pipeline --------------- */
+
+#define SCAN_BLOCK (16u << 20)  /* bytes of a block */
+
+typedef struct scan_part {
+	chunk k;                       /* context and byte range (k.s unused) */
+	recording_part pub;
+	char *buf;                     /* read buffer, kept across blocks */
+	unsigned char *slot;           /* pub.slot */
+	size_t cap_rows;
+	swl_sample *node_s[SWL_MAX_NODES + 1];
+	size_t cap_node[SWL_MAX_NODES + 1];
+	unsigned char slot_of[256];    /* node id -> session index */
+	int slot_n;                    /* n_nodes slot_of was built for */
+	off_t from, to;
+} scan_part;
+
+typedef struct scan_block {
+	recording_block pub;
+	scan_part parts[RECORDING_SCAN_MAX_PARTS];
+	recording_part pubs[RECORDING_SCAN_MAX_PARTS];
+	swl_session session;
+} scan_block;
+
+enum { TASK_DONE, TASK_NODE, TASK_PARSE, TASK_PART };
+
+typedef struct scan_task {
+	int kind, idx;
+	scan_block *b;
+} scan_task;
+
+typedef struct scan_pool {
+	scan_task task[4 + SWL_MAX_NODES + 2 * RECORDING_SCAN_MAX_PARTS];
+	int n_task, next;
+	pthread_mutex_t lock;
+	const recording_scan_ops *ops;
+	int rc;                        /* first callback error */
+} scan_pool;
+
+static void part_slots(scan_part *p)
+{
+	const swl_session *s = &p->k.c.session;
+	memset(p->slot_of, SWL_MAX_NODES, sizeof p->slot_of);
+	for (int i = 0; i < s->n_nodes; i++)
+		p->slot_of[s->nodes[i].id] = (unsigned char)i;
+	p->slot_n = s->n_nodes;
+}
+
+/* Grow *a (elements of elem bytes, capacity *cap) to hold at least need. */
+static int grow(void **a, size_t *cap, size_t need, size_t elem)
+{
+	if (need <= *cap)
+		return 0;
+	size_t nc = *cap ? *cap + *cap / 2 : 4096;
+	if (nc < need)
+		nc = need;
+	void *na = realloc(*a, nc * elem);
+	if (!na)
+		return SWL_ERR_MEM;
+	*a = na;
+	*cap = nc;
+	return 0;
+}
+
+/* Parse part p (context already set up) into its per-node arrays. */
+static void part_parse(scan_part *p)
+{
+	chunk *k = &p->k;
+	recording_part *r = &p->pub;
+	r->n = 0;
+	memset(r->node_n, 0, sizeof r->node_n);
+	if (!p->buf && !(p->buf = malloc(BUF_SIZE))) {
+		k->rc = SWL_ERR_MEM;
+		return;
+	}
+	k->src.buf = p->buf;
+	k->src.cap = BUF_SIZE;
+	part_slots(p);
+	swl_sample s;
+	double q[4];
+	int rc;
+	while ((rc = next_line(&k->c, &k->src, &s, q)) == 1) {
+		if (k->c.session.n_nodes != p->slot_n)
+			part_slots(p); /* a "# node" line added a node */
+		unsigned sl = p->slot_of[s.node];
+		if (grow((void **)&p->slot, &p->cap_rows, r->n + 1, 1) < 0 ||
+		    grow((void **)&p->node_s[sl], &p->cap_node[sl], r->node_n[sl] + 1, sizeof s) < 0) {
+			rc = SWL_ERR_MEM;
+			break;
+		}
+		p->slot[r->n++] = (unsigned char)sl;
+		p->node_s[sl][r->node_n[sl]++] = s;
+	}
+	k->rc = rc;
+	k->src.buf = NULL;
+	r->slot = p->slot;
+	for (int i = 0; i <= SWL_MAX_NODES; i++)
+		r->node_s[i] = p->node_s[i];
+}
+
+static void part_free(scan_part *p)
+{
+	ctx_free_lists(&p->k.c);
+	free(p->buf);
+	free(p->slot);
+	for (int i = 0; i <= SWL_MAX_NODES; i++)
+		free(p->node_s[i]);
+}
+
+static void *scan_worker(void *arg)
+{
+	scan_pool *pl = arg;
+	const recording_scan_ops *o = pl->ops;
+	for (;;) {
+		pthread_mutex_lock(&pl->lock);
+		int i = pl->rc == 0 && pl->next < pl->n_task ? pl->next++ : -1;
+		pthread_mutex_unlock(&pl->lock);
+		if (i < 0)
+			return NULL;
+		scan_task *t = &pl->task[i];
+		int rc = 0;
+		switch (t->kind) {
+		case TASK_DONE: rc = o->done(o->ctx, &t->b->pub); break;
+		case TASK_NODE: rc = o->node(o->ctx, &t->b->pub, t->idx); break;
+		case TASK_PARSE: part_parse(&t->b->parts[t->idx]); break;
+		default: rc = o->part(o->ctx, &t->b->pub, t->idx); break;
+		}
+		if (rc < 0) {
+			pthread_mutex_lock(&pl->lock);
+			if (pl->rc == 0)
+				pl->rc = rc;
+			pthread_mutex_unlock(&pl->lock);
+		}
+	}
+}
+
+/* Run the pool's tasks on nthreads threads (this one included). */
+static int pool_run(scan_pool *pl, int nthreads)
+{
+	pthread_t th[16];
+	int m = 0;
+	pl->next = 0;
+	for (int i = 1; i < nthreads && i < pl->n_task; i++)
+		if (pthread_create(&th[m], NULL, scan_worker, pl) == 0)
+			m++;
+	scan_worker(pl);
+	for (int i = 0; i < m; i++)
+		pthread_join(th[i], NULL);
+	return pl->rc;
+}
+
+/* First line start at or after pos, or limit if none: a small read first
+ * (lines are short), then blocks. */
+static off_t line_start_after(int fd, off_t pos, off_t limit)
+{
+	char b[4096];
+	size_t want = 256;
+	while (pos < limit) {
+		if ((off_t)want > limit - pos)
+			want = (size_t)(limit - pos);
+		ssize_t n = pread(fd, b, want, pos);
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n <= 0)
+			return limit;
+		char *nl = memchr(b, '\n', (size_t)n);
+		if (nl)
+			return pos + (nl - b) + 1;
+		pos += n;
+		want = sizeof b;
+	}
+	return limit;
+}
+
+typedef struct scan_state {
+	recording_reader *r;
+	recording *rec;
+	parse_ctx state;        /* session and columns at the end of the last merged block */
+	long line_base;
+} scan_state;
+
+/* Cut [from, end) into parts of block b, set up with the current state. */
+static void block_setup(scan_state *st, scan_block *b, long index, off_t from, off_t end, int nparts)
+{
+	b->pub.index = index;
+	b->pub.ring = (int)(index % RECORDING_SCAN_RING);
+	b->pub.parts = b->pubs;
+	int n = 0;
+	off_t at = from;
+	for (int j = 0; j < nparts && at < end; j++) {
+		off_t to = j + 1 == nparts ? end
+			   : line_start_after(st->r->src.fd, from + (end - from) / nparts * (j + 1) - 1, end);
+		if (to <= at)
+			continue;
+		scan_part *p = &b->parts[n++];
+		ctx_free_lists(&p->k.c);
+		chunk_setup(&p->k, &st->state, st->r->src.fd, at, to, -1);
+		p->from = at;
+		p->to = to;
+		at = to;
+	}
+	b->pub.n_parts = n;
+}
+
+/* After block b was parsed: reparse parts that saw a stale session, then
+ * merge counts, line numbers, events and the session, in order. */
+static int block_merge(scan_state *st, scan_block *b, char *err, size_t errlen)
+{
+	int changed = 0;
+	const char *name = st->r->name;
+	for (int j = 0; j < b->pub.n_parts; j++) {
+		scan_part *p = &b->parts[j];
+		if (changed) {
+			ctx_free_lists(&p->k.c);
+			chunk_setup(&p->k, &st->state, st->r->src.fd, p->from, p->to, st->line_base);
+			part_parse(p);
+		}
+		if (p->k.rc < 0) {
+			if (p->k.rc == SWL_ERR_IO)
+				set_err(err, errlen, "%s: read error: %s", name, strerror(p->k.src.err));
+			else
+				set_err(err, errlen, "%s: out of memory", name);
+			return p->k.rc;
+		}
+		changed |= p->k.c.session_changed;
+		stats_merge(&st->rec->stats, &p->k, st->line_base, name);
+		st->line_base += p->k.c.lineno;
+		st->rec->n_samples += p->pub.n;
+		if (events_append(st->rec, p->k.c.ev, p->k.c.n_ev) < 0) {
+			set_err(err, errlen, "%s: out of memory", name);
+			return SWL_ERR_MEM;
+		}
+		ctx_free_lists(&p->k.c);
+		st->state.session = p->k.c.session;
+		memcpy(st->state.declared, p->k.c.declared, sizeof st->state.declared);
+		memcpy(st->state.sat_acc, p->k.c.sat_acc, sizeof st->state.sat_acc);
+		memcpy(st->state.sat_gyro, p->k.c.sat_gyro, sizeof st->state.sat_gyro);
+		b->pubs[j] = p->pub;
+	}
+	b->session = st->state.session;
+	b->pub.session = &b->session;
+	return 0;
+}
+
+int recording_scan(const char *path, int nthreads, const recording_scan_ops *ops,
+		   recording **out, char *err, size_t errlen)
+{
+	recording_reader *r;
+	*out = NULL;
+	if (err && errlen)
+		err[0] = '\0';
+	if (nthreads < 1)
+		nthreads = 1;
+	if (nthreads > 16)
+		nthreads = 16;
+	/* Only a regular file can be cut into blocks; anything else (a pipe)
+	 * must not lose its header to a look here. */
+	struct stat sb;
+	if (!path || stat(path, &sb) != 0 || !S_ISREG(sb.st_mode))
+		return 1;
+	int rc = recording_open(path, 0, &r, err, errlen);
+	if (rc < 0)
+		return rc;
+	if (fstat(r->src.fd, &sb) != 0 || !S_ISREG(sb.st_mode) ||
+	    (ops->begin && (rc = ops->begin(ops->ctx, &r->c.session)) != 0)) {
+		recording_close(r);
+		return rc < 0 ? rc : 1;
+	}
+	scan_state st = {.r = r, .state = r->c, .line_base = r->c.lineno};
+	scan_block *ring = calloc(RECORDING_SCAN_RING, sizeof *ring);
+	st.rec = calloc(1, sizeof *st.rec);
+	scan_pool *pl = calloc(1, sizeof *pl);
+	if (!ring || !st.rec || !pl) {
+		free(ring);
+		free(st.rec);
+		free(pl);
+		recording_close(r);
+		set_err(err, errlen, "%s: out of memory", path);
+		return SWL_ERR_MEM;
+	}
+	pthread_mutex_init(&pl->lock, NULL);
+	pl->ops = ops;
+	st.rec->stats = r->c.st;
+	rc = events_append(st.rec, r->c.ev, r->c.n_ev);
+	if (rc < 0)
+		set_err(err, errlen, "%s: out of memory", path);
+	off_t pos = (off_t)(r->src.consumed - (long long)(r->src.end - r->src.start));
+	off_t size = sb.st_size > pos ? sb.st_size : pos;
+	int nparts = 2 * nthreads < RECORDING_SCAN_MAX_PARTS ? 2 * nthreads : RECORDING_SCAN_MAX_PARTS;
+	long parsed = 0, set_up = 0; /* blocks merged; blocks cut */
+	if (rc == 0 && pos < size) {
+		off_t end = size - pos > (off_t)SCAN_BLOCK ? line_start_after(r->src.fd, pos + SCAN_BLOCK - 1, size) : size;
+		block_setup(&st, &ring[0], 0, pos, end, nparts);
+		pos = end;
+		set_up = 1;
+	}
+	/* Phase p: done(p-3), node(p-1), parse(p), part(p-2), then a barrier. */
+	for (long p = 0; rc == 0; p++) {
+		pl->n_task = 0;
+		scan_block *b;
+		if (ops->done && p >= 3 && p - 3 < parsed) {
+			b = &ring[(p - 3) % RECORDING_SCAN_RING];
+			pl->task[pl->n_task++] = (scan_task){TASK_DONE, 0, b};
+		}
+		if (ops->node && p >= 1 && p - 1 < parsed) {
+			b = &ring[(p - 1) % RECORDING_SCAN_RING];
+			for (int s = 0; s < SWL_MAX_NODES; s++) {
+				size_t n = 0;
+				for (int j = 0; j < b->pub.n_parts; j++)
+					n += b->pubs[j].node_n[s];
+				if (n)
+					pl->task[pl->n_task++] = (scan_task){TASK_NODE, s, b};
+			}
+		}
+		int parsing = p < set_up;
+		if (parsing) {
+			b = &ring[p % RECORDING_SCAN_RING];
+			for (int j = 0; j < b->pub.n_parts; j++)
+				pl->task[pl->n_task++] = (scan_task){TASK_PARSE, j, b};
+		}
+		if (ops->part && p >= 2 && p - 2 < parsed) {
+			b = &ring[(p - 2) % RECORDING_SCAN_RING];
+			for (int j = 0; j < b->pub.n_parts; j++)
+				pl->task[pl->n_task++] = (scan_task){TASK_PART, j, b};
+		}
+		if (!parsing && p - 3 >= parsed)
+			break;
+		rc = pool_run(pl, nthreads);
+		if (rc < 0 || !parsing)
+			continue;
+		rc = block_merge(&st, &ring[p % RECORDING_SCAN_RING], err, errlen);
+		if (rc == 0 && ops->parsed)
+			rc = ops->parsed(ops->ctx, &ring[p % RECORDING_SCAN_RING].pub);
+		if (rc < 0)
+			break;
+		parsed = p + 1;
+		if (pos < size) {
+			off_t end = size - pos > (off_t)SCAN_BLOCK ? line_start_after(r->src.fd, pos + SCAN_BLOCK - 1, size) : size;
+			block_setup(&st, &ring[(p + 1) % RECORDING_SCAN_RING], p + 1, pos, end, nparts);
+			pos = end;
+			set_up = p + 2;
+		}
+	}
+	for (int i = 0; i < RECORDING_SCAN_RING; i++)
+		for (int j = 0; j < RECORDING_SCAN_MAX_PARTS; j++)
+			part_free(&ring[i].parts[j]);
+	free(ring);
+	pthread_mutex_destroy(&pl->lock);
+	free(pl);
+	if (rc < 0) {
+		recording_free(st.rec);
+		recording_close(r);
+		return rc;
+	}
+	st.rec->session = st.state.session;
+	recording_close(r);
+	*out = st.rec;
+	return 0;
+}
+
 /* ---- truth files --------------------------------------------------------- */
 
 int truth_load(const char *path, truth **out, char *err, size_t errlen)

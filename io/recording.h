@@ -142,6 +142,72 @@ int recording_load(const char *path, recording **out, char *err, size_t errlen);
 int recording_load_threads(const char *path, int nthreads, recording **out, char *err, size_t errlen);
 void recording_free(recording *rec);
 
+/* ---- whole file in parallel blocks, constant memory -------------------- */
+
+/* recording_scan() reads a regular file in blocks of about 16 MiB, each
+ * cut at newlines into parts parsed by worker threads, and hands every
+ * block to the caller's callbacks in a software pipeline: while block b is
+ * parsed, the caller's node() calls work on block b-1, its part() calls on
+ * block b-2 and its done() on block b-3, all in the same pool of threads.
+ * Memory stays constant (RECORDING_SCAN_RING blocks live at once); the
+ * samples, stats, events and line numbers are exactly those of
+ * recording_load(). */
+#define RECORDING_SCAN_RING 4        /* blocks alive at once */
+#define RECORDING_SCAN_MAX_PARTS 8   /* parts of one block */
+
+/* One part of a block: its data lines in file order, split by node. */
+typedef struct recording_part {
+	size_t n;                  /* samples (data lines accepted) */
+	const unsigned char *slot; /* n: the session index of each row's node,
+	                            * SWL_MAX_NODES for a node outside the session */
+	const swl_sample *node_s[SWL_MAX_NODES + 1]; /* rows of each slot, in order */
+	size_t node_n[SWL_MAX_NODES + 1];
+} recording_part;
+
+typedef struct recording_block {
+	long index;                /* 0, 1, ... in file order */
+	int ring;                  /* index % RECORDING_SCAN_RING: for the caller's
+	                            * per-block storage */
+	int n_parts;
+	const recording_part *parts;
+	const swl_session *session; /* as of the end of this block */
+} recording_block;
+
+/* The caller's work, called from worker threads (the calling thread is one
+ * of them). Each returns 0, or a negative SWL_ERR_* that stops the scan
+ * (the callback keeps its own message).
+ *   begin(ctx, session): once, after the header, in the calling thread;
+ *       return 1 to decline (recording_scan then returns 1 and reads no data).
+ *   parsed(ctx, b): block b is parsed, in the calling thread while no
+ *       worker runs, before any node() of b (b->session may have gained
+ *       nodes). NULL: none.
+ *   node(ctx, b, slot): the samples of node slot in all parts of b; called
+ *       for every slot < SWL_MAX_NODES with samples in b, after node() of
+ *       the same slot for block b-1 has returned; calls for different slots
+ *       run in parallel. NULL: none.
+ *   part(ctx, b, i): part i of b, after every node() of b; parts in
+ *       parallel. NULL: none.
+ *   done(ctx, b): block b, in order, after every part() of b (the block's
+ *       storage is reused after it returns). NULL: none. */
+typedef struct recording_scan_ops {
+	void *ctx;
+	int (*begin)(void *ctx, const swl_session *s);
+	int (*parsed)(void *ctx, const recording_block *b);
+	int (*node)(void *ctx, const recording_block *b, int slot);
+	int (*part)(void *ctx, const recording_block *b, int i);
+	int (*done)(void *ctx, const recording_block *b);
+} recording_scan_ops;
+
+/* Scan path with nthreads workers (1..16). Returns 0 and *out (free with
+ * recording_free; samples NULL, n_samples the count, session as of the end
+ * of the file, events and stats as recording_load's); 1 if the file is not
+ * a regular file or begin() declined (nothing read past the header, *out
+ * NULL: use recording_load; a path that is not a regular file is not even
+ * opened, so a pipe keeps its header); a negative SWL_ERR_* with err set for a file
+ * error ("" when a callback failed). Blocks on reads and on the callbacks. */
+int recording_scan(const char *path, int nthreads, const recording_scan_ops *ops,
+		   recording **out, char *err, size_t errlen);
+
 typedef struct truth {
 	double *t;                /* n rows */
 	int *node;

@@ -266,6 +266,29 @@ typedef struct fmt_job {
 #define ROW_MAX 80
 #define ANG_MAX 12
 
+/* "t_s,node,qw,qx,qy,qz" of one row (q NULL: not yet fused, nan), without
+ * the newline; at most ROW_MAX bytes. */
+static char *put_row(char *p, const swl_sample *s, const swl_quat *q)
+{
+	p = put_fixed(p, s->t, 6);
+	*p++ = ',';
+	p = put_uint(p, s->node);
+	if (q) {
+		double v[4] = {q->w, q->x, q->y, q->z};
+		if (v[0] < 0.0)
+			for (int i = 0; i < 4; i++)
+				v[i] = -v[i]; /* scalar part non-negative */
+		for (int i = 0; i < 4; i++) {
+			*p++ = ',';
+			p = put_fixed(p, v[i], 7);
+		}
+	} else {
+		memcpy(p, ",nan,nan,nan,nan", 16);
+		p += 16;
+	}
+	return p;
+}
+
 static void *format_rows(void *arg)
 {
 	fmt_job *f = arg;
@@ -277,24 +300,7 @@ static void *format_rows(void *arg)
 	}
 	char *p = f->buf;
 	for (size_t r = f->from; r < f->to; r++) {
-		const swl_sample *s = &f->rec->samples[r];
-		p = put_fixed(p, s->t, 6);
-		*p++ = ',';
-		p = put_uint(p, s->node);
-		if (f->valid[r]) {
-			const swl_quat *q = &f->q[r];
-			double v[4] = {q->w, q->x, q->y, q->z};
-			if (v[0] < 0.0)
-				for (int i = 0; i < 4; i++)
-					v[i] = -v[i]; /* scalar part non-negative */
-			for (int i = 0; i < 4; i++) {
-				*p++ = ',';
-				p = put_fixed(p, v[i], 7);
-			}
-		} else {
-			memcpy(p, ",nan,nan,nan,nan", 16);
-			p += 16;
-		}
+		p = put_row(p, &f->rec->samples[r], f->valid[r] ? &f->q[r] : NULL);
 		for (int a = 0; a < f->n_ang; a++) {
 			*p++ = ',';
 			p = put_fixed(p, f->ang[r * (size_t)f->n_ang + a], 3);
@@ -304,6 +310,201 @@ static void *format_rows(void *arg)
 	f->len = (size_t)(p - f->buf);
 	f->rc = 0;
 	return NULL;
+}
+
+/* ---- the streamed path: recording_scan's pipeline ----------------------- */
+
+/* Per part of a block in the ring: the fused orientation of each node's
+ * rows and the formatted text. */
+typedef struct stream_part {
+	swl_quat *q[SWL_MAX_NODES];
+	unsigned char *valid[SWL_MAX_NODES];
+	size_t cap[SWL_MAX_NODES];
+	char *buf;
+	size_t len, buf_cap;
+} stream_part;
+
+typedef struct fuse_stream {
+	const char *path, *out_path;
+	FILE *out;
+	int no_mag;
+	swl_fusion *f[SWL_MAX_NODES];
+	int started[SWL_MAX_NODES];
+	stream_part part[RECORDING_SCAN_RING][RECORDING_SCAN_MAX_PARTS];
+	char msg[RECORDING_MSG_LEN + 64]; /* a callback's error for people */
+} fuse_stream;
+
+static int stream_begin(void *ctx, const swl_session *s)
+{
+	fuse_stream *fs = ctx;
+	if (!(s->rate_hz > 0.0))
+		return 1; /* the rate comes from the data: the whole-file path */
+	fs->out = fs->out_path ? fopen(fs->out_path, "w") : stdout;
+	if (!fs->out) {
+		snprintf(fs->msg, sizeof fs->msg, "%s: %s", fs->out_path, strerror(errno));
+		return SWL_ERR_IO;
+	}
+	fputs("t_s,node,qw,qx,qy,qz\n", fs->out);
+	return 0;
+}
+
+/* Fuse one node's rows of a block, part after part, with its filter. */
+static int stream_node(void *ctx, const recording_block *b, int slot)
+{
+	fuse_stream *fs = ctx;
+	if (!fs->f[slot]) {
+		const swl_node_info *ni = &b->session->nodes[slot];
+		swl_fusion_params p;
+		swl_fusion_params_default(&p);
+		p.use_mag = !fs->no_mag && ni->has_mag;
+		int rc = swl_fusion_new(&p, b->session->rate_hz, ni->gyro_range_dps, &fs->f[slot]);
+		if (rc < 0) {
+			snprintf(fs->msg, sizeof fs->msg, "%s: node %d: %s", fs->path, ni->id, swl_strerror(rc));
+			return rc;
+		}
+	}
+	swl_fusion *f = fs->f[slot];
+	int started = fs->started[slot];
+	for (int i = 0; i < b->n_parts; i++) {
+		const recording_part *rp = &b->parts[i];
+		stream_part *sp = &fs->part[b->ring][i];
+		size_t n = rp->node_n[slot];
+		if (n > sp->cap[slot]) {
+			size_t nc = n + n / 4;
+			swl_quat *nq = realloc(sp->q[slot], nc * sizeof *nq);
+			if (nq)
+				sp->q[slot] = nq;
+			unsigned char *nv = realloc(sp->valid[slot], nc);
+			if (nv)
+				sp->valid[slot] = nv;
+			if (!nq || !nv) {
+				snprintf(fs->msg, sizeof fs->msg, "%s: out of memory", fs->path);
+				return SWL_ERR_MEM;
+			}
+			sp->cap[slot] = nc;
+		}
+		const swl_sample *s = rp->node_s[slot];
+		swl_quat *q = sp->q[slot];
+		unsigned char *v = sp->valid[slot];
+		for (size_t k = 0; k < n; k++) {
+			if (swl_fusion_update(f, &s[k]))
+				started = 1;
+			q[k] = swl_fusion_get_quat(f);
+			v[k] = (unsigned char)started;
+		}
+	}
+	fs->started[slot] = started;
+	return 0;
+}
+
+/* Format the rows of one part in input order. */
+static int stream_part_fmt(void *ctx, const recording_block *b, int i)
+{
+	fuse_stream *fs = ctx;
+	const recording_part *rp = &b->parts[i];
+	stream_part *sp = &fs->part[b->ring][i];
+	size_t need = rp->n * (ROW_MAX + 1) + 1;
+	if (need > sp->buf_cap) {
+		char *nb = realloc(sp->buf, need + need / 4);
+		if (!nb) {
+			snprintf(fs->msg, sizeof fs->msg, "%s: out of memory", fs->path);
+			return SWL_ERR_MEM;
+		}
+		sp->buf = nb;
+		sp->buf_cap = need + need / 4;
+	}
+	size_t cur[SWL_MAX_NODES + 1] = {0};
+	char *p = sp->buf;
+	for (size_t r = 0; r < rp->n; r++) {
+		unsigned sl = rp->slot[r];
+		size_t k = cur[sl]++;
+		p = put_row(p, &rp->node_s[sl][k], sl < SWL_MAX_NODES && sp->valid[sl][k] ? &sp->q[sl][k] : NULL);
+		*p++ = '\n';
+	}
+	sp->len = (size_t)(p - sp->buf);
+	return 0;
+}
+
+/* Write a block's text, in order. */
+static int stream_done(void *ctx, const recording_block *b)
+{
+	fuse_stream *fs = ctx;
+	for (int i = 0; i < b->n_parts; i++) {
+		stream_part *sp = &fs->part[b->ring][i];
+		if (fwrite(sp->buf, 1, sp->len, fs->out) != sp->len) {
+			snprintf(fs->msg, sizeof fs->msg, "%s: %s", fs->out_path ? fs->out_path : "stdout",
+				 strerror(errno));
+			return SWL_ERR_IO;
+		}
+	}
+	return 0;
+}
+
+/* The default causal fuse of a regular file with a rate in its header,
+ * streamed. Returns the exit status, or -1 if the file needs the
+ * whole-file path (not a regular file, no rate_hz). */
+static int fuse_streamed(const char *path, const char *out_path, int no_mag, int threads, int timing)
+{
+	double t0 = now_s();
+	fuse_stream *fs = calloc(1, sizeof *fs);
+	if (!fs) {
+		fprintf(stderr, "swinglab fuse: %s: out of memory\n", path);
+		return 1;
+	}
+	fs->path = path;
+	fs->out_path = out_path;
+	fs->no_mag = no_mag;
+	recording_scan_ops ops = {.ctx = fs, .begin = stream_begin, .node = stream_node,
+				  .part = stream_part_fmt, .done = stream_done};
+	char err[RECORDING_MSG_LEN];
+	recording *rec = NULL;
+	int rc = recording_scan(path, threads, &ops, &rec, err, sizeof err);
+	int ret = 1;
+	if (rc == 1) {
+		ret = -1;
+	} else if (rc < 0) {
+		fprintf(stderr, "swinglab fuse: %s\n", err[0] ? err : fs->msg);
+	} else {
+		long missing = 0, saturated = 0;
+		for (int k = 0; k < SWL_MAX_NODES; k++)
+			if (fs->f[k]) {
+				missing += swl_fusion_get_stats(fs->f[k])->missing;
+				saturated += swl_fusion_get_stats(fs->f[k])->gyro_saturated;
+			}
+		if (rec->stats.bad_lines > 0)
+			fprintf(stderr, "swinglab fuse: %ld bad line%s skipped; first: %s\n", rec->stats.bad_lines,
+				rec->stats.bad_lines == 1 ? "" : "s", rec->stats.first_bad_msg);
+		if (fflush(fs->out) != 0 || ferror(fs->out)) {
+			fprintf(stderr, "swinglab fuse: %s: %s\n", out_path ? out_path : "stdout", strerror(errno));
+		} else {
+			if (missing > 0 || saturated > 0)
+				fprintf(stderr, "swinglab fuse: %s: %ld sample%s with missing acc/gyro not fed; "
+					"%ld with a saturated gyroscope axis bridged\n", path, missing,
+					missing == 1 ? "" : "s", saturated);
+			if (timing)
+				fprintf(stderr, "swinglab fuse: %zu samples: read, fuse, format and write "
+					"pipelined in %.3f s\n", rec->n_samples, now_s() - t0);
+			ret = 0;
+		}
+	}
+	if (fs->out && fs->out != stdout && fclose(fs->out) != 0 && ret == 0) {
+		fprintf(stderr, "swinglab fuse: %s: %s\n", out_path, strerror(errno));
+		ret = 1;
+	}
+	for (int k = 0; k < SWL_MAX_NODES; k++)
+		swl_fusion_free(fs->f[k]);
+	for (int r = 0; r < RECORDING_SCAN_RING; r++)
+		for (int i = 0; i < RECORDING_SCAN_MAX_PARTS; i++) {
+			stream_part *sp = &fs->part[r][i];
+			for (int k = 0; k < SWL_MAX_NODES; k++) {
+				free(sp->q[k]);
+				free(sp->valid[k]);
+			}
+			free(sp->buf);
+		}
+	free(fs);
+	recording_free(rec);
+	return ret;
 }
 
 int cmd_fuse(int argc, char **argv)
@@ -357,6 +558,11 @@ int cmd_fuse(int argc, char **argv)
 		return opts_usage_error("fuse", "--joints needs the magnetometer heading to put the "
 				       "segments in one frame; drop --no-mag");
 	const char *path = argv[optind];
+	if (!smooth && !joints) {
+		int r = fuse_streamed(path, out_path, no_mag, (int)threads, timing);
+		if (r >= 0)
+			return r;
+	}
 	char err[RECORDING_MSG_LEN];
 	recording *rec;
 	if (recording_load_threads(path, (int)threads, &rec, err, sizeof err) < 0) {
