@@ -1055,6 +1055,36 @@ const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f)
 
 /* ---- offline forward-backward ------------------------------------------- */
 
+/* What a pass has learnt about the sensor by its end. */
+typedef struct learnt {
+	double bias[3];
+	double hi_a[10], hi_g[4], hi_b[3], hi_h, hi_mm, hi_wsum;
+} learnt;
+
+static void learnt_save(const swl_fusion *f, learnt *l)
+{
+	memcpy(l->bias, f->bias, sizeof l->bias);
+	memcpy(l->hi_a, f->hi_a, sizeof l->hi_a);
+	memcpy(l->hi_g, f->hi_g, sizeof l->hi_g);
+	memcpy(l->hi_b, f->hi_b, sizeof l->hi_b);
+	l->hi_h = f->hi_h;
+	l->hi_mm = f->hi_mm;
+	l->hi_wsum = f->hi_wsum;
+}
+
+/* Start a reset filter from l; backward: the pass sees the rate negated. */
+static void learnt_load(swl_fusion *f, const learnt *l, int backward)
+{
+	for (int i = 0; i < 3; i++)
+		f->bias[i] = backward ? -l->bias[i] : l->bias[i];
+	memcpy(f->hi_a, l->hi_a, sizeof l->hi_a);
+	memcpy(f->hi_g, l->hi_g, sizeof l->hi_g);
+	memcpy(f->hi_b, l->hi_b, sizeof l->hi_b);
+	f->hi_h = l->hi_h;
+	f->hi_mm = l->hi_mm;
+	f->hi_wsum = l->hi_wsum;
+}
+
 /* Run one pass; w[i] gets the pass' confidence at sample i (0..1), from
  * the time since its start and since its last saturation gap. */
 static int run_pass(swl_fusion *f, const swl_sample *s, size_t n, int backward,
@@ -1115,11 +1145,19 @@ int swl_fusion_smooth(const swl_fusion_params *p, double rate_hz, double gyro_ra
 		swl_fusion_free(f);
 		return SWL_ERR_MEM;
 	}
+	/* A first forward pass learns what the start cannot know (gyroscope
+	 * bias, magnetometer offset); both passes below start from them. */
+	run_pass(f, s, n, 0, out, wf);
+	learnt l;
+	learnt_save(f, &l);
+	swl_fusion_reset(f);
+	learnt_load(f, &l, 0);
 	run_pass(f, s, n, 0, out, wf);
 	int used_mag = f->used_mag;
 	if (st)
 		*st = f->stats;
 	swl_fusion_reset(f);
+	learnt_load(f, &l, 1);
 	run_pass(f, s, n, 1, qb, wb);
 	if (!used_mag || !f->used_mag) {
 		/* 6D: align the backward heading with one constant offset. */
