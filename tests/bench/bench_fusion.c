@@ -634,7 +634,7 @@ static void golf_tables(const char *dir)
 	printf("\n### Synthesized recordings (recordings/): orientation RMSE vs truth, deg, every node\n\n");
 	printf("Causal filter, 9D where the nodes have magnetometers (6D otherwise: one constant heading\n"
 	       "offset removed). `sat` = samples with a clipped gyroscope axis (bridged).\n\n");
-	printf("| recording | node: RMSE causal / offline forward-backward (sat) | worst node | joints (RMSE deg: flexion / adduction / rotation, causal) |\n|---|---|---|---|\n");
+	printf("| recording | node: RMSE causal / offline forward-backward (sat) | worst node (causal / offline) | joints (RMSE deg: flexion / adduction / rotation, causal; offline) |\n|---|---|---|---|\n");
 	for (size_t r = 0; r < sizeof names / sizeof names[0]; r++) {
 		char p1[1200], p2[1200], err[512];
 		snprintf(p1, sizeof p1, "%s/%s.swrec", dir, names[r]);
@@ -649,13 +649,13 @@ static void golf_tables(const char *dir)
 		}
 		node_data nd[SWL_MAX_NODES];
 		int nn = split_nodes(rec, tr, nd);
-		swl_quat *q_est[SWL_MAX_NODES];
-		double worst = 0;
+		swl_quat *q_est[SWL_MAX_NODES], *q_sm[SWL_MAX_NODES];
+		double worst = 0, worst_sm = 0;
 		printf("| %s |", names[r]);
 		for (int k = 0; k < nn; k++) {
 			int mag = nd[k].info.has_mag;
 			q_est[k] = malloc(nd[k].n * sizeof(swl_quat));
-			swl_quat *sm = malloc(nd[k].n * sizeof(swl_quat));
+			swl_quat *sm = q_sm[k] = malloc(nd[k].n * sizeof(swl_quat));
 			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 0, q_est[k]);
 			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 1, sm);
 			double e = rms_angle(q_est[k], nd[k].truth, nd[k].n, !mag);
@@ -667,13 +667,14 @@ static void golf_tables(const char *dir)
 				sat += (nd[k].s[i].flags & SWL_FLAG_GYRO_SAT_ANY) != 0;
 			if (e > worst)
 				worst = e;
+			if (es > worst_sm)
+				worst_sm = es;
 			printf(" %s %.2f / %.2f", swl_placement_name(nd[k].info.placement), e, es);
 			if (sat)
 				printf(" (%ld)", sat);
 			printf(";");
-			free(sm);
 		}
-		printf(" | %.2f |", worst);
+		printf(" | %.2f / %.2f |", worst, worst_sm);
 		size_t calib_n = (size_t)(0.3 * rec->session.rate_hz);
 		for (int kind = 0; kind < SWL_JOINT_KIND_COUNT; kind++)
 			for (int lead = 1; lead >= 0; lead--) {
@@ -690,12 +691,16 @@ static void golf_tables(const char *dir)
 					continue;
 				jstat js = joint_compare(kind, lead, rec->session.handedness, q_est[pi], q_est[di],
 							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n);
-				printf(" %s %s %.2f / %.2f / %.2f;", lead ? "lead" : "trail", swl_joint_name(kind),
-				       js.rmse[0], js.rmse[1], js.rmse[2]);
+				jstat jo = joint_compare(kind, lead, rec->session.handedness, q_sm[pi], q_sm[di],
+							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n);
+				printf(" %s %s %.2f / %.2f / %.2f (offline %.2f / %.2f / %.2f);", lead ? "lead" : "trail",
+				       swl_joint_name(kind), js.rmse[0], js.rmse[1], js.rmse[2], jo.rmse[0], jo.rmse[1],
+				       jo.rmse[2]);
 			}
 		printf(" |\n");
 		for (int k = 0; k < nn; k++) {
 			free(q_est[k]);
+			free(q_sm[k]);
 			free(nd[k].s);
 			free(nd[k].truth);
 		}
