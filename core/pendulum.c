@@ -12,23 +12,31 @@
 #include "core/pendulum.h"
 
 #define DEG (M_PI / 180.0)
-#define N_ROOTS 7
 #define N_STATE 4
 #define N_WORK 4
+/* Step-size hysteresis of the pendulum's solver unless the options set one
+ * (swl_ode_opts.eta_fixed): with CVODE's 1.5 the Adams method sits at one
+ * step size and order for ~40 steps of phase 1; 1.1 lets it grow. */
+#define ETA_FIXED 1.1
 
-/* Root functions, in this order. */
+/* Root functions, in this order. Every root function falls through zero at
+ * its event, and each phase asks only for those it can meet: CVODE's root
+ * search costs per function and step. */
 enum {
-	ROOT_HOLD = 0,    /* phase 1: Q2hold - target (falling) */
-	ROOT_ANGLE = 1,   /* phase 1: th1 - release angle (rising) */
-	ROOT_ONSET = 2,   /* phase 2: th1 - onset angle (rising) */
-	ROOT_OFFSET = 3,  /* phase 2: th1 - offset angle (rising) */
-	ROOT_IMPACT = 4,  /* vertical shaft (rising) or d v_x/dt (falling) */
-	ROOT_REVERSE = 5, /* th1' (falling): the arm stops and swings back */
-	ROOT_MARK = 6,    /* th1 - next mark angle (rising): state snapshots */
+	ROOT_SWITCH = 0,  /* phase 1: the release: min(Q2hold - target, release angle - th1);
+			   * phase 2: the pending torque switch: onset (or offset) angle - th1 */
+	ROOT_IMPACT = 1,  /* vertical shaft th1 + th2 - 270 deg (rising), or d v_x/dt (falling) */
+	ROOT_REVERSE = 2, /* th1' (falling): the arm stops and swings back */
+	ROOT_MARK = 3,    /* th1 - next mark angle (rising): state snapshots (marks solver only) */
+	N_ROOTS_RUN = 3,  /* roots of the plain runs' solver */
+	N_ROOTS_MARKS = 4,/* roots of the snapshot-taking runs' solver */
 };
 
 struct swl_pend {
-	swl_ode *ode;
+	swl_ode_opts opts;  /* as created (swl_pend_clone) */
+	swl_ode *ode;       /* the solver of the run in progress: one of */
+	swl_ode *ode_run;   /* N_ROOTS_RUN roots (swl_pend_run, swl_pend_run_from) */
+	swl_ode *ode_marks; /* N_ROOTS_MARKS roots (swl_pend_run_marks) */
 	int n;            /* 4 or 8 states */
 	int with_energy;
 	/* the run in progress */
@@ -43,9 +51,9 @@ struct swl_pend {
 	/* sin and cos of the last th2 seen (constant through phase 1) */
 	double trig_th2, trig_s2, trig_c2;
 	int phase;        /* 1 or 2 */
-	int hold_root;    /* ROOT_HOLD active in phase 1 */
+	int hold_root;    /* phase 1: release at Q2hold = hold_target */
 	double hold_target;
-	int angle_root;   /* ROOT_ANGLE active in phase 1 */
+	int angle_root;   /* phase 1: release at th1 = th1r */
 	double th1r;
 	int onset_pending, offset_pending, torque_on;
 	double th_on, th_off;
@@ -312,16 +320,25 @@ static int roots(double t, const double *y, double *g, void *user)
 	int maxspeed = pd->c->criterion != SWL_PEND_IMPACT_VERTICAL;
 	if ((p1 && pd->hold_root) || maxspeed)
 		dynamics(pd, t, y, &d); /* only the roots that need accelerations pay for them */
-	g[ROOT_HOLD] = p1 && pd->hold_root ? d.q2hold - pd->hold_target : 1.0;
-	g[ROOT_ANGLE] = p1 && pd->angle_root ? y[0] - pd->th1r : -1.0;
-	g[ROOT_ONSET] = !p1 && pd->onset_pending ? y[0] - pd->th_on : -1.0;
-	g[ROOT_OFFSET] = !p1 && pd->torque_on && pd->offset_pending ? y[0] - pd->th_off : -1.0;
+	double gs = 1.0;
+	if (p1) {
+		if (pd->hold_root)
+			gs = d.q2hold - pd->hold_target;
+		if (pd->angle_root)
+			gs = fmin(gs, pd->th1r - y[0]);
+	} else if (pd->onset_pending) {
+		gs = pd->th_on - y[0];
+	} else if (pd->torque_on && pd->offset_pending) {
+		gs = pd->th_off - y[0];
+	}
+	g[ROOT_SWITCH] = gs;
 	if (!maxspeed)
 		g[ROOT_IMPACT] = y[0] + y[1] - 1.5 * M_PI;
 	else
 		g[ROOT_IMPACT] = head_ax(&pd->c->p, y, &d);
 	g[ROOT_REVERSE] = y[2];
-	g[ROOT_MARK] = pd->mark_on ? y[0] - pd->mark_next : -1.0;
+	if (pd->ode == pd->ode_marks)
+		g[ROOT_MARK] = pd->mark_on ? y[0] - pd->mark_next : -1.0;
 	return 0;
 }
 
@@ -378,25 +395,46 @@ swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts)
 	pd->with_energy = with_energy ? 1 : 0;
 	pd->n = N_STATE + (pd->with_energy ? N_WORK : 0);
 	double y0[N_STATE + N_WORK] = {0};
-	pd->ode = swl_ode_new(pd->n, N_ROOTS, rhs, roots, pd, opts, 0.0, y0);
-	if (!pd->ode) {
-		free(pd);
+	swl_ode_opts o;
+	if (opts)
+		o = *opts;
+	else
+		swl_ode_opts_default(&o);
+	if (!(o.eta_fixed > 0))
+		o.eta_fixed = ETA_FIXED;
+	pd->opts = o;
+	pd->ode_run = swl_ode_new(pd->n, N_ROOTS_RUN, rhs, roots, pd, &o, 0.0, y0);
+	pd->ode_marks = swl_ode_new(pd->n, N_ROOTS_MARKS, rhs, roots, pd, &o, 0.0, y0);
+	if (!pd->ode_run || !pd->ode_marks) {
+		swl_pend_free(pd);
 		return NULL;
 	}
+	pd->ode = pd->ode_run;
 	return pd;
+}
+
+swl_pend *swl_pend_clone(const swl_pend *pd)
+{
+	return swl_pend_new(pd->with_energy, &pd->opts);
 }
 
 void swl_pend_free(swl_pend *pd)
 {
 	if (!pd)
 		return;
-	swl_ode_free(pd->ode);
+	swl_ode_free(pd->ode_run);
+	swl_ode_free(pd->ode_marks);
 	free(pd);
 }
 
 const char *swl_pend_error(const swl_pend *pd)
 {
 	return pd->err;
+}
+
+void swl_pend_set_error(swl_pend *pd, const char *msg)
+{
+	snprintf(pd->err, sizeof pd->err, "%s", msg ? msg : "");
 }
 
 static int solver_fail(swl_pend *pd)
@@ -556,7 +594,8 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 		y[0] = c->top_deg * DEG;
 		y[1] = -pd->alpha;
 	}
-	int dir[N_ROOTS] = {-1, +1, +1, +1, c->criterion == SWL_PEND_IMPACT_VERTICAL ? +1 : -1, -1, +1};
+	pd->ode = pd->mark_on ? pd->ode_marks : pd->ode_run;
+	int dir[N_ROOTS_MARKS] = {-1, c->criterion == SWL_PEND_IMPACT_VERTICAL ? +1 : -1, -1, +1};
 	if (swl_ode_set_root_direction(pd->ode, dir) < 0)
 		return solver_fail(pd);
 
@@ -606,7 +645,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 
 	int one_step = fn && dt == 0;
 	double tout = fn && dt > 0 ? dt : c->t_max;
-	int found[N_ROOTS], ended;
+	int found[N_ROOTS_MARKS] = {0}, ended;
 	for (;;) {
 		int r = swl_ode_advance(pd->ode, fmin(tout, c->t_max), one_step, &t, y, found);
 		if (r < 0)
@@ -630,7 +669,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 			continue;
 		}
 		/* r == 1: a root. Snapshots first: they see the state before any switch. */
-		if (found[ROOT_MARK] && pd->mark_on) {
+		if (pd->ode == pd->ode_marks && found[ROOT_MARK] && pd->mark_on) {
 			fill_sample(pd, t, y, &pd->marks[pd->mark_n++]);
 			pd->mark_next += pd->mark_step;
 			if (pd->mark_n >= pd->mark_max)
@@ -653,11 +692,14 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 				 y[0] / DEG, t);
 			return SWL_ERR_NOIMPACT;
 		}
-		if (pd->phase == 1 && (found[ROOT_HOLD] || found[ROOT_ANGLE])) {
+		if (pd->phase == 1 && found[ROOT_SWITCH]) {
 			dyn_out d;
 			dynamics(pd, t, y, &d);
 			res->hold_min = fmin(res->hold_min, d.q2hold);
-			if (found[ROOT_HOLD]) {
+			/* which of the two crossed: the one at (or below) zero; the hold limit on a tie */
+			double f_hold = pd->hold_root ? d.q2hold - pd->hold_target : INFINITY;
+			double f_angle = pd->angle_root ? pd->th1r - y[0] : INFINITY;
+			if (f_hold <= f_angle) {
 				res->release_cause = delayed ? SWL_PEND_RELEASE_HOLD_LIMIT : SWL_PEND_RELEASE_NATURAL;
 				res->release_residual = d.q2hold - pd->hold_target;
 			} else {
@@ -682,7 +724,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 				return rc;
 			continue;
 		}
-		if (pd->phase == 2 && found[ROOT_ONSET] && pd->onset_pending) {
+		if (pd->phase == 2 && found[ROOT_SWITCH] && pd->onset_pending) {
 			double axb = ax_now(pd, t, y);
 			torque_start(pd, y[0]);
 			res->onset_t = t;
@@ -691,7 +733,7 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 				return rc;
 			continue;
 		}
-		if (pd->phase == 2 && found[ROOT_OFFSET] && pd->torque_on && pd->offset_pending) {
+		if (pd->phase == 2 && found[ROOT_SWITCH] && pd->torque_on && pd->offset_pending) {
 			double axb = ax_now(pd, t, y);
 			pd->torque_on = 0;
 			pd->offset_pending = 0;

@@ -159,6 +159,8 @@ typedef struct swl_pend swl_pend;
  * Returns NULL on bad arguments or out of memory. */
 swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts);
 void swl_pend_free(swl_pend *pd);
+/* A new context with the same options as pd (e.g. one per thread). */
+swl_pend *swl_pend_clone(const swl_pend *pd);
 
 /* Simulate one downswing from the top (th1 = top_deg, th2 = -cock_deg, at
  * rest) to impact. fn (may be NULL) is called with every output: every
@@ -191,6 +193,9 @@ int swl_pend_run_marks(swl_pend *pd, const swl_pend_config *c, const swl_pend_sa
 /* The last error message of the context ("" if none), e.g.
  * "CV_TOO_MUCH_WORK in CVode: ..." or "no impact within 3 s". */
 const char *swl_pend_error(const swl_pend *pd);
+/* Set that message (msg copied; NULL: ""), e.g. a study passing on the
+ * error of a run made on another context. */
+void swl_pend_set_error(swl_pend *pd, const char *msg);
 
 /* ---- closed form (eqs 3.5-3.19) --------------------------------------- */
 
@@ -233,9 +238,15 @@ typedef struct swl_pend_sweep {
 
 /* Run the three sweeps in 1 deg steps around the base configuration
  * (its wrist action is ignored; its torque, hold limit, criterion and model
- * are used), reusing the context's solver. Best = largest score. Returns 0,
- * or an error of swl_pend_run for the natural reference run. */
-int swl_pend_sweep_wrist(swl_pend *pd, const swl_pend_config *base, swl_pend_sweep *out);
+ * are used). Best = largest score (the first of equal scores in sweep
+ * order). threads: 1 runs everything on pd in the calling thread; n > 1
+ * (or 0: one per online CPU, at most 4) also runs n - 1 threads, each with
+ * a clone of pd, created and joined within the call. The result does not
+ * depend on the thread count (each thread's best is merged in sweep
+ * order). Blocks until done. Returns 0, SWL_ERR_MEM, or an error of
+ * swl_pend_run for the natural reference run (the first error in sweep
+ * order for the others). */
+int swl_pend_sweep_wrist(swl_pend *pd, const swl_pend_config *base, int threads, swl_pend_sweep *out);
 
 /* ---- dimensionless club model (section 3.2.2, eqs 3.20-3.28) ----------- */
 

@@ -414,13 +414,32 @@ START_TEST(bad_configurations)
 }
 END_TEST
 
+/* Equal angles, or both unset (NaN). */
+static int same_angle(double a, double b)
+{
+	return (isnan(a) && isnan(b)) || a == b;
+}
+
 START_TEST(wrist_sweeps)
 {
 	swl_pend *pd = new_ctx(0, 1);
 	swl_pend_config c;
 	swl_pend_config_default(&c);
-	swl_pend_sweep sw;
-	ck_assert_int_eq(swl_pend_sweep_wrist(pd, &c, &sw), 0);
+	swl_pend_sweep sw, sw1;
+	ck_assert_int_eq(swl_pend_sweep_wrist(pd, &c, 2, &sw), 0);
+	/* two threads give exactly the one-thread result */
+	ck_assert_int_eq(swl_pend_sweep_wrist(pd, &c, 1, &sw1), 0);
+	const swl_pend_best *b2[3] = {&sw.delayed, &sw.active, &sw.delayed_active};
+	const swl_pend_best *b1[3] = {&sw1.delayed, &sw1.active, &sw1.delayed_active};
+	for (int i = 0; i < 3; i++) {
+		ck_assert_int_eq(b2[i]->runs, b1[i]->runs);
+		ck_assert(b2[i]->score == b1[i]->score);
+		ck_assert(b2[i]->head_speed == b1[i]->head_speed && b2[i]->impact_t == b1[i]->impact_t);
+		ck_assert(same_angle(b2[i]->release_deg, b1[i]->release_deg));
+		ck_assert(same_angle(b2[i]->onset_deg, b1[i]->onset_deg));
+		ck_assert(same_angle(b2[i]->offset_deg, b1[i]->offset_deg));
+	}
+	ck_assert_int_eq(sw.failed, sw1.failed);
 	ck_assert_int_eq(sw.failed, 0);
 	ck_assert_double_gt(sw.hold_limit_deg, sw.natural_release_deg);
 	/* eq 3.32: release angles from floor(theta1n) + 1 up to theta1p */
@@ -445,7 +464,7 @@ START_TEST(wrist_sweeps)
 	/* max-speed criterion: every best run is a first peak of v_x, not the club coming round again */
 	swl_pend_config_default(&c);
 	c.criterion = SWL_PEND_IMPACT_MAX_SPEED;
-	ck_assert_int_eq(swl_pend_sweep_wrist(pd, &c, &sw), 0);
+	ck_assert_int_eq(swl_pend_sweep_wrist(pd, &c, 0, &sw), 0);
 	const swl_pend_best *b[3] = {&sw.delayed, &sw.active, &sw.delayed_active};
 	for (int i = 0; i < 3; i++) {
 		ck_assert_double_lt(b[i]->impact_t, 0.35);

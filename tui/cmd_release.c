@@ -427,7 +427,7 @@ static int run_sweep_onset(const swl_pend_config *c, const swl_ode_opts *so, int
 	}
 	swl_pend_sweep sw;
 	double t0 = now_s(CLOCK_MONOTONIC), c0 = now_s(CLOCK_PROCESS_CPUTIME_ID);
-	int rc = swl_pend_sweep_wrist(pd, c, &sw);
+	int rc = swl_pend_sweep_wrist(pd, c, 0, &sw);
 	double el = now_s(CLOCK_MONOTONIC) - t0, cpu = now_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
 	if (rc < 0) {
 		const char *msg = swl_pend_error(pd)[0] ? swl_pend_error(pd)

@@ -8,8 +8,9 @@
  *   2. the full wrist-action sweep of eqs 3.32-3.34 (1 deg steps);
  *   3. side by side, in the same run: tests/bench/release_scipy.py, the
  *      same model in SciPy solve_ivp with terminal events (rtol 1e-9).
- * Prints a markdown table of medians (wall clock and this thread's CPU
- * time: the machine may be shared) and the machine.
+ * Prints a markdown table of medians (wall clock, and CPU time of this
+ * thread for one downswing or of the process for the sweeps: the machine
+ * may be shared, so CPU time is the fairer figure) and the machine.
  *
  * usage: bench_release [--python PY] [--script FILE] [--repeat N] [--method M]
  *   (SciPy methods: RK45 and DOP853 unless --method names one)
@@ -35,13 +36,20 @@ typedef struct clockpair {
 	double wall, cpu;
 } clockpair;
 
-static clockpair now(void)
+/* Wall clock and CPU time: this thread's (one downswing) or the process'
+ * (the sweeps, which may run on several threads). */
+static clockpair now_cpu(clockid_t cpu)
 {
 	struct timespec a, b;
 	clock_gettime(CLOCK_MONOTONIC, &a);
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+	clock_gettime(cpu, &b);
 	clockpair c = {(double)a.tv_sec + a.tv_nsec * 1e-9, (double)b.tv_sec + b.tv_nsec * 1e-9};
 	return c;
+}
+
+static clockpair now(void)
+{
+	return now_cpu(CLOCK_THREAD_CPUTIME_ID);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -92,7 +100,7 @@ static int time_downswing(int adams, double *wall, double *cpu, swl_pend_result 
 
 #define SWEEPS 5
 
-static int time_sweep(double *wall, double *cpu, swl_pend_sweep *sw)
+static int time_sweep(int threads, double *wall, double *cpu, swl_pend_sweep *sw)
 {
 	swl_ode_opts o;
 	swl_ode_opts_default(&o);
@@ -104,9 +112,9 @@ static int time_sweep(double *wall, double *cpu, swl_pend_sweep *sw)
 	swl_pend_config_default(&c);
 	double w[SWEEPS], u[SWEEPS];
 	for (int k = 0; k < SWEEPS; k++) {
-		clockpair t0 = now();
-		int rc = swl_pend_sweep_wrist(pd, &c, sw);
-		clockpair t1 = now();
+		clockpair t0 = now_cpu(CLOCK_PROCESS_CPUTIME_ID);
+		int rc = swl_pend_sweep_wrist(pd, &c, threads, sw);
+		clockpair t1 = now_cpu(CLOCK_PROCESS_CPUTIME_ID);
 		if (rc < 0) {
 			fprintf(stderr, "bench_release: sweep: %s\n", swl_pend_error(pd));
 			swl_pend_free(pd);
@@ -177,10 +185,33 @@ int main(int argc, char **argv)
 	double wa, ca, wb, cb;
 	if (time_downswing(1, &wa, &ca, &ra) < 0 || time_downswing(0, &wb, &cb, &rb) < 0)
 		return 1;
-	swl_pend_sweep sw;
-	double ws, cs;
-	if (time_sweep(&ws, &cs, &sw) < 0)
+	swl_pend_sweep sw, sw1;
+	double ws, cs, ws1, cs1;
+	if (time_sweep(1, &ws1, &cs1, &sw1) < 0 || time_sweep(0, &ws, &cs, &sw) < 0)
 		return 1;
+	int sweeps_same = sw.delayed.runs == sw1.delayed.runs && sw.active.runs == sw1.active.runs &&
+			  sw.delayed_active.runs == sw1.delayed_active.runs &&
+			  sw.delayed.score == sw1.delayed.score && sw.active.score == sw1.active.score &&
+			  sw.delayed_active.score == sw1.delayed_active.score;
+	long threads = sysconf(_SC_NPROCESSORS_ONLN);
+	if (threads > 4)
+		threads = 4;
+
+	/* Accuracy: the same downswing at rtol 1e-13 (atol 1e-15) as the reference. */
+	swl_pend_result rref;
+	{
+		swl_ode_opts o;
+		swl_ode_opts_default(&o);
+		o.adams = o.fixed_point = 1;
+		o.rtol = 1e-13;
+		o.atol = 1e-15;
+		swl_pend *pd = swl_pend_new(0, &o);
+		swl_pend_config c;
+		swl_pend_config_default(&c);
+		if (!pd || swl_pend_run(pd, &c, &rref, NULL, 0, NULL) != 0)
+			return 1;
+		swl_pend_free(pd);
+	}
 	long sweep_runs = 2 + sw.delayed.runs + sw.active.runs + sw.delayed_active.runs;
 
 	/* SciPy, same run: the default method of solve_ivp (RK45) and the high-order DOP853 */
@@ -225,8 +256,10 @@ int main(int argc, char **argv)
 	       wa * 1e6, ca * 1e6, ra.steps, ra.rhs);
 	printf("| one downswing, BDF + Newton/dense, rtol 1e-9 | %.1f us | %.1f us | %ld steps, %ld f evals | |\n",
 	       wb * 1e6, cb * 1e6, rb.steps, rb.rhs);
-	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams) | %.3f s | %.3f s | %ld downswings | <= 1 s |\n", ws, cs,
-	       sweep_runs);
+	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams), 1 thread | %.3f s | %.3f s | %ld downswings | <= 1 s |\n", ws1,
+	       cs1, sweep_runs);
+	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams), %ld threads | %.3f s | %.3f s (all threads) | %s | <= 1 s |\n",
+	       threads, ws, cs, sweeps_same ? "same result" : "**results differ**");
 	if (isfinite(sp[0])) {
 		for (int m = 0; m < 2 && methods[m]; m++) {
 			if (!isfinite(sp[m]))
@@ -238,6 +271,11 @@ int main(int argc, char **argv)
 		}
 		printf("\nResults agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
 		       ra.release_t, sp_rel, ra.impact.t, sp_imp, ra.impact.head_speed, sp_head);
+		printf("Against a reference run at rtol 1e-13: swinglab Adams %.1e s / %.1e s / %.1e m/s, BDF %.1e s / %.1e s / %.1e m/s, "
+		       "SciPy %.1e s / %.1e s / %.1e m/s (release, impact, head speed).\n",
+		       ra.release_t - rref.release_t, ra.impact.t - rref.impact.t, ra.impact.head_speed - rref.impact.head_speed,
+		       rb.release_t - rref.release_t, rb.impact.t - rref.impact.t, rb.impact.head_speed - rref.impact.head_speed,
+		       sp_rel - rref.release_t, sp_imp - rref.impact.t, sp_head - rref.impact.head_speed);
 	} else {
 		printf("| SciPy solve_ivp (%s) | not run: %s | | | |\n\n", python, out[0] ? out : "no output");
 	}
