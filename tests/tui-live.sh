@@ -6,11 +6,11 @@
 # shows so and comes back.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 8
+plan 9
 
 demo="$top_srcdir/recordings/demo.swrec"
 if [ ! -f "$demo" ]; then
-	for i in 1 2 3 4 5 6 7 8; do skip "no recordings/demo.swrec"; done
+	for i in 1 2 3 4 5 6 7 8 9; do skip "no recordings/demo.swrec"; done
 	exit 0
 fi
 
@@ -27,6 +27,10 @@ if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "P
 	screen_re "phase +A*B+D+F+=*"; then
 	ok "the demo shows a detected swing's card with its checks, and its phases in the band"
 else fail "the demo shows a detected swing's card with its checks, and its phases in the band"; pane | sed 's/^/# | /'; fi
+if screen_re "wrist hinge \(rotation from address\)  now [0-9]+\.[0-9] deg" && pane_lacks "waits for an address" &&
+	screen_is "right-handed, driver 1.143 m"; then
+	ok "the hinge is plotted from the address on; the golfer is the demo recording's"
+else fail "the hinge is plotted from the address on; the golfer is the demo recording's"; fi
 
 # Record a little past the swing (the analysis wants its finish settled).
 wait_for 20 pane_matches "connected t (9|[1-9][0-9])\.[0-9] s" >/dev/null

@@ -4,7 +4,7 @@
 # and units, and the errors of `swinglab replay`.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 13
+plan 14
 
 rec="$scratch/swing.swrec"
 # 2 nodes at 100 Hz for 3 s; node 1 spins at 30 rad/s (1718.9 deg/s) for
@@ -75,6 +75,8 @@ if [ -f "$demo" ] && [ -n "$PYTHON3" ]; then
 	"$SWINGLAB" analyze "$demo" --json > "$scratch/demo.json"
 	imp=$("$PYTHON3" -c 'import json,sys; print("%.3f" % json.load(open(sys.argv[1]))["swings"][0]["events"]["impact"])' "$scratch/demo.json")
 	tempo=$("$PYTHON3" -c 'import json,sys; print(json.load(open(sys.argv[1]))["swings"][0]["tempo_ratio"])' "$scratch/demo.json")
+	# Settings are saved: back to the defaults (degrees) after the rad/s case.
+	rm -f "$scratch/config/swinglab/settings.conf"
 	tui_start "$SWINGLAB replay $demo"
 	screen_is "demo.swrec" >/dev/null
 	keys '>'
@@ -88,7 +90,28 @@ if [ -f "$demo" ] && [ -n "$PYTHON3" ]; then
 	else fail "the card's tempo '$shown' is analyze's $tempo"; fi
 	keys v
 	if screen_is "Session summary:" "tempo_ratio" "club_speed_mps"; then ok "v shows the session summary"; else fail "v shows the session summary"; fi
+	# Back to the top of swing 1: the hinge plot's value is the card's and
+	# analyze's hinge at top.
+	keys v
+	top=$("$PYTHON3" -c 'import json,sys; print(json.load(open(sys.argv[1]))["swings"][0]["hinge_top_deg"])' "$scratch/demo.json")
+	n=0
+	while [ $n -lt 6 ] && ! pane_has "event: top (swing 1)"; do
+		# One key at a time: wait until the cursor has moved.
+		before=$(pane | sed -n 's/^ t  *\([0-9.]*\) s of.*/\1/p')
+		keys p
+		wait_for 5 sh -c "! $TMUX_BIN -L $tmux_sock capture-pane -p -t t | grep -q '^ t  *$before s of'" >/dev/null
+		n=$((n + 1))
+	done
+	if screen_is "event: top (swing 1)" "wrist hinge (rotation from address)"; then
+		plot=$(pane | sed -n 's/.*wrist hinge (rotation from address)  now \([0-9.-]*\) deg.*/\1/p' | head -n 1)
+		card=$(pane | sed -n 's/.*hinge top  *\([0-9.-]*\) deg.*/\1/p' | head -n 1)
+		if [ -n "$plot" ] && [ -n "$card" ] && awk -v a="$plot" -v b="$card" -v c="$top" \
+			'BEGIN { d = a - b; e = a - c; exit !(d < 0.25 && d > -0.25 && e < 0.25 && e > -0.25) }'; then
+			ok "the hinge plot at the top reads $plot deg: the card's $card, analyze's $top"
+		else fail "the hinge plot at the top reads '$plot' deg: the card's '$card', analyze's $top"; pane | sed "s/^/# | /"; fi
+	else fail "the hinge plot at the top reads the card's hinge at top"; fi
 else
+	skip "no recordings/demo.swrec or no python3"
 	skip "no recordings/demo.swrec or no python3"
 	skip "no recordings/demo.swrec or no python3"
 	skip "no recordings/demo.swrec or no python3"

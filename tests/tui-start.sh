@@ -66,7 +66,7 @@ if screen_is "Replay" "node 1 lead_wrist" && ! pane | grep -q '[^ -~]'; then
 else fail "--ascii draws plots and rules in ASCII only"; fi
 
 tui_new_server
-T -u new-session -d -x 100 -y 30 -s t "env TERM=screen LC_CTYPE=C.UTF-8 NO_COLOR=1 $run; sleep 600"
+T -u new-session -d -x 100 -y 30 -s t "env TERM=screen LC_CTYPE=C.UTF-8 NO_COLOR=1 XDG_CONFIG_HOME=$scratch/config HOME=$scratch $run; sleep 600"
 if screen_is "Recordings in" && ! T capture-pane -p -e -t t | grep -q "$(printf '\033')\[[0-9;]*3[0-7]m"; then
 	ok "NO_COLOR: no colours, only attributes"
 else fail "NO_COLOR: no colours, only attributes"; fi

@@ -18,6 +18,7 @@
 
 #include "tui/app.h"
 #include "tui/keys.h"
+#include "tui/settings.h"
 
 /*
  * The only file-scope mutable state of the program, because a signal
@@ -562,10 +563,14 @@ int app_run(const app_opts *opt)
 	setlocale(LC_CTYPE, "");
 	if (!utf8_locale())
 		a->opt.ascii = 1;
-	a->set.angle_unit = APP_DEG;
-	a->set.level = 1; /* SWL_LEVEL_MID */
-	a->set.plot_style = a->opt.ascii ? PLOT_ASCII : PLOT_BRAILLE;
-	a->set.color = opt->color;
+	settings_default(&a->set);
+	char serr[sizeof a->msg];
+	if (a->opt.settings_path && settings_load(&a->set, a->opt.settings_path, serr, sizeof serr) < 0) {
+		app_message(a, "%s", serr); /* shown once the screen is up */
+		a->msg_until += 6.0;         /* a little longer: it is about this start */
+	}
+	/* --ascii and --no-color win over the saved plot style and colours
+	 * for this run (app_plot_style, theme_init) without changing them. */
 	a->screens[APP_SCREEN_START] = &screen_start;
 	a->screens[APP_SCREEN_REPLAY] = &screen_replay;
 	a->screens[APP_SCREEN_HELP] = &screen_help;
@@ -602,7 +607,7 @@ int app_run(const app_opts *opt)
 	nodelay(stdscr, TRUE);
 	set_escdelay(25);
 	curs_set(0);
-	theme_init(&a->th, a->set.color);
+	theme_init(&a->th, a->set.color && a->opt.color);
 	getmaxyx(stdscr, a->rows, a->cols);
 	a->grid = plot_grid_new(a->cols > 0 ? a->cols : 1, a->rows > 0 ? a->rows : 1,
 				a->set.plot_style);

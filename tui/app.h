@@ -81,6 +81,8 @@ typedef struct app_opts {
 	const char *dirs[APP_MAX_DIRS]; /* recordings folders to list */
 	int n_dirs;
 	const char *out_dir;   /* where exports go (the user's folder) */
+	const char *settings_path; /* the settings file (settings.h); NULL: none */
+	const char *stats_path; /* live: latency statistics written here at exit */
 } app_opts;
 
 /* Settings the user changes on the settings screen. */
@@ -100,6 +102,9 @@ typedef struct app_settings {
 	int level;        /* enum swl_level of core/metrics.h for the checks */
 	int plot_style;   /* enum plot_style */
 	int color;        /* colours on (if the terminal and NO_COLOR allow) */
+	int handedness;   /* enum swl_handedness of core/sample.h */
+	char club[24];    /* club name (settings.h lists them) */
+	double club_length_m; /* its length, editable */
 } app_settings;
 
 typedef void (*app_fd_fn)(app *a, void *user, short revents);

@@ -14,11 +14,13 @@
 #include "tui/commands.h"
 #include "tui/demo.h"
 #include "tui/opts.h"
+#include "tui/settings.h"
 
 struct dirs {
 	char buf[APP_MAX_DIRS][PATH_MAX];
 	int n;
 	char user[PATH_MAX];   /* the user's folder: exports go there */
+	char settings[PATH_MAX]; /* the settings file */
 };
 
 enum mode { MODE_TUI, MODE_REPLAY, MODE_DEMO };
@@ -52,7 +54,9 @@ static void usage(FILE *fp, const char *cmd)
 		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
 		    "  --no-color        no colours (also when NO_COLOR is set)\n"
 		    "  -h, --help        this help\n"
-		    "\nKeys: ? or F1 in the interface shows every key.\n");
+		    "\nKeys: ? or F1 in the interface shows every key. The settings (o: level,\n"
+		    "handedness, club and length, units, plots, colours) are kept in\n"
+		    "$XDG_CONFIG_HOME/swinglab/settings.conf, else ~/.config/swinglab/settings.conf.\n");
 }
 
 static void add_dir(struct dirs *d, const char *path)
@@ -203,6 +207,8 @@ static int run(int argc, char **argv, int mode)
 	}
 	user_dir(d);
 	opt.out_dir = d->user[0] ? d->user : NULL;
+	if (settings_default_path(d->settings, sizeof d->settings) == 0)
+		opt.settings_path = d->settings;
 	/* Plain `swinglab`: straight to the live view when a USB serial
 	 * port is there (a node or a base station); legacy ports without a
 	 * USB id are only listed. */

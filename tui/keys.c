@@ -74,7 +74,7 @@ static const keys_binding table[] = {
 
 	{KEY_RIGHT, "Right", SE, KEYS_VALUE_UP, "next value"},
 	{'l', "l", SE, KEYS_VALUE_UP, "next value"},
-	{'\n', "Enter", SE, KEYS_VALUE_UP, "next value"},
+	{'\n', "Enter", SE, KEYS_VALUE_UP, "next value; on the club length: type it (digits too)"},
 	{' ', "Space", SE, KEYS_VALUE_UP, "next value"},
 	{KEY_LEFT, "Left", SE, KEYS_VALUE_DOWN, "previous value"},
 	{'h', "h", SE, KEYS_VALUE_DOWN, "previous value"},
@@ -95,8 +95,8 @@ static const keys_binding table[] = {
 
 	{'?', "?", G, KEYS_HELP, "this help"},
 	{KEY_F(1), "F1", G, KEYS_HELP, "this help"},
-	{'o', "o", G, KEYS_SETTINGS, "settings: units, plots, colours"},
-	{KEY_F(2), "F2", G, KEYS_SETTINGS, "settings: units, plots, colours"},
+	{'o', "o", G, KEYS_SETTINGS, "settings: level, handedness, club, units, plots, colours"},
+	{KEY_F(2), "F2", G, KEYS_SETTINGS, "settings: level, handedness, club, units, plots, colours"},
 	{'q', "q", G, KEYS_QUIT, "back; quit from the start screen"},
 	{27, "Esc", G, KEYS_QUIT, "back; quit from the start screen"},
 	{12, "Ctrl-L", G, KEYS_REDRAW, "redraw the screen"},

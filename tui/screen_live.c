@@ -68,6 +68,7 @@ struct live_node {
 	swl_vec3 *gyro, *acc;
 	uint32_t *flags;
 	uint8_t *phase;        /* detector state after each sample (driver only) */
+	double *hinge;         /* wrist hinge after each sample, rad (hand node only) */
 	long saturated;
 	int declared;          /* its INFO went into the session file */
 };
@@ -90,6 +91,13 @@ struct live_view {
 	struct live_joint joint[SWL_JOINT_KIND_COUNT];
 	int n_joints;
 	int joints_nodes;      /* n_nodes when the joints were set up */
+	/* The wrist hinge, as core/metrics measures it: the angle the lead
+	 * hand node has turned against the lead wrist/forearm node since
+	 * address (its value at the top is the card's "hinge top"). */
+	int hinge_arm, hinge_hand; /* node indices, -1 none */
+	swl_quat hinge_rel0;   /* relative orientation at address */
+	int hinge_ok;          /* an address was seen */
+	double address_t;      /* session time of the last address */
 	swl_phase *ph;
 	int phase;             /* enum swl_phase_state */
 	int have_card;
@@ -133,6 +141,7 @@ static void free_nodes(struct live_view *s)
 		free(nd->acc);
 		free(nd->flags);
 		free(nd->phase);
+		free(nd->hinge);
 		memset(nd, 0, sizeof *nd);
 	}
 	s->n_nodes = 0;
@@ -172,7 +181,26 @@ static int alloc_node(struct live_node *nd)
 	nd->acc = malloc(LIVE_HIST * sizeof *nd->acc);
 	nd->flags = malloc(LIVE_HIST * sizeof *nd->flags);
 	nd->phase = malloc(LIVE_HIST * sizeof *nd->phase);
-	return nd->t && nd->speed && nd->q && nd->gyro && nd->acc && nd->flags && nd->phase ? 0 : -1;
+	nd->hinge = malloc(LIVE_HIST * sizeof *nd->hinge);
+	return nd->t && nd->speed && nd->q && nd->gyro && nd->acc && nd->flags && nd->phase && nd->hinge ? 0 : -1;
+}
+
+/* The golfer's handedness and club: the demo recording's header, else
+ * the settings (a port says neither). */
+static int golfer_handedness(const app *a, const struct live_view *s)
+{
+	return s->demo_rec ? s->demo_rec->session.handedness : a->set.handedness;
+}
+
+static void golfer_club(const app *a, const struct live_view *s, char *name, size_t len, double *length)
+{
+	if (s->demo_rec && s->demo_rec->session.club_length_m > 0) {
+		snprintf(name, len, "%s", s->demo_rec->session.club);
+		*length = s->demo_rec->session.club_length_m;
+	} else {
+		snprintf(name, len, "%s", a->set.club);
+		*length = a->set.club_length_m;
+	}
 }
 
 /* Open the session file in the user's folder. */
@@ -200,7 +228,8 @@ static void open_writer(app *a, struct live_view *s)
 	swl_session ses;
 	swl_session_init(&ses);
 	ses.rate_hz = s->known_rate;
-	ses.handedness = s->demo_rec ? s->demo_rec->session.handedness : SWL_RIGHT_HANDED;
+	ses.handedness = golfer_handedness(a, s);
+	golfer_club(a, s, ses.club, sizeof ses.club, &ses.club_length_m);
 	char err[RECORDING_MSG_LEN];
 	if (recording_writer_open(s->file, &ses, s->demo_rec ? "live: swinglab demo" : "live", &s->w, err,
 				  sizeof err) != 0) {
@@ -216,6 +245,7 @@ static int live_enter(app *a, void *state, const void *arg)
 	memset(s, 0, sizeof *s);
 	s->fd = -1;
 	s->driver = -1;
+	s->hinge_arm = s->hinge_hand = -1;
 	s->window = 4;
 	char err[LIVE_MSG_LEN];
 	const char *port = la->port;
@@ -290,7 +320,7 @@ static int node_placement(const struct live_view *s, uint8_t id)
 
 /* The joints the nodes allow: wrist (lead), hip and knee (lead side
  * first, else trail). Again whenever a node appears. */
-static void setup_joints(struct live_view *s)
+static void setup_joints(app *a, struct live_view *s)
 {
 	for (int i = 0; i < s->n_nodes; i++) {
 		const protocol_node *pn = live_node(s->src, s->node[i].id);
@@ -298,6 +328,21 @@ static void setup_joints(struct live_view *s)
 			return; /* placements not all known yet */
 	}
 	s->joints_nodes = s->n_nodes;
+	/* The hinge's nodes, in core/metrics' order of preference. */
+	static const int arm_pl[] = {SWL_PLACE_LEAD_WRIST, SWL_PLACE_LEAD_FOREARM};
+	static const int hand_pl[] = {SWL_PLACE_LEAD_THUMB, SWL_PLACE_LEAD_HAND, SWL_PLACE_CLUB};
+	s->hinge_arm = s->hinge_hand = -1;
+	for (size_t c = 0; c < 2 && s->hinge_arm < 0; c++)
+		for (int i = 0; i < s->n_nodes && s->hinge_arm < 0; i++)
+			if (node_placement(s, s->node[i].id) == arm_pl[c])
+				s->hinge_arm = i;
+	for (size_t c = 0; c < 3 && s->hinge_hand < 0; c++)
+		for (int i = 0; i < s->n_nodes && s->hinge_hand < 0; i++)
+			if (node_placement(s, s->node[i].id) == hand_pl[c])
+				s->hinge_hand = i;
+	if (s->hinge_arm < 0 || s->hinge_hand < 0)
+		s->hinge_arm = s->hinge_hand = -1;
+	s->hinge_ok = 0;
 	static const int kinds[] = {SWL_JOINT_WRIST, SWL_JOINT_HIP, SWL_JOINT_KNEE};
 	s->n_joints = 0;
 	for (size_t ki = 0; ki < sizeof kinds / sizeof kinds[0]; ki++) {
@@ -313,7 +358,7 @@ static void setup_joints(struct live_view *s)
 					di = i;
 			}
 			struct live_joint *lj = &s->joint[s->n_joints];
-			int hand = s->demo_rec ? s->demo_rec->session.handedness : SWL_RIGHT_HANDED;
+			int hand = golfer_handedness(a, s);
 			if (pi >= 0 && di >= 0 && swl_joint_init(&lj->j, kinds[ki], lead, hand) == 0) {
 				lj->kind = kinds[ki];
 				lj->prox = pi;
@@ -374,8 +419,8 @@ static void swing_card(app *a, struct live_view *s, const swl_swing *sw)
 	swl_metrics_opts o;
 	swl_metrics_opts_default(&o);
 	o.level = a->set.level;
-	if (s->demo_rec && s->demo_rec->session.club_length_m > 0)
-		o.club_length_m = s->demo_rec->session.club_length_m;
+	char club[32];
+	golfer_club(a, s, club, sizeof club, &o.club_length_m);
 	if (swl_metrics_compute(sw, tr, n, &o, &s->card) == 0) {
 		s->have_card = 1;
 		int failed = 0;
@@ -383,6 +428,45 @@ static void swing_card(app *a, struct live_view *s, const swl_swing *sw)
 			failed += !s->card.checks[c].pass;
 		if (s->bell && failed)
 			flash();
+	}
+}
+
+/* Last index of the history of nd with t <= tc, or -1. */
+static long hist_index(const struct live_node *nd, double tc)
+{
+	size_t lo = 0, hi = nd->n;
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+		if (nd->t[mid] <= tc)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return (long)lo - 1;
+}
+
+static double hinge_value(const struct live_view *s, swl_quat q_arm, swl_quat q_hand)
+{
+	return swl_quat_angle_between(swl_quat_mul(swl_quat_conj(q_arm), q_hand), s->hinge_rel0);
+}
+
+/* Measure the hinge from time t0 (core/metrics: the address, or half a
+ * second before the takeaway when that is later): the relative
+ * orientation there, and the values since then again (a few hundred
+ * samples, once a swing). */
+static void hinge_from(struct live_view *s, double t0)
+{
+	if (s->hinge_hand < 0)
+		return;
+	struct live_node *ar = &s->node[s->hinge_arm], *ha = &s->node[s->hinge_hand];
+	long ia = hist_index(ar, t0), ih = hist_index(ha, t0);
+	if (ia < 0 || ih < 0)
+		return;
+	s->hinge_rel0 = swl_quat_mul(swl_quat_conj(ar->q[ia]), ha->q[ih]);
+	s->hinge_ok = 1;
+	for (size_t i = (size_t)ih; i < ha->n; i++) {
+		long j = hist_index(ar, ha->t[i]);
+		ha->hinge[i] = j >= 0 ? hinge_value(s, ar->q[j], ha->q[i]) : NAN;
 	}
 }
 
@@ -394,6 +478,10 @@ static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev,
 			recording_writer_event(s->w, swl_event_name(e->type), e->t);
 		if (e->type == SWL_EVENT_IMPACT && s->bell)
 			beep();
+		if (e->type == SWL_EVENT_ADDRESS)
+			s->address_t = e->t;
+		if (e->type == SWL_EVENT_ADDRESS || e->type == SWL_EVENT_TAKEAWAY)
+			hinge_from(s, e->type == SWL_EVENT_ADDRESS ? e->t : fmax(s->address_t, e->t - 0.5));
 		if (e->type == SWL_EVENT_ADDRESS)
 			for (int k = 0; k < s->n_joints; k++) {
 				/* Zero at address: calibrate the strap-on there. */
@@ -449,6 +537,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 		memmove(nd->acc, nd->acc + h, h * sizeof *nd->acc);
 		memmove(nd->flags, nd->flags + h, h * sizeof *nd->flags);
 		memmove(nd->phase, nd->phase + h, h * sizeof *nd->phase);
+		memmove(nd->hinge, nd->hinge + h, h * sizeof *nd->hinge);
 		nd->n = h;
 	}
 	size_t j = nd->n++;
@@ -458,6 +547,11 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 	nd->acc[j] = swl_vec3_make(smp->acc[0], smp->acc[1], smp->acc[2]);
 	nd->flags[j] = smp->flags;
 	nd->phase[j] = SWL_PHASE_IDLE;
+	nd->hinge[j] = NAN;
+	if (k == s->hinge_hand && s->hinge_ok && s->node[s->hinge_arm].n > 0) {
+		const struct live_node *ar = &s->node[s->hinge_arm];
+		nd->hinge[j] = hinge_value(s, ar->q[ar->n - 1], q);
+	}
 	nd->speed[j] = smp->flags & SWL_FLAG_GYRO_MISSING ? NAN :
 		sqrt(smp->gyro[0] * smp->gyro[0] + smp->gyro[1] * smp->gyro[1] + smp->gyro[2] * smp->gyro[2]);
 	if (smp->flags & SWL_FLAG_SAT_ANY)
@@ -480,7 +574,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 	}
 	pick_driver(s);
 	if (s->n_nodes != s->joints_nodes)
-		setup_joints(s);
+		setup_joints(a, s);
 	if (s->ph && k == s->driver && nd->fu) {
 		swl_phase_event ev[8];
 		int n = swl_phase_add(s->ph, smp, q, ev, 8);
@@ -570,6 +664,8 @@ static void draw_card(app *a, struct live_view *s, plot_grid *g, int x, int y, i
 		{"turn ratio", m->turn_ratio, 2, ""},
 		{"hinge top", m->hinge_top_deg, 1, "deg"},
 		{"hinge impact", m->hinge_impact_deg, 1, "deg"},
+		{"club speed", a->set.speed_unit == APP_MPH ? m->club_speed_mps * 2.2369362920544 : m->club_speed_mps, 1,
+		 a->set.speed_unit == APP_MPH ? "mph" : "m/s"},
 	};
 	for (size_t i = 0; i < sizeof rows / sizeof rows[0] && y < y_end; i++) {
 		char buf[32];
@@ -590,6 +686,42 @@ static void draw_card(app *a, struct live_view *s, plot_grid *g, int x, int y, i
 	}
 }
 
+/* The hinge panel: the hand node's hinge over the plots' window, the
+ * detector's phase changes marked. */
+static void draw_hinge(app *a, const struct live_view *s, plot_grid *g, plot_rect pr, int role, double t0, double t1)
+{
+	const struct live_node *ha = &s->node[s->hinge_hand];
+	double as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+	double hi = 100 / RAD2DEG, lo;
+	long i0 = hist_index(ha, t0);
+	size_t from = i0 > 0 ? (size_t)i0 : 0;
+	for (size_t i = from; i < ha->n; i++)
+		if (ha->hinge[i] > hi)
+			hi = ha->hinge[i];
+	plot_nice_range(0, hi * as, &lo, &hi);
+	hi /= as;
+	plot_axes ax = {{pr.x + 7, pr.y + 1, pr.w - 7, pr.h - 1}, t0, t1, 0, hi};
+	double now = ha->n ? ha->hinge[ha->n - 1] : NAN;
+	char val[32] = "--";
+	if (isfinite(now))
+		snprintf(val, sizeof val, "%.1f %s", now * as, as == 1.0 ? "rad" : "deg");
+	app_printf(g, pr.x, pr.y, pr.w, role, "wrist hinge (rotation from address)  now %s%s", val,
+		   s->hinge_ok ? "" : "  (waits for an address)");
+	if (ax.r.h < 1)
+		return;
+	app_printf(g, pr.x, ax.r.y, 6, THEME_DIM, "%6.0f", hi * as);
+	app_printf(g, pr.x, ax.r.y + ax.r.h - 1, 6, THEME_DIM, "%6d", 0);
+	if (s->driver >= 0) {
+		const struct live_node *dn = &s->node[s->driver];
+		long d0 = hist_index(dn, t0);
+		for (size_t i = d0 > 1 ? (size_t)d0 : 1; i < dn->n; i++)
+			if (dn->phase[i] != dn->phase[i - 1] && dn->phase[i] > SWL_PHASE_ADDRESS)
+				plot_vline(g, &ax, dn->t[i], THEME_MARK);
+	}
+	if (ha->n > from)
+		plot_trace(g, &ax, ha->t + from, ha->hinge + from, ha->n - from, role);
+}
+
 static void live_draw(app *a, void *state, plot_grid *g)
 {
 	struct live_view *s = state;
@@ -602,11 +734,20 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	app_printf(g, x + 2, 1, W - x - 3, THEME_DIM, "t %.1f s   nodes %d   swings %d   rejected %d", s->t_last,
 		   s->n_nodes, s->n_swings, s->n_rejected);
 	big_phase(g, W - card_w + 1, 2, card_w - 2, s->phase);
+	char club[32];
+	double club_len;
+	golfer_club(a, s, club, sizeof club, &club_len);
+	app_printf(g, W - card_w + 1, 5, card_w - 2, THEME_DIM, "%s, %s %.3f m",
+		   golfer_handedness(a, s) == SWL_LEFT_HANDED ? "left-handed" : "right-handed", club, club_len);
 	/* Per node: placement, fused orientation, speed plot. */
 	int np = s->n_nodes < LIVE_PANELS ? s->n_nodes : LIVE_PANELS;
+	int hinge = s->hinge_hand >= 0; /* a hinge panel under the nodes' */
 	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 5};
-	plot_rect pr[LIVE_PANELS];
-	np = plot_layout_rows(area, np, 0, pr);
+	plot_rect pr[LIVE_PANELS + 1];
+	int laid = plot_layout_rows(area, np + hinge, 0, pr);
+	if (laid < np + hinge)
+		hinge = 0;
+	np = laid - hinge;
 	double t1 = s->t_last, t0 = t1 - s->window;
 	double as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
 	for (int k = 0; k < np; k++) {
@@ -636,6 +777,8 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		if (ax.r.h >= 1 && nd->n > 0)
 			plot_trace(g, &ax, nd->t, nd->speed, nd->n, role);
 	}
+	if (hinge)
+		draw_hinge(a, s, g, pr[np], THEME_TRACE1 + np % 4, t0, t1);
 	if (s->have_card)
 		draw_card(a, s, g, W - card_w + 1, 6, card_w - 2, H - 3);
 	else
@@ -650,18 +793,10 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		int bx = pr[0].x + 7, bw = pr[0].w - 7, by = H - 5;
 		plot_text(g, pr[0].x, by, 6, "phase", THEME_DIM);
 		for (int c = 0; c < bw && dn->n > 0; c++) {
-			double tc = t0 + (c + 0.5) * (t1 - t0) / bw;
-			size_t lo = 0, hi = dn->n;
-			while (lo < hi) {
-				size_t mid = lo + (hi - lo) / 2;
-				if (dn->t[mid] <= tc)
-					lo = mid + 1;
-				else
-					hi = mid;
-			}
-			if (lo == 0)
+			long i = hist_index(dn, t0 + (c + 0.5) * (t1 - t0) / bw);
+			if (i < 0)
 				continue;
-			int ph = dn->phase[lo - 1] < SWL_PHASE_COUNT ? dn->phase[lo - 1] : 0;
+			int ph = dn->phase[i] < SWL_PHASE_COUNT ? dn->phase[i] : 0;
 			char ch[2] = {letter[ph], 0};
 			plot_text(g, bx + c, by, 1, ch, lrole[ph]);
 		}

@@ -66,9 +66,18 @@ struct replay_state {
 	int readout;            /* node index of the readout line */
 	swl_analysis *an;       /* fusion, swings and metrics (NULL if it failed) */
 	int an_level;           /* level the checks were computed for */
+	double an_club;         /* club length of the analysis, m (0: the file's) */
 	int ref;                /* swing overlaid for comparison, -1 none */
 	int summary;            /* session summary shown */
 	double *shift_t;        /* scratch: shifted times for the overlay */
+	/* The wrist hinge over the whole recording: the angle the lead hand
+	 * node has turned against the lead wrist/forearm node since the
+	 * address of the swing (NAN before the first): at the top, the
+	 * card's "hinge top" (core/metrics). On the hand node's time stamps
+	 * (the analysis' array, not owned). */
+	const double *hinge_t;
+	double *hinge_v;
+	size_t hinge_n;
 	char right[160];
 };
 
@@ -162,12 +171,72 @@ static void add_event(struct replay_state *r, double t, const char *name, int fr
 	snprintf(e->name, sizeof e->name, "%s", name);
 }
 
+/* The hinge series (see struct replay_state) from the fused tracks. */
+static void hinge_series(struct replay_state *r)
+{
+	free(r->hinge_v);
+	r->hinge_v = NULL;
+	r->hinge_t = NULL;
+	r->hinge_n = 0;
+	const swl_analysis *an = r->an;
+	/* The nodes of core/metrics' hinge: lead wrist (or forearm) and lead
+	 * thumb (or hand, or the club). */
+	static const int arm_pl[] = {SWL_PLACE_LEAD_WRIST, SWL_PLACE_LEAD_FOREARM};
+	static const int hand_pl[] = {SWL_PLACE_LEAD_THUMB, SWL_PLACE_LEAD_HAND, SWL_PLACE_CLUB};
+	int ai = -1, hi = -1;
+	if (!an || an->n_swings == 0)
+		return;
+	for (size_t c = 0; c < 2 && ai < 0; c++)
+		for (int k = 0; k < an->n_nodes && ai < 0; k++)
+			if (an->nodes[k].info.placement == arm_pl[c])
+				ai = k;
+	for (size_t c = 0; c < 3 && hi < 0; c++)
+		for (int k = 0; k < an->n_nodes && hi < 0; k++)
+			if (an->nodes[k].info.placement == hand_pl[c])
+				hi = k;
+	if (ai < 0 || hi < 0 || an->nodes[hi].n == 0)
+		return;
+	swl_track arm, hand;
+	swl_analysis_track(an, ai, &arm);
+	swl_analysis_track(an, hi, &hand);
+	r->hinge_v = malloc(hand.n * sizeof *r->hinge_v);
+	if (!r->hinge_v)
+		return;
+	int sw = -1;
+	swl_quat rel0 = {1, 0, 0, 0};
+	for (size_t i = 0; i < hand.n; i++) {
+		double t = hand.t[i];
+		swl_quat qa;
+		/* From the address of each swing, as core/metrics measures it. */
+		while (sw + 1 < an->n_swings) {
+			const swl_swing *e = &an->swings[sw + 1].ev;
+			double ta = isnan(e->address) ? e->takeaway : fmax(e->address, e->takeaway - 0.5);
+			if (ta > t)
+				break;
+			swl_quat qh;
+			swl_track_quat_at(&arm, ta, &qa);
+			swl_track_quat_at(&hand, ta, &qh);
+			rel0 = swl_quat_mul(swl_quat_conj(qa), qh);
+			sw++;
+		}
+		if (sw < 0) {
+			r->hinge_v[i] = NAN;
+			continue;
+		}
+		swl_track_quat_at(&arm, t, &qa);
+		r->hinge_v[i] = swl_quat_angle_between(swl_quat_mul(swl_quat_conj(qa), hand.q[i]), rel0);
+	}
+	r->hinge_t = hand.t;
+	r->hinge_n = hand.n;
+}
+
 /* Run the analysis (again, when the level changed) and put the detected
  * swings' events among the others. */
 static void analyse(app *a, struct replay_state *r)
 {
 	swl_analysis_free(r->an);
 	r->an = NULL;
+	hinge_series(r); /* drops the old series */
 	int keep = 0;
 	for (int i = 0; i < r->n_ev; i++)
 		if (!r->ev[i].swing)
@@ -177,6 +246,9 @@ static void analyse(app *a, struct replay_state *r)
 	swl_analysis_opts_default(&o);
 	o.level = a->set.level;
 	r->an_level = a->set.level;
+	/* The club line of the file, else the club length of the settings. */
+	o.club_length_m = r->rec->session.club_length_m > 0 ? 0 : a->set.club_length_m;
+	r->an_club = o.club_length_m;
 	if (swl_analysis_run(&r->rec->session, r->rec->samples, r->rec->n_samples, &o, &r->an) != 0) {
 		r->an = NULL;
 		return;
@@ -193,6 +265,7 @@ static void analyse(app *a, struct replay_state *r)
 		}
 	}
 	qsort(r->ev, (size_t)r->n_ev, sizeof r->ev[0], cmp_event);
+	hinge_series(r);
 	if (r->ref >= r->an->n_swings)
 		r->ref = -1;
 }
@@ -236,6 +309,9 @@ static void replay_leave(app *a, void *state)
 	r->an = NULL;
 	free(r->shift_t);
 	r->shift_t = NULL;
+	free(r->hinge_v);
+	r->hinge_v = NULL;
+	r->hinge_n = 0;
 	recording_free(r->rec);
 	r->rec = NULL;
 }
@@ -296,18 +372,24 @@ static int replay_enter(app *a, void *state, const void *arg)
 	return 0;
 }
 
-/* Last sample index of node nd with t <= cur, or -1. */
-static long node_at(const struct node_data *nd, double cur)
+/* Last index of t[0..n-1] (non-decreasing) with t <= cur, or -1. */
+static long time_index(const double *t, size_t n, double cur)
 {
-	size_t lo = 0, hi = nd->n;
+	size_t lo = 0, hi = n;
 	while (lo < hi) {
 		size_t mid = lo + (hi - lo) / 2;
-		if (nd->t[mid] <= cur)
+		if (t[mid] <= cur)
 			lo = mid + 1;
 		else
 			hi = mid;
 	}
 	return (long)lo - 1;
+}
+
+/* Last sample index of node nd with t <= cur, or -1. */
+static long node_at(const struct node_data *nd, double cur)
+{
+	return time_index(nd->t, nd->n, cur);
 }
 
 /* The first sample time after (dir > 0) or before (dir < 0) cur. */
@@ -370,20 +452,19 @@ static int swing_at(const struct replay_state *r)
 	return found;
 }
 
-/* The node's trace of swing ref, shifted in time so that its impact lies
+/* A trace (t, v, n) of swing ref, shifted in time so that its impact lies
  * on the impact of swing cur: the overlay of a comparison. */
-static void draw_overlay(struct replay_state *r, plot_grid *g, const plot_axes *ax,
-			 const struct node_data *nd, const plot_axes *raw, int cur)
+static void draw_overlay(struct replay_state *r, plot_grid *g, const plot_axes *raw, const double *t,
+			 const double *v, size_t n, int cur)
 {
-	(void)ax;
 	double shift = r->an->swings[cur].ev.impact - r->an->swings[r->ref].ev.impact;
-	long a0 = node_at(nd, raw->t0 - shift), a1 = node_at(nd, raw->t1 - shift);
+	long a0 = time_index(t, n, raw->t0 - shift), a1 = time_index(t, n, raw->t1 - shift);
 	size_t i0 = a0 > 0 ? (size_t)a0 : 0, i1 = a1 >= 0 ? (size_t)a1 + 1 : 0;
 	if (i1 <= i0)
 		return;
 	for (size_t i = i0; i < i1; i++)
-		r->shift_t[i - i0] = nd->t[i] + shift;
-	plot_trace(g, raw, r->shift_t, nd->v[r->channel] + i0, i1 - i0, THEME_DIM);
+		r->shift_t[i - i0] = t[i] + shift;
+	plot_trace(g, raw, r->shift_t, v + i0, i1 - i0, THEME_DIM);
 }
 
 static void draw_panel(app *a, struct replay_state *r, plot_grid *g, plot_rect pr, int k,
@@ -424,9 +505,47 @@ static void draw_panel(app *a, struct replay_state *r, plot_grid *g, plot_rect p
 	raw.ymax = hi / sc;
 	int cur = swing_at(r);
 	if (r->ref >= 0 && cur >= 0 && cur != r->ref)
-		draw_overlay(r, g, &ax, nd, &raw, cur);
+		draw_overlay(r, g, &raw, nd->t, nd->v[r->channel], nd->n, cur);
 	if (i1 > i0)
 		plot_trace(g, &raw, nd->t + i0, nd->v[r->channel] + i0, i1 - i0, role);
+	for (int e = 0; e < r->n_ev; e++)
+		plot_vline(g, &ax, r->ev[e].t, THEME_MARK);
+	plot_vline(g, &ax, r->cur, THEME_CURSOR);
+}
+
+/* The wrist hinge panel: the hinge series over the plots' window, the
+ * swings' events marked, the kept swing overlaid at impact. */
+static void draw_hinge_panel(app *a, struct replay_state *r, plot_grid *g, plot_rect pr, int role,
+			     double t0, double t1)
+{
+	const int label_w = 9;
+	double sc = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+	long a0 = time_index(r->hinge_t, r->hinge_n, t0), a1 = time_index(r->hinge_t, r->hinge_n, t1);
+	size_t i0 = a0 > 0 ? (size_t)a0 : 0, i1 = a1 >= 0 ? (size_t)a1 + 1 : 0;
+	/* At least 0..100 deg: a still wrist does not magnify its noise. */
+	double vlo = 0, vhi = 100 / RAD2DEG;
+	for (size_t i = i0; i < i1; i++)
+		if (isfinite(r->hinge_v[i])) {
+			vlo = fmin(vlo, r->hinge_v[i]);
+			vhi = fmax(vhi, r->hinge_v[i]);
+		}
+	double lo, hi;
+	plot_nice_range(vlo * sc, vhi * sc, &lo, &hi);
+	plot_axes ax = {{pr.x + label_w, pr.y + 1, pr.w - label_w, pr.h - 1}, t0, t1, lo / sc, hi / sc};
+	if (ax.r.h < 1 || ax.r.w < 4)
+		return;
+	long i = time_index(r->hinge_t, r->hinge_n, r->cur);
+	char val[32] = "--";
+	if (i >= 0 && isfinite(r->hinge_v[i]))
+		snprintf(val, sizeof val, "%.1f %s", r->hinge_v[i] * sc, sc == 1.0 ? "rad" : "deg");
+	app_printf(g, pr.x, pr.y, pr.w, role, "wrist hinge (rotation from address)  now %s", val);
+	app_printf(g, pr.x, ax.r.y, label_w - 1, THEME_DIM, "%7.4g", hi);
+	app_printf(g, pr.x, ax.r.y + ax.r.h - 1, label_w - 1, THEME_DIM, "%7.4g", lo);
+	int cur = swing_at(r);
+	if (r->ref >= 0 && cur >= 0 && cur != r->ref)
+		draw_overlay(r, g, &ax, r->hinge_t, r->hinge_v, r->hinge_n, cur);
+	if (i1 > i0)
+		plot_trace(g, &ax, r->hinge_t + i0, r->hinge_v + i0, i1 - i0, role);
 	for (int e = 0; e < r->n_ev; e++)
 		plot_vline(g, &ax, r->ev[e].t, THEME_MARK);
 	plot_vline(g, &ax, r->cur, THEME_CURSOR);
@@ -462,6 +581,12 @@ static void draw_card(app *a, struct replay_state *r, plot_grid *g, int x, int y
 	y = card_line(g, x, y, w, "hinge impact", m->hinge_impact_deg, 1, "deg");
 	double v = a->set.speed_unit == APP_MPH ? m->club_speed_mps * 2.2369362920544 : m->club_speed_mps;
 	y = card_line(g, x, y, w, "club speed", v, 1, a->set.speed_unit == APP_MPH ? "mph" : "m/s");
+	const swl_session *ses = &r->rec->session;
+	if (ses->club_length_m > 0)
+		app_printf(g, x, y++, w, THEME_DIM, "%-13s%s %.3f m", "club", ses->club[0] ? ses->club : "?",
+			   ses->club_length_m);
+	else
+		app_printf(g, x, y++, w, THEME_DIM, "%-13s%.3f m (settings)", "club", r->an_club);
 	app_printf(g, x, y++, w, m->sequence_ok == 1 ? THEME_GOOD : m->sequence_ok == 0 ? THEME_BAD : THEME_DIM,
 		   "%-13s%s", "sequence", m->sequence_ok == 1 ? "proximal->distal" :
 		   m->sequence_ok == 0 ? "out of order" : "unknown");
@@ -500,8 +625,9 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	struct replay_state *r = state;
 	const recording *rec = r->rec;
 	int W = g->w, H = g->h;
-	if (r->an_level != a->set.level)
-		analyse(a, r); /* the level changed in the settings */
+	if (r->an_level != a->set.level ||
+	    (r->rec->session.club_length_m <= 0 && r->an_club != a->set.club_length_m))
+		analyse(a, r); /* the level or the club changed in the settings */
 	int card_w = r->an && r->an->n_swings > 0 ? 35 : 0;
 	double dur = r->t_last - r->t_first;
 	app_printf(g, 1, 1, W - 2, THEME_HEADING, "%s", r->name);
@@ -529,11 +655,17 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	t1 = t0 + r->window;
 	int np = r->n_nodes < REPLAY_PANELS ? r->n_nodes : REPLAY_PANELS;
 	int band = card_w > 0; /* a phase band when swings were found */
+	int hinge = r->hinge_n > 0; /* and a hinge panel under the nodes' */
 	plot_rect area = {1, 3, W - 2 - card_w, H - 3 - 4 - band};
-	plot_rect panels[REPLAY_PANELS];
-	np = plot_layout_rows(area, np, 0, panels);
+	plot_rect panels[REPLAY_PANELS + 1];
+	int laid = plot_layout_rows(area, np + hinge, 0, panels);
+	if (laid < np + hinge)
+		hinge = 0;
+	np = laid - hinge;
 	for (int k = 0; k < np; k++)
 		draw_panel(a, r, g, panels[k], k, t0, t1);
+	if (hinge)
+		draw_hinge_panel(a, r, g, panels[np], THEME_TRACE1 + np % 4, t0, t1);
 	if (band && np > 0) {
 		/* The detected phases on the plots' time axis, as in live:
 		 * B backswing, D downswing, F follow-through. */

@@ -1,30 +1,41 @@
-/* swinglab tui: the settings screen: units, plot style, colours.
- * Each row is a setting with its choices; Left/Right change the value and
- * the whole interface follows at the next frame. */
+/* swinglab tui: the settings screen: level of the checks, handedness,
+ * club and its length, units, plot style, colours. Each row is a setting
+ * with its choices; Left/Right change the value (digits type the club
+ * length) and the whole interface follows at the next frame. Every change
+ * is saved at once to the settings file (settings.h). */
 #include <config.h>
 
+#include <curses.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "core/metrics.h"
+#include "core/numparse.h"
+#include "core/sample.h"
 #include "tui/app.h"
 #include "tui/keys.h"
+#include "tui/settings.h"
 
 struct settings_state {
 	int sel;
+	int editing;      /* typing the club length */
+	char edit[16];
 };
 
-enum { ROW_LEVEL, ROW_ANGLE, ROW_SPEED, ROW_PLOT, ROW_COLOR, N_ROWS };
+enum { ROW_LEVEL, ROW_ANGLE, ROW_SPEED, ROW_PLOT, ROW_COLOR, ROW_HAND, ROW_CLUB, ROW_LENGTH, N_ROWS };
 
 static const char *const angle_names[] = {"degrees (deg, deg/s)", "radians (rad, rad/s)"};
 static const char *const speed_names[] = {"m/s", "mph"};
 static const char *const plot_names[] = {"braille (2x4 dots a cell)", "blocks (1x2 a cell)",
 					 "ASCII"};
+#define LENGTH_STEP_M 0.01
 
 static int settings_enter(app *a, void *state, const void *arg)
 {
 	(void)a;
 	(void)arg;
-	(void)state;
+	struct settings_state *s = state;
+	s->editing = 0;
 	return 0;
 }
 
@@ -37,14 +48,25 @@ static const char *value_text(app *a, int row, char *buf, size_t len)
 		return speed_names[a->set.speed_unit];
 	case ROW_LEVEL:
 		return swl_level_name(a->set.level);
+	case ROW_HAND:
+		return a->set.handedness == SWL_LEFT_HANDED ? "left-handed (lead side right)" :
+			"right-handed (lead side left)";
+	case ROW_CLUB: {
+		int i = settings_club_index(a->set.club);
+		snprintf(buf, len, "%s (standard %.3f m)", a->set.club, settings_club_length(i));
+		return buf;
+	}
+	case ROW_LENGTH:
+		snprintf(buf, len, "%.3f m", a->set.club_length_m);
+		return buf;
 	case ROW_PLOT:
 		if (a->opt.ascii && a->set.plot_style != PLOT_ASCII)
 			return "ASCII (forced: --ascii or no UTF-8 locale)";
 		return plot_names[a->set.plot_style];
 	case ROW_COLOR:
 		if (a->set.color && !a->th.color) {
-			snprintf(buf, len, "off (%s)", theme_no_color_env() ? "NO_COLOR is set" :
-				 "the terminal has no colours");
+			snprintf(buf, len, "off (%s)", !a->opt.color ? "--no-color" : theme_no_color_env() ?
+				 "NO_COLOR is set" : "the terminal has no colours");
 			return buf;
 		}
 		return a->set.color ? "on" : "off";
@@ -56,25 +78,54 @@ static const char *value_text(app *a, int row, char *buf, size_t len)
 static void settings_draw(app *a, void *state, plot_grid *g)
 {
 	struct settings_state *s = state;
-	static const char *const labels[N_ROWS] = {"Level for the checks", "Angles and rates", "Club-head speed", "Plots", "Colours"};
+	static const char *const labels[N_ROWS] = {"Level for the checks", "Angles and rates", "Club-head speed", "Plots",
+						   "Colours", "Handedness", "Club", "Club length"};
 	plot_text(g, 2, 2, 0, "Settings", THEME_HEADING);
 	for (int r = 0; r < N_ROWS; r++) {
 		char buf[96];
 		int y = 4 + r;
 		int role = r == s->sel ? THEME_SELECT : THEME_NORMAL;
 		if (r == s->sel)
-			for (int x = 2; x < 70 && x < g->w; x++)
+			for (int x = 2; x < 76 && x < g->w; x++)
 				plot_text(g, x, y, 1, " ", role);
 		plot_text(g, 4, y, 22, labels[r], role);
-		app_printf(g, 28, y, 42, role, "< %s >", value_text(a, r, buf, sizeof buf));
+		if (r == ROW_LENGTH && s->editing)
+			app_printf(g, 28, y, 46, role, "[%s_] m  Enter sets, Esc cancels", s->edit);
+		else
+			app_printf(g, 28, y, 46, role, "< %s >", value_text(a, r, buf, sizeof buf));
 	}
-	plot_text(g, 4, 4 + N_ROWS + 1, g->w - 6,
-		  "Settings last for this run of the program.", THEME_DIM);
+	int y = 4 + N_ROWS + 1;
+	plot_text(g, 4, y++, g->w - 6, "Live sessions from a port use the handedness and the club (the session", THEME_DIM);
+	plot_text(g, 4, y++, g->w - 6, "file says them; the club length goes into the club-head speed). Replay", THEME_DIM);
+	plot_text(g, 4, y++, g->w - 6, "and the demo use the recording's, and this club length when it has none.", THEME_DIM);
+	y++;
+	if (a->opt.settings_path)
+		app_printf(g, 4, y, g->w - 6, THEME_DIM, "Saved to %s", a->opt.settings_path);
+	else
+		plot_text(g, 4, y, g->w - 6, "Not saved: no HOME or XDG_CONFIG_HOME.", THEME_DIM);
 	int x = 1;
 	app_fill_row(g, g->h - 1, THEME_STATUS);
 	x = app_hint(g, x, g->h - 1, "Up/Down", "choose");
 	x = app_hint(g, x, g->h - 1, "Left/Right", "change");
+	if (s->sel == ROW_LENGTH)
+		x = app_hint(g, x, g->h - 1, "0-9", "type");
 	app_hint(g, x, g->h - 1, "q", "back");
+}
+
+static void save(app *a)
+{
+	char err[300];
+	if (a->opt.settings_path && settings_save(&a->set, a->opt.settings_path, err, sizeof err) != 0)
+		app_message(a, "settings not saved: %s", err);
+}
+
+static void set_length(app *a, double v)
+{
+	if (v < SETTINGS_CLUB_MIN_M)
+		v = SETTINGS_CLUB_MIN_M;
+	if (v > SETTINGS_CLUB_MAX_M)
+		v = SETTINGS_CLUB_MAX_M;
+	a->set.club_length_m = v;
 }
 
 static void change(app *a, int row, int dir)
@@ -89,20 +140,76 @@ static void change(app *a, int row, int dir)
 	case ROW_LEVEL:
 		a->set.level = (a->set.level + dir + SWL_LEVEL_COUNT) % SWL_LEVEL_COUNT;
 		break;
+	case ROW_HAND:
+		a->set.handedness = a->set.handedness == SWL_LEFT_HANDED ? SWL_RIGHT_HANDED : SWL_LEFT_HANDED;
+		break;
+	case ROW_CLUB: {
+		/* A new club comes with its standard length. */
+		int n = settings_club_count(), i = settings_club_index(a->set.club);
+		i = ((i < 0 ? 0 : i) + dir + n) % n;
+		snprintf(a->set.club, sizeof a->set.club, "%s", settings_club_name(i));
+		a->set.club_length_m = settings_club_length(i);
+		break;
+	}
+	case ROW_LENGTH:
+		set_length(a, a->set.club_length_m + dir * LENGTH_STEP_M);
+		break;
 	case ROW_PLOT:
 		a->set.plot_style = (a->set.plot_style + dir + PLOT_STYLE_COUNT) % PLOT_STYLE_COUNT;
 		break;
 	case ROW_COLOR:
 		a->set.color = !a->set.color;
-		theme_init(&a->th, a->set.color);
+		theme_init(&a->th, a->set.color && a->opt.color);
 		break;
 	}
+	save(a);
+}
+
+/* Typing the club length: digits and '.', Backspace, Enter, Esc. */
+static int edit_key(app *a, struct settings_state *s, int ch)
+{
+	size_t n = strlen(s->edit);
+	if (ch == '\n' || ch == KEY_ENTER) {
+		double v;
+		s->editing = 0;
+		if (swl_parse_double_str(s->edit, &v) != 0 || !(v >= SETTINGS_CLUB_MIN_M && v <= SETTINGS_CLUB_MAX_M)) {
+			app_message(a, "club length '%s': a number of %.1f..%.1f m, please", s->edit, SETTINGS_CLUB_MIN_M,
+				    SETTINGS_CLUB_MAX_M);
+		} else {
+			a->set.club_length_m = v;
+			save(a);
+		}
+	} else if (ch == 27) {
+		s->editing = 0;
+	} else if (ch == KEY_BACKSPACE || ch == 127 || ch == 8) {
+		if (n > 0)
+			s->edit[n - 1] = '\0';
+	} else if (((ch >= '0' && ch <= '9') || ch == '.') && n + 1 < sizeof s->edit) {
+		s->edit[n] = (char)ch;
+		s->edit[n + 1] = '\0';
+	}
+	app_dirty(a);
+	return 1;
 }
 
 static int settings_key(app *a, void *state, int action, int ch)
 {
-	(void)ch;
 	struct settings_state *s = state;
+	if (s->editing)
+		return edit_key(a, s, ch);
+	if (s->sel == ROW_LENGTH && ((ch >= '0' && ch <= '9') || ch == '.')) {
+		s->editing = 1;
+		s->edit[0] = (char)ch;
+		s->edit[1] = '\0';
+		app_dirty(a);
+		return 1;
+	}
+	if (s->sel == ROW_LENGTH && (ch == '\n' || ch == KEY_ENTER)) {
+		s->editing = 1;
+		snprintf(s->edit, sizeof s->edit, "%.3f", a->set.club_length_m);
+		app_dirty(a);
+		return 1;
+	}
 	switch (action) {
 	case KEYS_UP: s->sel = (s->sel + N_ROWS - 1) % N_ROWS; break;
 	case KEYS_DOWN: s->sel = (s->sel + 1) % N_ROWS; break;

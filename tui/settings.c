@@ -1,0 +1,235 @@
+/* swinglab tui: the user's settings on disk, the clubs (settings.h). */
+#include <config.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/metrics.h"
+#include "core/numparse.h"
+#include "core/sample.h"
+#include "core/synth.h"
+#include "tui/plot.h"
+#include "tui/settings.h"
+
+/* The synthesizer's clubs: their lengths come from core/synth.c. */
+static const char *const club_names[] = {"driver", "wood3", "iron5", "iron7", "iron9", "wedge"};
+#define N_CLUBS (int)(sizeof club_names / sizeof club_names[0])
+
+int settings_club_count(void)
+{
+	return N_CLUBS;
+}
+
+const char *settings_club_name(int i)
+{
+	return i >= 0 && i < N_CLUBS ? club_names[i] : NULL;
+}
+
+double settings_club_length(int i)
+{
+	swl_synth_params p;
+	if (i < 0 || i >= N_CLUBS)
+		return 0;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	return swl_synth_params_set_club(&p, club_names[i]) == 0 ? p.club_length_m : 0;
+}
+
+int settings_club_index(const char *name)
+{
+	for (int i = 0; i < N_CLUBS; i++)
+		if (strcmp(name, club_names[i]) == 0)
+			return i;
+	return -1;
+}
+
+void settings_default(app_settings *s)
+{
+	memset(s, 0, sizeof *s);
+	s->angle_unit = APP_DEG;
+	s->speed_unit = APP_MPS;
+	s->level = SWL_LEVEL_MID;
+	s->plot_style = PLOT_BRAILLE;
+	s->color = 1;
+	s->handedness = SWL_RIGHT_HANDED;
+	snprintf(s->club, sizeof s->club, "%s", club_names[0]);
+	s->club_length_m = settings_club_length(0);
+}
+
+int settings_default_path(char *buf, size_t len)
+{
+	const char *xdg = getenv("XDG_CONFIG_HOME");
+	const char *home = getenv("HOME");
+	int n;
+	if (xdg && *xdg)
+		n = snprintf(buf, len, "%s/swinglab/settings.conf", xdg);
+	else if (home && *home)
+		n = snprintf(buf, len, "%s/.config/swinglab/settings.conf", home);
+	else
+		return -1;
+	return n > 0 && (size_t)n < len ? 0 : -1;
+}
+
+/* The names of the choices, in enum order. */
+static const char *const angle_words[] = {"deg", "rad"};
+static const char *const speed_words[] = {"mps", "mph"};
+static const char *const plot_words[] = {"braille", "blocks", "ascii"};
+static const char *const onoff_words[] = {"off", "on"};
+static const char *const hand_words[] = {"right", "left"};
+
+static int word_index(const char *const *words, int n, const char *w)
+{
+	for (int i = 0; i < n; i++)
+		if (strcmp(words[i], w) == 0)
+			return i;
+	return -1;
+}
+
+/* Apply one "key value" line; returns 0, or -1 with why. */
+static int apply(app_settings *s, const char *key, char *val, char *why, size_t wlen)
+{
+	int i;
+	if (strcmp(key, "level") == 0) {
+		if ((i = swl_level_from_name(val)) < 0)
+			goto bad;
+		s->level = i;
+	} else if (strcmp(key, "angles") == 0) {
+		if ((i = word_index(angle_words, 2, val)) < 0)
+			goto bad;
+		s->angle_unit = i;
+	} else if (strcmp(key, "speed") == 0) {
+		if ((i = word_index(speed_words, 2, val)) < 0)
+			goto bad;
+		s->speed_unit = i;
+	} else if (strcmp(key, "plots") == 0) {
+		if ((i = word_index(plot_words, PLOT_STYLE_COUNT, val)) < 0)
+			goto bad;
+		s->plot_style = i;
+	} else if (strcmp(key, "colours") == 0) {
+		if ((i = word_index(onoff_words, 2, val)) < 0)
+			goto bad;
+		s->color = i;
+	} else if (strcmp(key, "handedness") == 0) {
+		if ((i = word_index(hand_words, 2, val)) < 0)
+			goto bad;
+		s->handedness = i == 1 ? SWL_LEFT_HANDED : SWL_RIGHT_HANDED;
+	} else if (strcmp(key, "club") == 0) {
+		/* "club NAME LENGTH_M" */
+		char *sp = strchr(val, ' ');
+		double len;
+		if (!sp)
+			goto bad;
+		*sp = '\0';
+		if (settings_club_index(val) < 0 || swl_parse_double_str(sp + 1, &len) != 0 ||
+		    !(len >= SETTINGS_CLUB_MIN_M && len <= SETTINGS_CLUB_MAX_M)) {
+			*sp = ' ';
+			snprintf(why, wlen, "club: expected one of driver wood3 iron5 iron7 iron9 wedge and a "
+				 "length of %.1f..%.1f m, found '%s'", SETTINGS_CLUB_MIN_M, SETTINGS_CLUB_MAX_M, val);
+			return -1;
+		}
+		snprintf(s->club, sizeof s->club, "%s", val);
+		s->club_length_m = len;
+	}
+	/* Unknown keys: skipped (written by a newer version). */
+	return 0;
+bad:
+	snprintf(why, wlen, "bad value for %s: '%s'", key, val);
+	return -1;
+}
+
+int settings_load(app_settings *s, const char *path, char *err, size_t errlen)
+{
+	FILE *fp = fopen(path, "r");
+	if (!fp) {
+		if (errno == ENOENT)
+			return 1;
+		snprintf(err, errlen, "%s: %s", path, strerror(errno));
+		return -1;
+	}
+	char line[256];
+	int lineno = 0, rc = 0;
+	while (fgets(line, sizeof line, fp)) {
+		lineno++;
+		size_t n = strlen(line);
+		int whole = n > 0 && line[n - 1] == '\n';
+		if (!whole && !feof(fp)) {
+			/* A line longer than any setting: skip the rest of it. */
+			int c;
+			while ((c = fgetc(fp)) != EOF && c != '\n')
+				;
+			if (rc == 0)
+				snprintf(err, errlen, "%s:%d: line too long", path, lineno);
+			rc = -1;
+			continue;
+		}
+		while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r' || line[n - 1] == ' ' || line[n - 1] == '\t'))
+			line[--n] = '\0';
+		char *p = line;
+		while (*p == ' ' || *p == '\t')
+			p++;
+		if (*p == '\0' || *p == '#')
+			continue;
+		char *key = p;
+		while (*p && *p != ' ' && *p != '\t')
+			p++;
+		if (*p)
+			*p++ = '\0';
+		while (*p == ' ' || *p == '\t')
+			p++;
+		char why[200];
+		if (apply(s, key, p, why, sizeof why) != 0 && rc == 0) {
+			snprintf(err, errlen, "%s:%d: %s", path, lineno, why);
+			rc = -1;
+		}
+	}
+	if (ferror(fp) && rc == 0) {
+		snprintf(err, errlen, "%s: read error", path);
+		rc = -1;
+	}
+	fclose(fp);
+	return rc;
+}
+
+int settings_save(const app_settings *s, const char *path, char *err, size_t errlen)
+{
+	char dir[1024], tmp[1100];
+	if (snprintf(dir, sizeof dir, "%s", path) >= (int)sizeof dir) {
+		snprintf(err, errlen, "%s: path too long", path);
+		return -1;
+	}
+	char *slash = strrchr(dir, '/');
+	if (slash && slash != dir) {
+		*slash = '\0';
+		for (char *p = dir + 1; *p; p++)
+			if (*p == '/') {
+				*p = '\0';
+				mkdir(dir, 0755);
+				*p = '/';
+			}
+		mkdir(dir, 0755);
+	}
+	snprintf(tmp, sizeof tmp, "%s.tmp", path);
+	FILE *fp = fopen(tmp, "w");
+	if (!fp) {
+		snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+		return -1;
+	}
+	int ok = fprintf(fp, "# swinglab settings (the settings screen writes this file)\n"
+			 "level %s\nangles %s\nspeed %s\nplots %s\ncolours %s\nhandedness %s\nclub %s %.4f\n",
+			 swl_level_name(s->level), angle_words[s->angle_unit != APP_DEG],
+			 speed_words[s->speed_unit != APP_MPS],
+			 plot_words[s->plot_style >= 0 && s->plot_style < PLOT_STYLE_COUNT ? s->plot_style : 0],
+			 onoff_words[s->color != 0], hand_words[s->handedness == SWL_LEFT_HANDED],
+			 s->club, s->club_length_m) > 0;
+	if (fclose(fp) != 0)
+		ok = 0;
+	if (!ok || rename(tmp, path) != 0) {
+		snprintf(err, errlen, "%s: %s", ok ? path : tmp, strerror(errno ? errno : EIO));
+		unlink(tmp);
+		return -1;
+	}
+	return 0;
+}
