@@ -73,6 +73,25 @@ int liverec_timeout_ms(const liverec *lr, double now)
 	return t < 0 || t > f ? f : t;
 }
 
+char *liverec_note(char *buf, size_t len, const char *port, double t0_unix)
+{
+	/* whole microseconds, so that both forms name the same instant */
+	long long us = llround(t0_unix * 1e6);
+	long long sec = us / 1000000, frac = us % 1000000;
+	if (frac < 0) {
+		sec--;
+		frac += 1000000;
+	}
+	char when[64] = "";
+	time_t tsec = (time_t)sec;
+	struct tm tm;
+	if (gmtime_r(&tsec, &tm))
+		strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", &tm);
+	snprintf(buf, len, "recorded from %s; t_s 0 = %s.%06lldZ (unix %lld.%06lld)", port, when, frac, sec,
+		 frac);
+	return buf;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
@@ -186,14 +205,8 @@ static int write_header(liverec *lr, double now, char *err, size_t errlen)
 		lr->declared[ids[i]] = nd->info;
 		lr->is_declared[ids[i]] = 1;
 	}
-	char note[512], when[64] = "";
-	time_t sec = (time_t)floor(lr->t0_unix);
-	struct tm tm;
-	if (gmtime_r(&sec, &tm))
-		strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", &tm);
-	snprintf(note, sizeof note, "recorded from %s; t_s 0 = %s.%06.0fZ (unix %.6f)",
-		 live_port(lr->l), when, floor((lr->t0_unix - floor(lr->t0_unix)) * 1e6),
-		 lr->t0_unix);
+	char note[LIVEREC_NOTE_LEN];
+	liverec_note(note, sizeof note, live_port(lr->l), lr->t0_unix);
 	int r = recording_writer_open(lr->path, &ses, note, &lr->w, err, errlen);
 	if (r < 0)
 		return r;

@@ -51,4 +51,13 @@ const char *liverec_path(const liverec *lr);
 
 void liverec_free(liverec *lr);
 
+/* The header note of a live recording, the same in every writer (record,
+ * the demo, the interface's session file):
+ *   recorded from PORT; t_s 0 = 2026-12-13T16:15:12.218713Z (unix 1797178512.218713)
+ * t0_unix: the host's wall-clock time of t_s = 0, seconds since the epoch.
+ * Writes at most len bytes (LIVEREC_NOTE_LEN is enough for a port name of
+ * 256 bytes) into buf and returns buf. Never blocks. */
+#define LIVEREC_NOTE_LEN 512
+char *liverec_note(char *buf, size_t len, const char *port, double t0_unix);
+
 #endif

@@ -3,7 +3,7 @@
 # missing ports, and a plain pty path falling back from libserialport to tty:.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 12
+plan 15
 
 "$SWINGLAB" ports > "$scratch/ports" 2> "$scratch/ports.err"
 check "ports exits 0" test $? -eq 0
@@ -39,5 +39,26 @@ st=$?
 "$COMPARE" "$scratch/one.swrec" "$scratch/file.swrec" > "$scratch/cmp"
 check "file: plays a recording as if live, through the parser" \
 	sh -c "test $st -eq 0 && test $(kv "$scratch/cmp" matched) -eq 600 && test $(kv "$scratch/cmp" mismatched) -eq 0"
+# The header note (io/liverec.h, liverec_note): the port and the wall-clock
+# time of t_s 0, as UTC and as unix time, the two the same instant.
+note=$(grep '^# note ' "$scratch/file.swrec")
+iso=$(echo "$note" | sed -n 's/^# note recorded from file:.*; t_s 0 = \([0-9-]*T[0-9:]*\.[0-9]\{6\}\)Z (unix [0-9]*\.[0-9]\{6\})$/\1/p')
+unix=$(echo "$note" | sed -n 's/.*(unix \([0-9]*\)\.\([0-9]*\))$/\1 \2/p')
+check "the header note names the port and t_s 0 in UTC and unix time, agreeing ($note)" \
+	sh -c "test -n '$iso' && test -n '$unix' && test \"\$(date -u -d @${unix% *} +%Y-%m-%dT%H:%M:%S).${unix#* }\" = '$iso'"
+# A full disk while recording: a file-size limit (SIGXFSZ ignored, so
+# write() fails with EFBIG) and /dev/full. Exactly one message naming the
+# file and the cause (not one for the write and one for the close), exit 1,
+# and what was written before is whole lines.
+sh -c "trap '' XFSZ; ulimit -f 20; exec '$SWINGLAB' record -p 'file:$scratch/one.swrec' -o '$scratch/lim.swrec' --seconds 5" \
+	2> "$scratch/err"
+st=$? msgs=$(grep -c 'swinglab record:' "$scratch/err") lines=$(data_lines "$scratch/lim.swrec")
+last=$(tail -c 1 "$scratch/lim.swrec" | od -An -tx1 | tr -d ' ')
+check "record over a file-size limit: exit 1, one message ($msgs), 'File too large', $lines whole lines kept" \
+	sh -c "test $st -eq 1 && test $msgs -eq 1 && grep 'swinglab record:' '$scratch/err' | grep -q 'lim.swrec.*File too large' && test $lines -gt 10 && test '$last' = 0a"
+"$SWINGLAB" record -p "file:$scratch/one.swrec" -o /dev/full --seconds 5 2> "$scratch/err"
+st=$? msgs=$(grep -c 'swinglab record:' "$scratch/err")
+check "record to /dev/full: exit 1, one message ($msgs), 'No space left on device'" \
+	sh -c "test $st -eq 1 && test $msgs -eq 1 && grep 'swinglab record:' '$scratch/err' | grep -q '/dev/full.*No space left'"
 "$SWINGLAB" node-sim "$scratch/missing.swrec" > "$scratch/out" 2> "$scratch/err"
 check "node-sim on a missing file: exit 1 naming it" sh -c "test $? -eq 1 && grep -q missing.swrec '$scratch/err'"

@@ -167,7 +167,9 @@ int cmd_record(int argc, char **argv)
 			fflush(stderr);
 		}
 	}
-	if (liverec_finish(lr, err, sizeof err) < 0) {
+	/* After a write error (already said: full disk, file-size limit) the
+	 * finish fails too; one message is enough. */
+	if (liverec_finish(lr, err, sizeof err) < 0 && status == 0) {
 		fprintf(stderr, "swinglab record: %s\n", err);
 		status = 1;
 	}
