@@ -35,6 +35,8 @@ struct hist {
 	swl_vec3 w_world;  /* bias-corrected rate in the world frame */
 	double jerk;       /* |a_k - 2 a_{k-1} + a_{k-2}|, m/s^2 */
 	swl_vec3 raw;      /* the measured rate */
+	swl_vec3 cum;      /* running sum of w_world * dt: the rotation since the
+			      start, at t + cum_shift (see angle_shift) */
 	int sat;           /* a gyroscope axis clipped */
 };
 
@@ -57,6 +59,7 @@ struct swl_phase {
 	/* candidate swing */
 	swl_swing sw;
 	swl_vec3 theta;       /* integral of w_world since takeaway */
+	double amp_max;       /* the largest |theta| so far (at the top) */
 	double mom[9];        /* second moment of w_world since takeaway */
 	int takeaway_emitted;
 	double cand_start;    /* time the candidate was started */
@@ -70,6 +73,11 @@ struct swl_phase {
 	swl_vec3 prev_acc, prev2_acc;
 	int have_prev_acc;    /* how many of them are set (0..2) */
 	double last_t;
+
+	swl_vec3 cum;         /* running integral of the world rate */
+	double cum_shift;     /* s: hist.cum is the rotation at t + cum_shift */
+	swl_vec3 cum_address; /* cum at the last still sample before takeaway */
+	swl_vec3 axis;        /* the backswing's axis, fixed at the top */
 };
 
 void swl_phase_params_default(swl_phase_params *p)
@@ -136,6 +144,10 @@ swl_phase *swl_phase_new(double rate_hz, const swl_phase_params *params)
 	ph->rate = rate_hz;
 	ph->dt = 1.0 / rate_hz;
 	ph->lag = ph->p.sample_delay * ph->dt;
+	/* A reading averaged over the period ending at t (delay 0.5) summed
+	 * up is the exact rotation at t; instantaneous readings (delay 0)
+	 * summed are the rotation half a period later. */
+	ph->cum_shift = (0.5 - ph->p.sample_delay) * ph->dt;
 	/* History long enough to look back from a decision to its event: a
 	 * whole backswing (the top is searched back to the takeaway). */
 	ph->cap = (int)ceil(rate_hz * (ph->p.max_backswing_s + 1.0)) + 8;
@@ -194,6 +206,7 @@ static void reset_candidate(swl_phase *ph)
 	memset(&ph->sw, 0, sizeof ph->sw);
 	ph->sw.address = ph->sw.takeaway = ph->sw.top = ph->sw.impact = ph->sw.finish = NAN;
 	ph->theta = (swl_vec3){0, 0, 0};
+	ph->amp_max = 0.0;
 	memset(ph->mom, 0, sizeof ph->mom);
 	ph->takeaway_emitted = 0;
 	ph->peak_speed = 0.0;
@@ -356,8 +369,10 @@ static void start_candidate(swl_phase *ph)
 	if (k + 1 < ph->count) {
 		struct hist *b = hist_at(ph, k + 1);
 		ph->sw.takeaway = cross_time(b->t, b->speed, a->t, a->speed, ph->onset_speed);
+		ph->cum_address = b->cum;
 	} else {
 		ph->sw.takeaway = a->t;
+		ph->cum_address = a->cum;
 	}
 	for (int j = k; j >= 0; j--)
 		accumulate(ph, hist_at(ph, j)->w_world);
@@ -365,16 +380,129 @@ static void start_candidate(swl_phase *ph)
 	ph->state = SWL_PHASE_BACKSWING;
 }
 
-/* The top: the last sign change of the rate about the backswing axis. */
-static double find_top(swl_phase *ph, swl_vec3 axis)
+/* Least-squares polynomial of degree TOP_DEG through (u[i], y[i]),
+ * i < n, into c[0..TOP_DEG]. Returns 0, or -1 when singular. */
+#define TOP_DEG 5
+static int polyfit(const double *u, const double *y, int n, double c[TOP_DEG + 1])
 {
+	enum { M = TOP_DEG + 1 };
+	double a[M][M + 1];
+	memset(a, 0, sizeof a);
+	for (int i = 0; i < n; i++) {
+		double p[2 * M - 1];
+		p[0] = 1.0;
+		for (int k = 1; k < 2 * M - 1; k++)
+			p[k] = p[k - 1] * u[i];
+		for (int r = 0; r < M; r++) {
+			for (int k = 0; k < M; k++)
+				a[r][k] += p[r + k];
+			a[r][M] += p[r] * y[i];
+		}
+	}
+	for (int col = 0; col < M; col++) { /* Gauss-Jordan, partial pivoting */
+		int piv = col;
+		for (int r = col + 1; r < M; r++)
+			if (fabs(a[r][col]) > fabs(a[piv][col]))
+				piv = r;
+		if (!(fabs(a[piv][col]) > 1e-300))
+			return -1;
+		if (piv != col)
+			for (int k = 0; k <= M; k++) {
+				double t = a[col][k]; a[col][k] = a[piv][k]; a[piv][k] = t;
+			}
+		for (int r = 0; r < M; r++) {
+			if (r == col)
+				continue;
+			double f = a[r][col] / a[col][col];
+			for (int k = col; k <= M; k++)
+				a[r][k] -= f * a[col][k];
+		}
+	}
+	for (int r = 0; r < M; r++)
+		c[r] = a[r][M] / a[r][r];
+	return 0;
+}
+
+static double polyval(const double c[TOP_DEG + 1], double u)
+{
+	double v = 0.0;
+	for (int k = TOP_DEG; k >= 0; k--)
+		v = v * u + c[k];
+	return v;
+}
+
+/* Samples of the fit around the top: at least TOP_BEFORE_S before the
+ * reversal and TOP_AFTER_S after it (and 4 and 5 samples). */
+#define TOP_BEFORE_S 0.04
+#define TOP_AFTER_S 0.05
+
+/* The rotation about axis since the start, at history entry k. */
+static double angle_at(swl_phase *ph, int k, swl_vec3 axis)
+{
+	return swl_vec3_dot(hist_at(ph, k)->cum, axis);
+}
+
+/* The top: the last sign change of the rate about the backswing axis,
+ * placed where the rotation about it (the summed rates) has its maximum:
+ * a least-squares quintic through the samples from TOP_BEFORE_S before to
+ * TOP_AFTER_S after the reversal. The summed readings of a node that
+ * averages over its period are the exact rotation at the sample
+ * instants, so no delay correction is needed; the fit follows the slow end
+ * of the backswing and the quick start of the downswing, which a straight
+ * line between two rates does not, and averages out the gyroscope's
+ * quantisation, which is of the order of the rates at the top. Sets *wait
+ * while the samples after the reversal are not all in yet (the top is
+ * decided TOP_AFTER_S after it). */
+static double find_top(swl_phase *ph, swl_vec3 axis, int *wait)
+{
+	*wait = 0;
+	int n_before = (int)ceil(TOP_BEFORE_S * ph->rate), n_after = (int)ceil(TOP_AFTER_S * ph->rate);
+	if (n_before < 4)
+		n_before = 4;
+	if (n_after < 5)
+		n_after = 5;
 	for (int k = 0; k + 1 < ph->count; k++) {
 		struct hist *a = hist_at(ph, k), *b = hist_at(ph, k + 1);
 		if (b->t < ph->sw.takeaway)
 			break;
 		double fa = swl_vec3_dot(a->w_world, axis), fb = swl_vec3_dot(b->w_world, axis);
-		if (fb >= 0.0 && fa < 0.0)
-			return cross_time(b->t, fb, a->t, fa, 0.0);
+		if (!(fb >= 0.0 && fa < 0.0))
+			continue;
+		double lin = cross_time(b->t, fb, a->t, fa, 0.0);
+		if (k + 1 < n_after) {
+			*wait = 1;
+			return NAN;
+		}
+		int oldest = k + 1 + n_before, newest = k + 1 - n_after;
+		if (oldest >= ph->count || hist_at(ph, oldest)->t < ph->sw.takeaway)
+			return lin;
+		int m = oldest - newest + 1;
+		double half = 0.5 * (double)(m - 1);
+		/* The fit in u = (j - centre) / half, angles relative to b. */
+		double *u = ph->scratch, *y = ph->scratch + m;
+		if (2 * m > ph->cap)
+			return lin;
+		double ref = angle_at(ph, k + 1, axis);
+		for (int i = 0; i < m; i++) {
+			int j = oldest - i;
+			u[i] = ((double)i - half) / half;
+			y[i] = angle_at(ph, j, axis) - ref;
+		}
+		double c[TOP_DEG + 1];
+		if (polyfit(u, y, m, c) < 0)
+			return lin;
+		/* The maximum between the samples either side of b. */
+		double ub = ((double)n_before - half) / half, du = 1.0 / half;
+		double best_u = ub, best = -INFINITY;
+		for (int i = -200; i <= 200; i++) {
+			double uu = ub + du * i / 200.0;
+			double v = polyval(c, uu);
+			if (v > best) {
+				best = v;
+				best_u = uu;
+			}
+		}
+		return b->t + (best_u - ub) * half * ph->dt + ph->cum_shift;
 	}
 	return hist_at(ph, 0)->t;
 }
@@ -440,11 +568,37 @@ static double downswing_median_jerk(swl_phase *ph)
 	return ph->scratch[m / 2];
 }
 
+/* Where the impact was, given that the shock shows first in the reading
+ * of history entry k (it landed in (t_k - dt, t_k]), or perhaps already
+ * in that of the older entry k_early: the lead arm's passage back through
+ * its address orientation about the backswing axis (the club is back at
+ * the ball), from the summed rates, if it lies within a period of those;
+ * else the middle of k's period. */
+static double place_in_period(swl_phase *ph, int k_early, int k)
+{
+	double t_end = hist_at(ph, k)->t, t_start = hist_at(ph, k_early)->t - ph->dt;
+	double mid = t_end - 0.5 * ph->dt;
+	double a0 = swl_vec3_dot(ph->cum_address, ph->axis);
+	for (int j = k_early + 2; j >= k - 2; j--) {
+		if (j < 1 || j >= ph->count)
+			continue;
+		double f_old = angle_at(ph, j, ph->axis) - a0, f_new = angle_at(ph, j - 1, ph->axis) - a0;
+		if (!(f_old >= 0.0 && f_new < 0.0))
+			continue;
+		double t = cross_time(hist_at(ph, j)->t, f_old, hist_at(ph, j - 1)->t, f_new, 0.0) + ph->cum_shift;
+		if (t < t_start - ph->dt || t > t_end + ph->dt)
+			return mid; /* the arm is elsewhere at impact: no help */
+		return t < t_start ? t_start : t > t_end ? t_end : t;
+	}
+	return mid;
+}
+
 /* The onset of the shock near the speed peak: the largest second
  * difference within SHOCK_WINDOW_S of the peak, if it stands SHOCK_RATIO
  * times above the downswing's median, traced back through the samples
- * still clearly above the median to where the transient began. The shock
- * lands between that sample and the one before. NAN when there is none. */
+ * still clearly above the median (across at most one that is not) to
+ * where the transient began. The shock lands in the period of that sample;
+ * place_in_period() places it there. NAN when there is none. */
 static double find_shock(swl_phase *ph, double peak_t)
 {
 	double med = downswing_median_jerk(ph);
@@ -464,7 +618,18 @@ static double find_shock(swl_phase *ph, double peak_t)
 	int k = best;
 	while (k + 1 < ph->count && hist_at(ph, k + 1)->jerk > 2.0 * med && hist_at(ph, k + 1)->t > ph->sw.top)
 		k++;
-	return hist_at(ph, k)->t - 0.5 * ph->dt;
+	/* The second difference of a shock that lands late in a period can
+	 * nearly cancel in the next one: the transient may have begun one
+	 * quiet sample earlier still. */
+	int k_early = k;
+	for (;;) {
+		int j = k_early + 1 < ph->count && hist_at(ph, k_early + 1)->jerk > 2.0 * med ? k_early + 1
+			: k_early + 2 < ph->count && hist_at(ph, k_early + 2)->jerk > 2.0 * med ? k_early + 2 : -1;
+		if (j < 0 || hist_at(ph, j)->t <= ph->sw.top)
+			break;
+		k_early = j;
+	}
+	return place_in_period(ph, k_early, k);
 }
 
 static void decide_impact(swl_phase *ph, swl_phase_event *ev, int max_ev, int *n)
@@ -520,6 +685,8 @@ int swl_phase_add(swl_phase *ph, const swl_sample *s, swl_quat q,
 	h->w_world = swl_quat_rotate(q, w);
 	h->jerk = jerk;
 	h->raw = swl_vec3_from(s->gyro);
+	ph->cum = swl_vec3_add(ph->cum, swl_vec3_scale(h->w_world, ph->dt));
+	h->cum = ph->cum;
 	h->sat = (s->flags & SWL_FLAG_GYRO_SAT_ANY) != 0;
 
 	switch (ph->state) {
@@ -566,6 +733,8 @@ int swl_phase_add(swl_phase *ph, const swl_sample *s, swl_quat q,
 	case SWL_PHASE_BACKSWING: {
 		accumulate(ph, h->w_world);
 		double amp = swl_vec3_norm(ph->theta);
+		if (amp > ph->amp_max)
+			ph->amp_max = amp;
 		if (amp > 0.5 && !ph->takeaway_emitted) {
 			ph->sw.takeaway = refine_takeaway(ph) - ph->lag;
 			emit(ev, max_ev, &n, SWL_EVENT_TAKEAWAY, ph->sw.takeaway, 0, &ph->sw);
@@ -574,13 +743,14 @@ int swl_phase_add(swl_phase *ph, const swl_sample *s, swl_quat q,
 		if (amp > 0.3) {
 			swl_vec3 axis = backswing_axis(ph);
 			if (swl_vec3_dot(h->w_world, axis) < -0.3) {
-				ph->sw.backswing_amp_rad = amp;
-				/* No delay correction here: the wrist's reversal in
-				 * space comes a little before the arm's reversal
-				 * relative to the trunk (the trunk is already going
-				 * down), about as much as the filter delays it. */
-				ph->sw.top = find_top(ph, axis);
-				if (amp < ph->p.min_backswing) {
+				int wait;
+				double top = find_top(ph, axis, &wait);
+				if (wait)
+					break; /* one more sample places the top */
+				ph->sw.backswing_amp_rad = ph->amp_max;
+				ph->sw.top = top;
+				ph->axis = axis;
+				if (ph->amp_max < ph->p.min_backswing) {
 					reject(ph, SWL_REJECT_SMALL, s->t, ev, max_ev, &n);
 					break;
 				}

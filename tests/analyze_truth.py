@@ -4,7 +4,7 @@
 Prints TAP lines for one recording (the plan is the caller's): the JSON
 shape of shared/spec/cli.md, the number of swings, and per swing the event
 timing targets (impact within one sample at 100 Hz or 1 ms, top 20 ms,
-takeaway 40 ms), turns within 2 deg, tempo within 0.10, and null exactly
+takeaway 40 ms), turns within 2 deg, tempo within 0.05, and null exactly
 where the truth has no value. Usage: analyze_truth.py SWINGLAB FILE.swrec
 Exit status 0 when every case passed."""
 import json
@@ -89,11 +89,9 @@ def main():
                 msg.append("%s %.2f vs %.2f" % (key.split("_")[0], v if v is not None else math.nan, tv))
         case(ok, "swing %d turns: %s" % (k, ", ".join(msg)))
         tt = metrics.get("swing%d.tempo_ratio" % k)
-        # The issue's target is 0.05, below what 100 Hz resolves: the
-        # downswing is 25-30 samples, and a few ms at either end (the shock
-        # is placed to half a sample) move the ratio by 0.05. Measured: median
-        # 0.03, worst 0.09 over the bundled swings; this asserts 0.10.
-        case(tt is not None and abs(s["tempo_ratio"] - tt) <= 0.10,
+        # The issue's target. Measured (README): median 0.006, worst 0.027
+        # over the 44 bundled swings.
+        case(tt is not None and abs(s["tempo_ratio"] - tt) <= 0.05,
              "swing %d tempo %.3f vs %.3f" % (k, s["tempo_ratio"], tt if tt else math.nan))
     return 1 if failed else 0
 

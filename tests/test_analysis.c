@@ -269,7 +269,7 @@ static void check_against_truth(swl_synth_params *p, int expect_turns)
 		ck_assert_msg(e_ta <= 0.040, "swing %d takeaway off by %.4f s", i + 1, e_ta);
 		double tr = truth_metric(&r, i, "tempo_ratio");
 		if (isfinite(tr))
-			ck_assert_msg(fabs(m->tempo_ratio - tr) <= 0.10, /* see tests/analyze_truth.py */ "swing %d tempo %.3f vs %.3f",
+			ck_assert_msg(fabs(m->tempo_ratio - tr) <= 0.05, "swing %d tempo %.3f vs %.3f",
 				      i + 1, m->tempo_ratio, tr);
 		if (expect_turns) {
 			double ts = truth_metric(&r, i, "shoulder_turn_deg");
@@ -441,6 +441,119 @@ START_TEST(synth_hinge_on_truth_orientations)
 }
 END_TEST
 
+/* A left-handed golfer is the mirror image of a right-handed one: the same
+ * swings (same seed) must give the same events, tempo, turns, sequence and
+ * checks, each as close to the truth. */
+START_TEST(synth_left_handed_mirrors_right)
+{
+	struct synth_run r[2];
+	swl_analysis *a[2];
+	for (int h = 0; h < 2; h++) {
+		swl_synth_params p;
+		swl_synth_params_default(&p, SWL_SYNTH_MID);
+		p.handedness = h ? SWL_LEFT_HANDED : SWL_RIGHT_HANDED;
+		p.swings = 2;
+		p.seed = 21;
+		check_against_truth(&p, 1);
+		synth_run(&p, &r[h]);
+		ck_assert_int_eq(swl_analysis_run(&r[h].session, r[h].s, r[h].n, NULL, &a[h]), 0);
+	}
+	ck_assert_int_eq(r[1].session.handedness, SWL_LEFT_HANDED);
+	ck_assert_int_eq(a[0]->n_swings, 2);
+	ck_assert_int_eq(a[1]->n_swings, 2);
+	for (int i = 0; i < 2; i++) {
+		const swl_swing_metrics *R = &a[0]->swings[i], *L = &a[1]->swings[i];
+		/* The same truth events, the same placement of them. */
+		ck_assert_double_eq_tol(truth_event(&r[0], "impact", i), truth_event(&r[1], "impact", i), 1e-9);
+		ck_assert_double_eq_tol(L->ev.takeaway, R->ev.takeaway, 0.005);
+		ck_assert_double_eq_tol(L->ev.top, R->ev.top, 0.003);
+		ck_assert_double_eq_tol(L->ev.impact, R->ev.impact, 0.001);
+		ck_assert_double_eq_tol(L->tempo_ratio, R->tempo_ratio, 0.03);
+		ck_assert_double_eq_tol(L->shoulder_turn_deg, R->shoulder_turn_deg, 2.0);
+		ck_assert_double_eq_tol(L->hip_turn_deg, R->hip_turn_deg, 2.0);
+		ck_assert_double_eq_tol(L->thigh_turn_deg, R->thigh_turn_deg, 2.0);
+		ck_assert_double_eq_tol(L->x_factor_deg, R->x_factor_deg, 2.5);
+		ck_assert_double_eq_tol(L->hinge_top_deg, R->hinge_top_deg, 5.0);
+		ck_assert_double_eq_tol(L->club_speed_mps, R->club_speed_mps, 0.05 * R->club_speed_mps);
+		ck_assert_int_eq(L->n_peaks, R->n_peaks);
+		for (int k = 0; k < R->n_peaks; k++) {
+			ck_assert_int_eq(L->peaks[k].placement, R->peaks[k].placement); /* same sequence */
+			ck_assert_double_eq_tol(L->peaks[k].speed_dps, R->peaks[k].speed_dps, 0.05 * R->peaks[k].speed_dps);
+		}
+		ck_assert_int_eq(L->sequence_ok, R->sequence_ok);
+		ck_assert_int_eq(L->n_checks, R->n_checks);
+		for (int k = 0; k < R->n_checks; k++) {
+			ck_assert_str_eq(L->checks[k].id, R->checks[k].id);
+			ck_assert_int_eq(L->checks[k].pass, R->checks[k].pass);
+		}
+	}
+	for (int h = 0; h < 2; h++) {
+		swl_analysis_free(a[h]);
+		free(r[h].s);
+	}
+}
+END_TEST
+
+/* Live: each event leaves the detector with the sample that decides it,
+ * a bounded time after the event itself. Replays a synthesized session's
+ * driver node, with its fused orientations, through a fresh detector and
+ * notes the time stamp of the sample each event came out with. */
+START_TEST(detector_decision_latency)
+{
+	const int presets[] = {SWL_SYNTH_MID, SWL_SYNTH_TOUR, SWL_SYNTH_NOVICE};
+	double worst[SWL_EVENT_COUNT] = {0};
+	for (int ps = 0; ps < 3; ps++) {
+		swl_synth_params p;
+		swl_synth_params_default(&p, presets[ps]);
+		p.swings = 2;
+		p.seed = 31 + (uint64_t)ps;
+		struct synth_run r;
+		synth_run(&p, &r);
+		swl_analysis *a;
+		ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
+		ck_assert_int_ge(a->driver, 0);
+		const swl_node_track *d = &a->nodes[a->driver];
+		swl_phase *ph = swl_phase_new(p.rate_hz, NULL);
+		ck_assert_ptr_nonnull(ph);
+		int swings = 0;
+		swl_phase_event ev[8];
+		for (size_t i = 0; i < d->n; i++) {
+			swl_sample s = {.t = d->t[i], .flags = d->flags[i], .node = d->info.id};
+			s.acc[0] = d->acc[i].x; s.acc[1] = d->acc[i].y; s.acc[2] = d->acc[i].z;
+			s.gyro[0] = d->gyro[i].x; s.gyro[1] = d->gyro[i].y; s.gyro[2] = d->gyro[i].z;
+			int ne = swl_phase_add(ph, &s, d->q[i], ev, 8);
+			for (int e = 0; e < ne; e++) {
+				double lat;
+				if (ev[e].type == SWL_EVENT_SWING)
+					lat = d->t[i] - ev[e].swing.finish, swings++;
+				else if (ev[e].type == SWL_EVENT_ADDRESS || ev[e].type == SWL_EVENT_REJECTED)
+					continue;
+				else
+					lat = d->t[i] - ev[e].t;
+				ck_assert_msg(lat >= 0.0, "%s decided before it happened", swl_event_name(ev[e].type));
+				if (lat > worst[ev[e].type])
+					worst[ev[e].type] = lat;
+			}
+		}
+		ck_assert_int_eq(swings, truth_swings(&r));
+		swl_phase_free(ph);
+		swl_analysis_free(a);
+		free(r.s);
+	}
+	/* The bounds the README states: the top 50 ms after the reversal (the
+	 * samples of its fit), the impact 80 ms after the speed peak, the
+	 * swing when the finish has been still for 0.3 s. */
+	printf("# decision latency (s after the event): takeaway %.3f top %.3f impact %.3f finish %.3f swing %.3f\n",
+	       worst[SWL_EVENT_TAKEAWAY], worst[SWL_EVENT_TOP], worst[SWL_EVENT_IMPACT], worst[SWL_EVENT_FINISH],
+	       worst[SWL_EVENT_SWING]);
+	ck_assert_double_le(worst[SWL_EVENT_TAKEAWAY], 0.35);
+	ck_assert_double_le(worst[SWL_EVENT_TOP], 0.07);
+	ck_assert_double_le(worst[SWL_EVENT_IMPACT], 0.20);
+	ck_assert_double_le(worst[SWL_EVENT_FINISH], 0.45);
+	ck_assert_double_le(worst[SWL_EVENT_SWING], 0.45);
+}
+END_TEST
+
 static Suite *analysis_suite(void)
 {
 	Suite *s = suite_create("analysis");
@@ -460,6 +573,8 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, synth_long_session_no_false_swings);
 	tcase_add_test(ts, synth_walking_cadence);
 	tcase_add_test(ts, synth_hinge_on_truth_orientations);
+	tcase_add_test(ts, synth_left_handed_mirrors_right);
+	tcase_add_test(ts, detector_decision_latency);
 	suite_add_tcase(s, ts);
 	return s;
 }
