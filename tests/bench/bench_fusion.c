@@ -630,7 +630,10 @@ static int split_nodes(const recording *rec, const truth *tr, node_data *nd)
 static void golf_tables(const char *dir)
 {
 	static const char *const names[] = {"demo", "mid-driver", "novice-driver", "mid-iron7", "lefty-driver",
-		"tour-driver-1khz", "mid-driver-nomag", "mid-driver-magdist", "walk-0.6", "walk-0.8", "walk-1.3"};
+		"tour-driver-1khz", "mid-driver-nomag", "mid-driver-magdist", "walk-0.6", "walk-0.8", "walk-1.3",
+		/* generated in the build tree (make recordings-long / recordings-bench):
+		 * tests/bench/bench_fusion --golf-only --golf recordings */
+		"long-session", "bench-1khz"};
 	printf("\n### Synthesized recordings (recordings/): orientation RMSE vs truth, deg, every node\n\n");
 	printf("Causal filter, 9D where the nodes have magnetometers (6D otherwise: one constant heading\n"
 	       "offset removed). `sat` = samples with a clipped gyroscope axis (bridged).\n\n");
