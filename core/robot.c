@@ -737,6 +737,8 @@ void swl_robot_tune_opts_default(swl_robot_tune_opts *o)
 	o->speed_tol = 0.1;
 	o->max_evals = 600;
 	o->restarts = 4;
+	o->progress = NULL;
+	o->progress_user = NULL;
 }
 
 typedef struct tune_ctx {
@@ -747,6 +749,7 @@ typedef struct tune_ctx {
 	double best_f;
 	double best_x[TUNE_N];
 	double best_worst; /* max of |error| / tolerance at the best point */
+	int stop;          /* the progress callback asked to stop */
 } tune_ctx;
 
 static void tune_apply(swl_robot_params *p, const double *x)
@@ -764,6 +767,8 @@ static double tune_eval(tune_ctx *tc, const double *x)
 	swl_robot_result r;
 	tune_apply(&p, x);
 	tc->evals++;
+	if (tc->o->progress && !tc->stop && tc->o->progress(tc->evals, tc->o->max_evals, tc->o->progress_user))
+		tc->stop = 1;
 	double f, worst, out = 0;
 	for (int i = 0; i < TUNE_N; i++) {
 		if (!isfinite(x[i]))
@@ -803,7 +808,7 @@ static double tune_eval(tune_ctx *tc, const double *x)
  * run at the tighter default tolerances). */
 static int tune_done(const tune_ctx *tc)
 {
-	return tc->best_worst <= 0.5;
+	return tc->best_worst <= 0.5 || tc->stop;
 }
 
 static void nelder_mead(tune_ctx *tc, const double *x0, double step, int budget)
@@ -944,6 +949,7 @@ int swl_robot_tune(const swl_robot_params *base, double speed, const swl_robot_t
 	res->theta2_0_deg = p.theta2_0_deg;
 	res->energy_cmd = p.energy_target;
 	res->evals = tc.evals;
+	res->stopped = tc.stop;
 	swl_robot_result r;
 	rc = run(&p, NULL, NULL, &r, 0);
 	if (rc < 0 && rc != SWL_ERR_DIVERGED) {

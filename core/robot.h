@@ -189,6 +189,12 @@ typedef struct swl_robot_tune_opts {
 	double speed_tol;       /* |head speed - target| (m/s, default 0.1) */
 	int max_evals;          /* simulations per speed (default 600) */
 	int restarts;           /* Nelder-Mead restarts (default 4) */
+	/* Called after every simulation with the count so far and max_evals,
+	 * in the thread that runs swl_robot_tune(); a non-zero return stops
+	 * the search (the best point so far is reported, res->stopped = 1).
+	 * NULL (the default): not called. */
+	int (*progress)(int evals, int max_evals, void *user);
+	void *progress_user;
 } swl_robot_tune_opts;
 
 typedef struct swl_robot_tune_result {
@@ -203,6 +209,7 @@ typedef struct swl_robot_tune_result {
 	double peak_tau1, peak_tau2;
 	int evals;               /* simulations used */
 	int ok;                  /* tolerances met */
+	int stopped;             /* the progress callback stopped the search */
 } swl_robot_tune_result;
 
 void swl_robot_tune_opts_default(swl_robot_tune_opts *o);

@@ -341,6 +341,51 @@ START_TEST(tuning_reaches_impact_posture)
 }
 END_TEST
 
+struct progress_log {
+	int calls, last, max, stop_at;
+	int monotonic;
+};
+
+static int log_progress(int evals, int max_evals, void *user)
+{
+	struct progress_log *l = user;
+	if (evals != l->last + 1)
+		l->monotonic = 0;
+	l->calls++;
+	l->last = evals;
+	l->max = max_evals;
+	return l->stop_at > 0 && evals >= l->stop_at;
+}
+
+START_TEST(tuning_reports_progress_and_stops)
+{
+	/* every simulation is reported once, in order, with the budget; a
+	 * non-zero return stops the search within one simplex (5 runs) */
+	swl_robot_tune_opts o;
+	swl_robot_tune_opts_default(&o);
+	ck_assert_ptr_null(o.progress);
+	struct progress_log l = {0, 0, 0, 0, 1};
+	o.progress = log_progress;
+	o.progress_user = &l;
+	swl_robot_params base;
+	thesis_case(&base);
+	swl_robot_tune_result t;
+	ck_assert_int_eq(swl_robot_tune(&base, 20.0, &o, &t), 0);
+	ck_assert_int_eq(l.calls, t.evals);
+	ck_assert_int_eq(l.last, t.evals);
+	ck_assert_int_eq(l.max, o.max_evals);
+	ck_assert(l.monotonic);
+	ck_assert_int_eq(t.stopped, 0);
+	struct progress_log s = {0, 0, 0, 12, 1};
+	o.progress_user = &s;
+	ck_assert_int_eq(swl_robot_tune(&base, 20.0, &o, &t), 0);
+	ck_assert_int_eq(t.stopped, 1);
+	ck_assert_int_eq(s.calls, 12);
+	ck_assert_int_le(t.evals, 12 + 5);
+	ck_assert(isfinite(t.omega) && t.omega > 0);
+}
+END_TEST
+
 static Suite *robot_suite(void)
 {
 	Suite *s = suite_create("robot");
@@ -355,6 +400,7 @@ static Suite *robot_suite(void)
 	tcase_add_test(tc, passive_wrist_refused);
 	tcase_add_test(tc, no_impact_is_an_error);
 	tcase_add_test(tc, tuning_reaches_impact_posture);
+	tcase_add_test(tc, tuning_reports_progress_and_stops);
 	suite_add_tcase(s, tc);
 	return s;
 }

@@ -57,7 +57,13 @@ if screen_is "Energy target E*" "Energy at impact" "Peak shoulder torque" && pan
 else fail "the robot runs from its form"; fi
 
 keys t x
-if screen_is "tuning abandoned"; then ok "x abandons a tuning; the form is back"; else fail "x abandons a tuning; the form is back"; fi
+# t and x arrive together: the search stops within a few simulations of
+# its start (swl_robot_tune's progress callback), long before its end.
+if screen_re "tuning cancelled after [0-9]+ of 600 simulations" && pane_lacks "tuned in"; then
+	n=$(pane | sed -n 's/.*tuning cancelled after \([0-9]*\) of 600.*/\1/p' | head -n 1)
+	if [ "$n" -lt 300 ]; then ok "x cancels a tuning after $n of 600 simulations; the form is back"
+	else fail "x cancels a tuning after $n of 600 simulations; the form is back"; fi
+else fail "x cancels a tuning; the form is back"; fi
 keys t
 if wait_for 60 pane_has "tuned in" && screen_is "tolerances met"; then
 	th1=$(pane | sed -n 's/.*impact at theta1 \(-*[0-9.]*\), theta2.*/\1/p' | head -n 1)

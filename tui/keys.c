@@ -24,7 +24,7 @@ static const keys_binding table[] = {
 	{'n', "n", C, KEYS_NO, "no"},
 	{27, "Esc", C, KEYS_NO, "no"},
 	{'q', "q", C, KEYS_NO, "no"},
-	{'x', "x", SI, KEYS_CANCEL, "cancel a running sweep, abandon a tuning"},
+	{'x', "x", SI, KEYS_CANCEL, "cancel a running sweep or tuning"},
 
 	{'r', "r", ST, KEYS_RESCAN, "look for ports and recordings again"},
 
@@ -63,7 +63,7 @@ static const keys_binding table[] = {
 	{'r', "r", SI, KEYS_RUN, "run the model with the values of the form"},
 	{KEY_F(5), "F5", SI, KEYS_RUN, "run the model with the values of the form"},
 	{'w', "w", SI, KEYS_SWEEP, "release model: sweep the shoulder torque (x cancels)"},
-	{'t', "t", SI, KEYS_TUNE, "robot: tune omega, Ke, Kh, wrist speed for the target (x abandons)"},
+	{'t', "t", SI, KEYS_TUNE, "robot: tune omega, Ke, Kh, start posture for the target (x cancels)"},
 	{'e', "e", SI, KEYS_EXPORT, "export the last run as CSV to the user's folder"},
 	{'d', "d", SI, KEYS_DEFAULTS, "restore the default values (the thesis' tables)"},
 	{KEY_RIGHT, "Right", SI, KEYS_VALUE_UP, "next value / one step up"},

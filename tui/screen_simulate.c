@@ -11,6 +11,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <unistd.h>
 #include <math.h>
 #include <stddef.h>
@@ -60,7 +61,18 @@ struct tune_job {
 	int pipe_r, pipe_w;
 	pthread_mutex_t mu;
 	int done, abandoned;
+	atomic_int evals;      /* simulations so far (the progress bar) */
+	atomic_int cancel;     /* set by the screen: stop the search */
 };
+
+/* swl_robot_tune's progress callback, in the worker thread. */
+static int tune_progress(int evals, int max_evals, void *user)
+{
+	(void)max_evals;
+	struct tune_job *j = user;
+	atomic_store(&j->evals, evals);
+	return atomic_load(&j->cancel);
+}
 
 static void tune_job_free(struct tune_job *j)
 {
@@ -225,6 +237,7 @@ static void tune_abandon(app *a, struct sim_state *s)
 		return;
 	s->tune = NULL;
 	app_fd_remove(a, j->pipe_r);
+	atomic_store(&j->cancel, 1); /* nobody waits for it: stop soon */
 	pthread_mutex_lock(&j->mu);
 	int done = j->done;
 	j->abandoned = 1;
@@ -359,6 +372,9 @@ static void tune_done(app *a, void *user, short revents)
 	app_want_ticks(a, 0);
 	if (j->rc != 0) {
 		app_message(a, "tuning failed: %s", swl_strerror(j->rc));
+	} else if (j->res.stopped) {
+		app_message(a, "tuning cancelled after %d of %d simulations (%.1f s); the form keeps its values",
+			    j->res.evals, j->o.max_evals, app_now() - s->tune_start);
 	} else {
 		s->rp.omega = j->res.omega;
 		s->rp.ke = j->res.ke;
@@ -392,6 +408,10 @@ static void tune_start(app *a, struct sim_state *s)
 	j->base = s->rp;
 	j->speed = s->robot_speed;
 	swl_robot_tune_opts_default(&j->o);
+	atomic_init(&j->evals, 0);
+	atomic_init(&j->cancel, 0);
+	j->o.progress = tune_progress;
+	j->o.progress_user = j;
 	pthread_t th;
 	pthread_attr_t at;
 	pthread_attr_init(&at);
@@ -539,14 +559,17 @@ static void draw_results(app *a, struct sim_state *s, plot_grid *g, int x, int y
 	if (s->tune) {
 		double el = app_now() - s->tune_start;
 		app_printf(g, x, y, w, THEME_HEADING, "Tuning for %.3g m/s...", s->robot_speed);
-		/* No progress count comes out of swl_robot_tune: a moving bar
-		 * and the time, not a fake percentage. */
-		int bw = w - 2, pos = (int)(el * 8) % (bw > 0 ? bw : 1);
+		/* Simulations run of the budget (the search may end earlier,
+		 * when the tolerances are met). */
+		int ev = atomic_load(&s->tune->evals), max = s->tune->o.max_evals;
+		if (ev > max)
+			ev = max;
+		int bw = w - 8, done = ev * bw / max;
 		for (int k = 0; k < bw; k++)
-			plot_text(g, x + k, y + 1, 1, k >= pos && k < pos + 4 ? "#" : ".", k >= pos && k < pos + 4 ?
-				  THEME_GOOD : THEME_DIM);
-		app_printf(g, x, y + 2, w, THEME_DIM, "%.1f s, up to %d simulations  x abandons", el,
-			   s->tune->o.max_evals * (s->tune->o.restarts + 1));
+			plot_text(g, x + k, y + 1, 1, k < done ? "#" : ".", k < done ? THEME_GOOD : THEME_DIM);
+		app_printf(g, x + bw + 1, y + 1, 0, THEME_NORMAL, "%3d%%", ev * 100 / max);
+		app_printf(g, x, y + 2, w, THEME_DIM, "%d of %d simulations, %.1f s   %s", ev, max, el,
+			   atomic_load(&s->tune->cancel) ? "cancelling..." : "x cancels");
 		return;
 	}
 	if (!s->have) {
@@ -742,9 +765,9 @@ static int sim_key(app *a, void *state, int action, int ch)
 		return edit_key(a, s, &f[s->sel], ch);
 	if (s->tune) {
 		if (action == KEYS_CANCEL || action == KEYS_QUIT) {
-			tune_abandon(a, s);
-			app_want_ticks(a, 0);
-			app_message(a, "tuning abandoned (its thread finishes in the background)");
+			/* The search stops within a few simulations; tune_done
+			 * reports it. */
+			atomic_store(&s->tune->cancel, 1);
 			app_dirty(a);
 		}
 		return 1; /* the form waits for the tuning */
