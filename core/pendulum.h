@@ -22,8 +22,9 @@
  *   a CVODE root function; phases switch with swl_ode_reinit at the root.
  *
  * Ownership: swl_pend_new() returns a context owned by the caller (freed
- * with swl_pend_free()); it owns one CVODE solver that every run reuses
- * (re-initialised per run, no allocation per run). Configurations and
+ * with swl_pend_free()); it owns two CVODE solvers, created once, that the
+ * runs reuse (one for plain runs, one with the snapshot root function;
+ * re-initialised per run, no allocation per run). Configurations and
  * results are caller-owned plain structs. Nothing blocks; nothing prints.
  * Not thread-safe per context: use one context per thread.
  */
@@ -153,9 +154,12 @@ typedef struct swl_pend_result {
 
 typedef struct swl_pend swl_pend;
 
-/* A context with one solver. with_energy: 1 integrates the work integrals
- * (8 states), 0 does not (4 states, faster). opts NULL: defaults of
- * swl_ode_opts_default (BDF + Newton/dense, rtol 1e-9, atol 1e-11).
+/* A context (its solvers). with_energy: 1 integrates the work integrals
+ * (8 states), 0 does not (4 states, faster). opts (copied) NULL: defaults
+ * of swl_ode_opts_default (BDF + Newton/dense, rtol 1e-9, atol 1e-11);
+ * an eta_fixed of 0 becomes 1.1 (the step size may grow by 10 % at a
+ * time: with CVODE's 1.5 the Adams method keeps one step size and order
+ * for long stretches of phase 1; 86 instead of 122 steps per downswing).
  * Returns NULL on bad arguments or out of memory. */
 swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts);
 void swl_pend_free(swl_pend *pd);
