@@ -570,6 +570,60 @@ START_TEST(test_hard_iron)
 }
 END_TEST
 
+static swl_vec3 rate_rest_tumble(double t, void *ctx)
+{
+	return t < 5.0 ? swl_vec3_make(0, 0, 0) : rate_tumble(t, ctx);
+}
+
+/* 5 s at rest, then tumbling, with a hard-iron offset: the causal filter
+ * cannot know the offset at rest (its heading there is off by the field's
+ * turn), the offline pass starts from the offset learnt over the
+ * recording. */
+START_TEST(test_smooth_hard_iron_start)
+{
+	enum { N = (int)(45 * RATE) };
+	swl_sample *x = malloc(N * sizeof *x);
+	swl_quat *qt = malloc(N * sizeof *qt), *qs = malloc(N * sizeof *qs);
+	ck_assert_ptr_nonnull(x);
+	ck_assert_ptr_nonnull(qt);
+	ck_assert_ptr_nonnull(qs);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 11);
+	s.mag_bias = swl_vec3_make(1.5, -2.0, 1.0);
+	swl_fusion *f = make(1, 2000);
+	double hc = 0.0;
+	int n = 0;
+	for (int k = 0; k < N; k++) {
+		sim_step(&s, rate_rest_tumble, NULL, NULL, &x[k]);
+		qt[k] = s.q;
+		swl_fusion_update(f, &x[k]);
+		if (s.t > 1.0 && s.t < 5.0) {
+			double e = head_err(swl_fusion_get_quat(f), s.q);
+			hc += e * e;
+			n++;
+		}
+	}
+	swl_fusion_free(f);
+	ck_assert_int_eq(swl_fusion_smooth(NULL, RATE, 2000, x, N, qs, NULL), 0);
+	double ho = 0.0;
+	for (int k = 0; k < N; k++) {
+		double t = (k + 1) / RATE;
+		if (t > 1.0 && t < 5.0) {
+			double e = head_err(qs[k], qt[k]);
+			ho += e * e;
+		}
+	}
+	hc = sqrt(hc / n);
+	ho = sqrt(ho / n);
+	fprintf(stderr, "rest before tumbling, heading: causal %.2f deg, offline %.2f deg\n", hc, ho);
+	ck_assert_double_gt(hc, 3.0); /* the offset turns the field at rest */
+	ck_assert_double_lt(ho, 1.0);
+	free(x);
+	free(qt);
+	free(qs);
+}
+END_TEST
+
 /* Swings whose motion acceleration clips a 2 g accelerometer: the
  * inclination between the swings, with the hold (the default) and
  * without it; returns the RMS inclination error (deg) at rest, *nsat the
@@ -633,6 +687,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_broad_trial01);
 	tcase_add_test(tc, test_hard_iron);
 	tcase_add_test(tc, test_acc_clip_hold);
+	tcase_add_test(tc, test_smooth_hard_iron_start);
 	suite_add_tcase(s, tc);
 	return s;
 }
