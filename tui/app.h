@@ -22,6 +22,7 @@
 #include <poll.h>
 #include <stddef.h>
 
+#include "io/transport.h"
 #include "tui/plot.h"
 #include "tui/theme.h"
 
@@ -83,6 +84,10 @@ typedef struct app_opts {
 	const char *out_dir;   /* where exports go (the user's folder) */
 	const char *settings_path; /* the settings file (settings.h); NULL: none */
 	const char *stats_path; /* live: latency statistics written here at exit */
+	/* The serial ports found before the start (the start screen's first
+	 * list: listing takes tens of ms); n_ports < 0: not listed. */
+	const transport_port_info *ports;
+	int n_ports;
 } app_opts;
 
 /* Settings the user changes on the settings screen. */

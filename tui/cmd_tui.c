@@ -53,6 +53,9 @@ static void usage(FILE *fp, const char *cmd)
 		    "  --frames N        exit after N redraws (for tests and timing)\n"
 		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
 		    "  --no-color        no colours (also when NO_COLOR is set)\n"
+		    "  --stats FILE      when the live view closes, write its latency figures\n"
+		    "                    (frame arrival to screen: mean, p50, p95, p99, max) to\n"
+		    "                    FILE as 'key value' lines (for benchmarks)\n"
 		    "  -h, --help        this help\n"
 		    "\nKeys: ? or F1 in the interface shows every key. The settings (o: level,\n"
 		    "handedness, club and length, units, plots, colours) are kept in\n"
@@ -147,7 +150,7 @@ static int run(int argc, char **argv, int mode)
 		} else if (strcmp(a, "--no-color") == 0 || strcmp(a, "--no-colour") == 0) {
 			opt.color = 0;
 		} else if (strcmp(a, "--speed") == 0 || strcmp(a, "--frames") == 0 ||
-			   strcmp(a, "--recordings") == 0 || strcmp(a, "--port") == 0) {
+			   strcmp(a, "--recordings") == 0 || strcmp(a, "--port") == 0 || strcmp(a, "--stats") == 0) {
 			if (!val) {
 				opts_usage_error(cmd, "%s needs a value", a);
 				usage(stderr, cmd);
@@ -159,6 +162,8 @@ static int run(int argc, char **argv, int mode)
 					goto out;
 			} else if (strcmp(a, "--port") == 0) {
 				opt.port = val;
+			} else if (strcmp(a, "--stats") == 0) {
+				opt.stats_path = val;
 			} else if (strcmp(a, "--frames") == 0) {
 				if (opts_long(cmd, a, val, 1, 1000000000L, &opt.frames) != 0)
 					goto out;
@@ -213,10 +218,16 @@ static int run(int argc, char **argv, int mode)
 	 * port is there (a node or a base station); legacy ports without a
 	 * USB id are only listed. */
 	char usb_port[128];
+	transport_port_info *ports = NULL;
+	opt.n_ports = -1;
 	if (mode == MODE_TUI && !opt.port && !opt.replay) {
-		transport_port_info *ports = NULL;
 		char perr[TRANSPORT_MSG_LEN];
 		int np = transport_list_ports(&ports, perr, sizeof perr);
+		if (np >= 0) {
+			/* The start screen shows this list (no second look). */
+			opt.ports = ports;
+			opt.n_ports = np;
+		}
 		for (int i = 0; i < np; i++)
 			if (ports[i].usb_vid >= 0) {
 				snprintf(usb_port, sizeof usb_port, "%s", ports[i].name);
@@ -224,9 +235,9 @@ static int run(int argc, char **argv, int mode)
 				opt.port_auto = 1;
 				break;
 			}
-		free(ports);
 	}
 	status = app_run(&opt);
+	free(ports);
 out:
 	free(d);
 	return status;

@@ -147,9 +147,41 @@ static void free_nodes(struct live_view *s)
 	s->n_nodes = 0;
 }
 
+/* The frame whose latency bin holds the q-th quantile (0..1), ms. */
+static int lat_quantile(const struct live_view *s, double q)
+{
+	long need = (long)ceil(s->lat_n * q), c = 0;
+	int ms = 0;
+	if (need < 1)
+		need = 1;
+	for (; ms < 200 && (c += s->lat_hist[ms]) < need; ms++)
+		;
+	return ms;
+}
+
+/* --stats FILE: the latency figures of this live view, "key value" lines,
+ * for benchmarks (tests/bench/bench_tui). */
+static void write_stats(app *a, const struct live_view *s)
+{
+	FILE *fp = a->opt.stats_path ? fopen(a->opt.stats_path, "w") : NULL;
+	if (!fp)
+		return;
+	const protocol_counters *pc = live_counters(s->src);
+	fprintf(fp, "frames_drawn %ld\nlatency_mean_ms %.2f\nlatency_p50_ms %d\nlatency_p95_ms %d\n"
+		"latency_p99_ms %d\nlatency_max_ms %.1f\nframes_ok %llu\ncrc_errors %llu\nlost_samples %llu\n"
+		"samples_written %ld\n",
+		s->lat_n, s->lat_n ? 1000 * s->lat_sum / s->lat_n : 0.0, lat_quantile(s, 0.5), lat_quantile(s, 0.95),
+		lat_quantile(s, 0.99), 1000 * s->lat_max, pc ? (unsigned long long)pc->frames_ok : 0ULL,
+		pc ? (unsigned long long)pc->crc_errors : 0ULL, pc ? (unsigned long long)pc->lost_samples : 0ULL,
+		s->written);
+	fclose(fp);
+}
+
 static void live_leave(app *a, void *state)
 {
 	struct live_view *s = state;
+	if (s->src)
+		write_stats(a, s);
 	if (s->fd >= 0)
 		app_fd_remove(a, s->fd);
 	s->fd = -1;
@@ -829,9 +861,7 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		int ms = lat < 0 ? 0 : lat >= 0.2 ? 200 : (int)(lat * 1000);
 		s->lat_hist[ms]++;
 	}
-	int p95 = 0;
-	for (long c = 0; p95 < 200 && (c += s->lat_hist[p95]) < (s->lat_n * 95 + 99) / 100;)
-		p95++;
+	int p95 = lat_quantile(s, 0.95);
 	long lost = pc ? (long)pc->lost_samples : 0, sat = 0;
 	for (int k = 0; k < s->n_nodes; k++)
 		sat += s->node[k].saturated;

@@ -26,6 +26,8 @@ struct item {
 	char path[PATH_MAX];
 	char name[64];
 	char detail[96];      /* rate, nodes, size: from the header */
+	off_t size;
+	int described;        /* detail is from the header (read lazily) */
 };
 
 struct start_state {
@@ -36,6 +38,7 @@ struct start_state {
 	int dir_count[APP_MAX_DIRS];
 	int sel, top, page;
 	int scanned;
+	int undescribed;      /* recordings whose header is still to read */
 };
 
 static int cmp_item(const void *pa, const void *pb)
@@ -102,7 +105,11 @@ static void scan_dir(struct start_state *s, int d, const char *dir)
 		it->dir = d;
 		snprintf(it->path, sizeof it->path, "%s", real);
 		snprintf(it->name, sizeof it->name, "%.*s", (int)(len - 6), e->d_name);
-		describe(it, st.st_size);
+		/* The header is read after the first frame (start_tick): a
+		 * folder of many recordings does not hold up the screen. */
+		it->size = st.st_size;
+		snprintf(it->detail, sizeof it->detail, "%7.0f KiB  (reading its header)", (double)st.st_size / 1024.0);
+		s->undescribed++;
 		s->dir_count[d]++;
 	}
 	closedir(dp);
@@ -111,6 +118,7 @@ static void scan_dir(struct start_state *s, int d, const char *dir)
 static void scan(app *a, struct start_state *s)
 {
 	s->n_items = 0;
+	s->undescribed = 0;
 	memset(s->dir_count, 0, sizeof s->dir_count);
 	for (int d = 0; d < a->opt.n_dirs; d++)
 		scan_dir(s, d, a->opt.dirs[d]);
@@ -127,10 +135,20 @@ static void scan(app *a, struct start_state *s)
 			snprintf(f->detail, sizeof f->detail, "a simulated node plays demo.swrec");
 			break;
 		}
-	/* Serial ports libserialport knows. */
+	/* Serial ports libserialport knows: the list made before the start
+	 * the first time (listing takes tens of ms), then a new look. */
 	transport_port_info *ports = NULL;
 	char perr[TRANSPORT_MSG_LEN];
-	int np = transport_list_ports(&ports, perr, sizeof perr);
+	int np;
+	if (!s->scanned && a->opt.n_ports >= 0) {
+		np = a->opt.n_ports;
+		if (np > 0 && (ports = malloc((size_t)np * sizeof *ports)) != NULL)
+			memcpy(ports, a->opt.ports, (size_t)np * sizeof *ports);
+		else
+			np = 0;
+	} else {
+		np = transport_list_ports(&ports, perr, sizeof perr);
+	}
 	s->n_ports = np > 0 ? np : 0;
 	for (int i = 0; i < np && s->n_items < START_MAX_ITEMS - 4; i++) {
 		struct item *f = &s->items[s->n_items++];
@@ -163,7 +181,7 @@ static void scan(app *a, struct start_state *s)
 	memset(it, 0, sizeof *it);
 	it->kind = ITEM_SETTINGS;
 	snprintf(it->name, sizeof it->name, "Settings");
-	snprintf(it->detail, sizeof it->detail, "units, plot style, colours");
+	snprintf(it->detail, sizeof it->detail, "level, handedness, club, units, plots, colours");
 	it = &s->items[s->n_items++];
 	memset(it, 0, sizeof *it);
 	it->kind = ITEM_HELP;
@@ -172,6 +190,24 @@ static void scan(app *a, struct start_state *s)
 	if (s->sel >= s->n_items)
 		s->sel = s->n_items - 1;
 	s->scanned = 1;
+	app_want_ticks(a, s->undescribed > 0);
+}
+
+/* Read the recordings' headers, a few milliseconds' worth a frame. */
+static void start_tick(app *a, void *state, double now)
+{
+	struct start_state *s = state;
+	for (int i = 0; i < s->n_recordings && s->undescribed > 0 && app_now() - now < 0.008; i++) {
+		struct item *it = &s->items[i];
+		if (it->kind != ITEM_RECORDING || it->described)
+			continue;
+		describe(it, it->size);
+		it->described = 1;
+		s->undescribed--;
+	}
+	if (s->undescribed <= 0)
+		app_want_ticks(a, 0);
+	app_dirty(a);
 }
 
 static int start_enter(app *a, void *state, const void *arg)
@@ -349,4 +385,5 @@ const app_screen screen_start = {
 	.draw = start_draw,
 	.key = start_key,
 	.resize = start_resize,
+	.tick = start_tick,
 };
