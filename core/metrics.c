@@ -251,8 +251,8 @@ static void hinge_init(struct hinge_ctx *h, const swl_track *arm, const swl_trac
 	h->ok = 1;
 }
 
-static void add_check(swl_swing_metrics *m, const char *id, const char *source, const char *unit,
-		      double value, double target, double tol)
+static void add_check(swl_swing_metrics *m, int level, const char *id, const char *source, const char *unit,
+		      double value, double target, const double tol[SWL_LEVEL_COUNT])
 {
 	if (!isfinite(value) || m->n_checks >= SWL_MAX_CHECKS)
 		return;
@@ -262,8 +262,21 @@ static void add_check(swl_swing_metrics *m, const char *id, const char *source, 
 	c->unit = unit;
 	c->value = value;
 	c->target = target;
-	c->tolerance = tol;
-	c->pass = fabs(value - target) <= tol;
+	for (int l = 0; l < SWL_LEVEL_COUNT; l++) {
+		c->tolerance_level[l] = tol[l];
+		c->pass_level[l] = fabs(value - target) <= tol[l];
+	}
+	c->tolerance = tol[level];
+	c->pass = c->pass_level[level];
+}
+
+/* A translation beyond its realistic band by more than twice the
+ * estimate's own expected error is flagged; NAN band or value: unknown. */
+static void flag_translation(swl_translation *tr, double value, double band_cm)
+{
+	tr->band_cm = band_cm;
+	tr->flagged = isfinite(value) && isfinite(band_cm) && isfinite(tr->error_cm)
+		? value > band_cm + 2.0 * tr->error_cm : -1;
 }
 
 /* Check bands per level: tour, mid-level, novice. */
@@ -292,7 +305,7 @@ static void check_band(swl_swing_metrics *m, int level, const char *id, double v
 	const struct band *b = band(id);
 	if (!b)
 		return;
-	add_check(m, b->id, b->source, b->unit, value, b->target, b->tol[level]);
+	add_check(m, level, b->id, b->source, b->unit, value, b->target, b->tol);
 }
 
 int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_tracks,
@@ -400,9 +413,11 @@ int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_trac
 	/* Club-head speed: the grip moves with the arm, the head adds the
 	 * club's rotation: v ~ w_arm L_arm + w_hand L_club at impact. */
 	out->club_speed_mps = NAN;
+	out->club_speed_from_hand = 0;
 	double L = opts->club_length_m > 0 ? opts->club_length_m : 1.0;
 	double La = opts->arm_length_m > 0 ? opts->arm_length_m : 0.62;
 	if (tha) {
+		out->club_speed_from_hand = 1;
 		long i = track_index(tha, sw->impact);
 		double w_hand = i >= 0 ? swl_vec3_norm(tha->gyro[i]) : NAN;
 		double w_arm = w_hand * 0.4; /* typical arm/club speed ratio at impact */
@@ -412,6 +427,12 @@ int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_trac
 				w_arm = fmin(swl_vec3_norm(ta->gyro[k]), w_hand);
 		}
 		out->club_speed_mps = w_arm * La + w_hand * L;
+	} else if (ta) {
+		/* An arm node alone: the club turns about 2.5 times as fast as
+		 * the lead arm at impact (the same typical ratio). */
+		long k = track_index(ta, sw->impact);
+		double w_arm = k >= 0 ? swl_vec3_norm(ta->gyro[k]) : NAN;
+		out->club_speed_mps = w_arm * La + w_arm / 0.4 * L;
 	}
 
 	check_band(out, level, "shoulder_turn_90", out->shoulder_turn_deg);
@@ -424,18 +445,25 @@ int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_trac
 		for (int i = 0; i + 1 < out->n_peaks; i++)
 			g += out->gain[i];
 		check_band(out, level, "speed_gain_1_5", g / (out->n_peaks - 1));
-		add_check(out, "sequence_proximal_to_distal", "Cheetham et al. 2008; Lee 2015 ch. 6", "bool",
-			  out->sequence_ok, 1.0, 0.0);
+		static const double exact[SWL_LEVEL_COUNT] = {0.0, 0.0, 0.0};
+		add_check(out, level, "sequence_proximal_to_distal", "Cheetham et al. 2008; Lee 2015 ch. 6", "bool",
+			  out->sequence_ok, 1.0, exact);
 	}
 	/* Sway is flagged only beyond the band plus twice the estimate's own
 	 * expected error: double integration cannot resolve a few cm, and
 	 * tour pelvises do move a few cm. */
 	const struct band *sb = band("sway_small");
 	if (isfinite(out->thigh.sway_cm) && sb) {
-		const struct band *b = sb;
-		add_check(out, b->id, b->source, b->unit, out->thigh.sway_cm, b->target,
-			  b->tol[level] + 2.0 * out->thigh.error_cm);
+		double tol[SWL_LEVEL_COUNT];
+		for (int l = 0; l < SWL_LEVEL_COUNT; l++)
+			tol[l] = sb->tol[l] + 2.0 * out->thigh.error_cm;
+		add_check(out, level, sb->id, sb->source, sb->unit, out->thigh.sway_cm, sb->target, tol);
 	}
+	/* The same realistic band flags the thigh's and the trunk's sway; the
+	 * hands are meant to travel, so the wrist has no band. */
+	flag_translation(&out->thigh, out->thigh.sway_cm, sb ? sb->tol[level] : NAN);
+	flag_translation(&out->shoulder, out->shoulder.sway_cm, sb ? sb->tol[level] : NAN);
+	flag_translation(&out->wrist, NAN, NAN);
 	return 0;
 }
 

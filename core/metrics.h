@@ -54,6 +54,10 @@ typedef struct swl_check {
 	double target;
 	double tolerance;       /* pass when |value - target| <= tolerance */
 	int pass;
+	/* The same check with every level's band (tour, mid-level, novice):
+	 * tolerance and pass above are those of the chosen level. */
+	double tolerance_level[SWL_LEVEL_COUNT];
+	int pass_level[SWL_LEVEL_COUNT];
 } swl_check;
 
 typedef struct swl_peak {
@@ -69,6 +73,10 @@ typedef struct swl_translation {
 	double lift_cm;         /* largest vertical excursion from address */
 	double at_impact_cm;    /* horizontal distance from address at impact */
 	double error_cm;        /* expected error of these estimates (1 sigma) */
+	double band_cm;         /* realistic band of the measured quantity (sway_cm
+				   for thigh and shoulder, at_impact_cm for the
+				   wrist) at the chosen level; NAN if none */
+	int flagged;            /* 1: beyond band_cm + 2 error_cm, 0: not, -1 unknown */
 } swl_translation;
 
 typedef struct swl_swing_metrics {
@@ -85,7 +93,10 @@ typedef struct swl_swing_metrics {
 	double release_t;             /* the hinge starts to open in the downswing */
 	double release_hinge_deg;
 	swl_translation thigh, wrist, shoulder;
-	double club_speed_mps;        /* estimate from hand rate and club length */
+	double club_speed_mps;        /* estimate from the hand's (else the arm's)
+					 rate and the club length */
+	int club_speed_from_hand;     /* 1: from a hand/thumb/club node's rate,
+					 0: from an arm node's alone (cruder) */
 	int n_checks;
 	swl_check checks[SWL_MAX_CHECKS];
 } swl_swing_metrics;

@@ -14,10 +14,14 @@
  *             else the peak of the node's angular speed in the downswing
  *   finish    the follow-through has settled (the start of the still period)
  *
- * Every event time is refined below the sample period by interpolation.
- * The detector decides top within a few samples of the reversal, impact
- * within ~60 ms, and a swing as a whole when the finish has settled
- * (SWL_PHASE_FINISH_HOLD_S after it). A candidate that turns out not to be
+ * Every event time is refined below the sample period by interpolation
+ * (the top and the impact from the summed rates, which a node averaging
+ * over its period makes the exact rotation at the sample instants). Each
+ * event is emitted by the swl_phase_add() call of the sample that decides
+ * it: the top 50 ms after the reversal (the samples its fit needs), the
+ * impact once the speed has fallen from its peak (80 ms after the peak at
+ * least; at most 0.2 s after impact in the tests), and a swing as a whole
+ * when the finish has settled (SWL_PHASE_FINISH_HOLD_S after it). A candidate that turns out not to be
  * a swing (a waggle, a practice half-swing, walking, a swing cut off by the
  * end of the data) is withdrawn with SWL_EVENT_REJECTED and is never
  * counted. Events a swing lacks are never invented.

@@ -336,6 +336,60 @@ START_TEST(synth_wrist_only)
 	ck_assert(isnan(a->swings[0].hip_turn_deg));
 	ck_assert(isnan(a->swings[0].turn_ratio));
 	ck_assert(isfinite(a->swings[0].tempo_ratio));
+	/* The wrist's own numbers: its peak speed (a sequence of one), its
+	 * travel with the estimate's error, and a cruder club-speed estimate
+	 * from the arm's rate; no hinge without a hand node. */
+	struct synth_run rf;
+	swl_synth_params pf;
+	swl_synth_params_default(&pf, SWL_SYNTH_MID);
+	pf.swings = 2;
+	pf.seed = 14; /* the same swings, every node */
+	synth_run(&pf, &rf);
+	swl_analysis *af;
+	ck_assert_int_eq(swl_analysis_run(&rf.session, rf.s, rf.n, NULL, &af), 0);
+	ck_assert_int_eq(af->n_swings, a->n_swings);
+	for (int i = 0; i < a->n_swings; i++) {
+		const swl_swing_metrics *m = &a->swings[i], *f = &af->swings[i];
+		ck_assert_int_eq(m->n_peaks, 1);
+		ck_assert_int_eq(m->peaks[0].placement, SWL_PLACE_LEAD_WRIST);
+		ck_assert_int_eq(m->sequence_ok, -1);
+		ck_assert(isnan(m->hinge_top_deg) && isnan(m->release_t) && isnan(m->x_factor_deg));
+		ck_assert(isnan(m->thigh.sway_cm) && isnan(m->shoulder.sway_cm));
+		ck_assert(isfinite(m->wrist.sway_cm) && isfinite(m->wrist.error_cm));
+		ck_assert_int_eq(m->wrist.flagged, -1);
+		/* The same tempo and wrist peak as with every node. */
+		ck_assert_double_eq_tol(m->tempo_ratio, f->tempo_ratio, 0.03);
+		double fw = NAN;
+		for (int k = 0; k < f->n_peaks; k++)
+			if (f->peaks[k].placement == SWL_PLACE_LEAD_WRIST)
+				fw = f->peaks[k].speed_dps;
+		ck_assert_double_eq_tol(m->peaks[0].speed_dps, fw, 0.03 * fw);
+		ck_assert_int_eq(m->club_speed_from_hand, 0);
+		ck_assert_int_eq(f->club_speed_from_hand, 1);
+		ck_assert_msg(fabs(m->club_speed_mps - f->club_speed_mps) < 0.2 * f->club_speed_mps,
+			      "club speed from the arm %.1f, from the hand %.1f m/s", m->club_speed_mps, f->club_speed_mps);
+		/* Checks: the tempo check is there, with every level's band. */
+		int found = 0;
+		for (int k = 0; k < m->n_checks; k++) {
+			const swl_check *c = &m->checks[k];
+			ck_assert_str_ne(c->id, "shoulder_turn_90");
+			if (strcmp(c->id, "tempo_3_to_1") != 0)
+				continue;
+			found = 1;
+			ck_assert(c->tolerance_level[SWL_LEVEL_TOUR] < c->tolerance_level[SWL_LEVEL_MID]);
+			ck_assert(c->tolerance_level[SWL_LEVEL_MID] < c->tolerance_level[SWL_LEVEL_NOVICE]);
+			ck_assert_double_eq(c->tolerance, c->tolerance_level[SWL_LEVEL_MID]);
+			for (int l = 0; l < SWL_LEVEL_COUNT; l++)
+				ck_assert_int_eq(c->pass_level[l], fabs(c->value - c->target) <= c->tolerance_level[l]);
+		}
+		ck_assert(found);
+		/* Every node: the thigh's and the trunk's sway are flagged or not. */
+		ck_assert(f->thigh.flagged == 0 || f->thigh.flagged == 1);
+		ck_assert(f->shoulder.flagged == 0 || f->shoulder.flagged == 1);
+		ck_assert(isfinite(f->thigh.band_cm));
+	}
+	swl_analysis_free(af);
+	free(rf.s);
 	swl_analysis_free(a);
 	free(r.s);
 }
