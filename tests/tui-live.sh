@@ -6,11 +6,11 @@
 # shows so and comes back.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 9
+plan 10
 
 demo="$top_srcdir/recordings/demo.swrec"
 if [ ! -f "$demo" ]; then
-	for i in 1 2 3 4 5 6 7 8 9; do skip "no recordings/demo.swrec"; done
+	for i in 1 2 3 4 5 6 7 8 9 10; do skip "no recordings/demo.swrec"; done
 	exit 0
 fi
 
@@ -27,6 +27,9 @@ if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "P
 	screen_re "phase +A*B+D+F+=*"; then
 	ok "the demo shows a detected swing's card with its checks, and its phases in the band"
 else fail "the demo shows a detected swing's card with its checks, and its phases in the band"; pane | sed 's/^/# | /'; fi
+if screen_re "node 1 lead_wrist +r +-?[0-9]+ p +-?[0-9]+ h +-?[0-9]+ deg +100 Hz [0-9]\.[0-9][0-9] V 100%"; then
+	ok "each node shows its orientation, rate, battery (STATUS) and the share of samples that arrived"
+else fail "each node shows its orientation, rate, battery (STATUS) and the share of samples that arrived"; fi
 if screen_re "wrist hinge \(rotation from address\)  now [0-9]+\.[0-9] deg" && pane_lacks "waits for an address" &&
 	screen_is "right-handed, driver 1.143 m"; then
 	ok "the hinge is plotted from the address on; the golfer is the demo recording's"

@@ -789,11 +789,19 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		static const int zyx[3] = {2, 1, 0};
 		if (nd->n > 0 && nd->fu)
 			swl_quat_to_euler(nd->q[nd->n - 1], zyx, e);
+		/* The node's health: its rate, battery (STATUS frames) and the
+		 * share of its samples that arrived (sequence gaps). */
+		const protocol_node *pn = live_node(s->src, nd->id);
+		char batt[16] = "-- V", sig[16] = "--";
+		int dec = as == 1.0 ? 2 : 0;
+		if (pn && pn->status_seen)
+			snprintf(batt, sizeof batt, "%.2f V", pn->battery_v);
+		if (pn && pn->samples + pn->lost > 0)
+			snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)pn->samples / (double)(pn->samples + pn->lost));
 		app_printf(g, pr[k].x, pr[k].y, pr[k].w, role,
-			   "node %d %-12s roll %6.1f pitch %6.1f heading %6.1f %s  |w| %.0f %s", nd->id,
-			   swl_placement_name(node_placement(s, nd->id)), e[2] * as, e[1] * as, e[0] * as,
-			   as == 1.0 ? "rad" : "deg", nd->n ? nd->speed[nd->n - 1] * as : 0.0,
-			   as == 1.0 ? "rad/s" : "deg/s");
+			   "node %d %-11s r%5.*f p%4.*f h%5.*f %s %4.0f Hz %s %s", nd->id,
+			   swl_placement_name(node_placement(s, nd->id)), dec, e[2] * as, dec, e[1] * as, dec, e[0] * as,
+			   as == 1.0 ? "rad" : "deg", nd->rate, batt, sig);
 		/* Scale to the window's peak (at least 500 deg/s: still nodes
 		 * do not magnify their noise). */
 		double peak = 500.0 / RAD2DEG, lo;
