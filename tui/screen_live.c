@@ -660,6 +660,12 @@ static void live_tick(app *a, void *state, double now)
 
 /* ---- drawing ------------------------------------------------------------ */
 
+/* v, or 0 when it prints as zero with dec decimals (no "-0"). */
+static double no_neg_zero(double v, int dec)
+{
+	return fabs(v) < 0.5 * pow(10.0, -dec) ? 0.0 : v;
+}
+
 static void big_phase(plot_grid *g, int x, int y, int w, int phase)
 {
 	char name[40];
@@ -800,7 +806,8 @@ static void live_draw(app *a, void *state, plot_grid *g)
 			snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)pn->samples / (double)(pn->samples + pn->lost));
 		app_printf(g, pr[k].x, pr[k].y, pr[k].w, role,
 			   "node %d %-11s r%5.*f p%4.*f h%5.*f %s %4.0f Hz %s %s", nd->id,
-			   swl_placement_name(node_placement(s, nd->id)), dec, e[2] * as, dec, e[1] * as, dec, e[0] * as,
+			   swl_placement_name(node_placement(s, nd->id)), dec, no_neg_zero(e[2] * as, dec), dec,
+			   no_neg_zero(e[1] * as, dec), dec, no_neg_zero(e[0] * as, dec),
 			   as == 1.0 ? "rad" : "deg", nd->rate, batt, sig);
 		/* Scale to the window's peak (at least 500 deg/s: still nodes
 		 * do not magnify their noise). */
