@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "core/analysis.h"
@@ -109,8 +110,11 @@ struct fuse_job {
 };
 
 /* Fuse samples [from, to) of a track with the causal filter f: a sample
- * without acc or gyro keeps the orientation before it. */
-static void fuse_range(swl_node_track *nt, swl_fusion *f, int use_mag, size_t from, size_t to)
+ * without acc or gyro keeps the orientation before it. The magnetometer
+ * comes from the track, or from src[i - from] when given (a track fed
+ * causally keeps none). */
+static void fuse_range(swl_node_track *nt, swl_fusion *f, int use_mag, size_t from, size_t to,
+		       const swl_sample *src)
 {
 	for (size_t i = from; i < to; i++) {
 		unsigned sat = 0;
@@ -124,7 +128,11 @@ static void fuse_range(swl_node_track *nt, swl_fusion *f, int use_mag, size_t fr
 		int mag = use_mag && !(nt->flags[i] & SWL_FLAG_MAG_MISSING);
 		const double acc[3] = {nt->acc[i].x, nt->acc[i].y, nt->acc[i].z};
 		const double gyr[3] = {nt->gyro[i].x, nt->gyro[i].y, nt->gyro[i].z};
-		const double mg[3] = {nt->mag[i].x, nt->mag[i].y, nt->mag[i].z};
+		double mg[3];
+		if (mag && src)
+			memcpy(mg, src[i - from].mag, sizeof mg);
+		else if (mag)
+			memcpy(mg, &nt->mag[i], sizeof mg);
 		swl_fusion_update_raw(f, acc, gyr, mag ? mg : NULL, sat);
 		nt->q[i] = swl_fusion_get_quat(f);
 	}
@@ -155,7 +163,7 @@ static int fuse_node(swl_node_track *nt, double rate, const swl_analysis_opts *o
 	int rc = swl_fusion_new(&p, rate, nt->info.gyro_range_dps, &f);
 	if (rc < 0)
 		return rc;
-	fuse_range(nt, f, p.use_mag, 0, nt->n);
+	fuse_range(nt, f, p.use_mag, 0, nt->n, NULL);
 	nt->fusion = *swl_fusion_get_stats(f);
 	swl_fusion_free(f);
 	return 0;
@@ -495,6 +503,23 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 	return 0;
 }
 
+/* Ask for transparent huge pages on a big track array: an hour at 1 kHz
+ * is 3.6 M samples per node, and 4 KiB page faults cost more than the
+ * copy. Only a hint; realloc (mremap) keeps it. */
+static void hint_huge(void *p, size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+	const uintptr_t huge = (uintptr_t)2 << 20;
+	uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+	uintptr_t e = ((uintptr_t)p + bytes) & ~(huge - 1);
+	if (e > a)
+		madvise((void *)a, e - a, MADV_HUGEPAGE);
+#else
+	(void)p;
+	(void)bytes;
+#endif
+}
+
 /* Room for `need` samples in track k. */
 static int track_reserve(swl_analysis *a, int k, size_t need)
 {
@@ -510,14 +535,21 @@ static int track_reserve(swl_analysis *a, int k, size_t need)
 	/* The six arrays, each pointer read and written with memcpy (no
 	 * aliasing of double * as void *). */
 	void *arr[6] = {&nt->t, &nt->q, &nt->gyro, &nt->acc, &nt->mag, &nt->flags};
-	const size_t elem[6] = {sizeof *nt->t, sizeof *nt->q, sizeof *nt->gyro, sizeof *nt->acc,
+	size_t elem[6] = {sizeof *nt->t, sizeof *nt->q, sizeof *nt->gyro, sizeof *nt->acc,
 				sizeof *nt->mag, sizeof *nt->flags};
-	for (int i = 0; i < 6; i++) {
+	/* Fed causally, the magnetometer is used at once and not kept. */
+	int n_arr = a->feed->opts.smooth ? 6 : 5;
+	if (n_arr == 5) {
+		arr[4] = arr[5];
+		elem[4] = elem[5];
+	}
+	for (int i = 0; i < n_arr; i++) {
 		void *old, *p;
 		memcpy(&old, arr[i], sizeof old);
 		if (!(p = realloc(old, nc * elem[i])))
 			return SWL_ERR_MEM;
 		memcpy(arr[i], &p, sizeof p);
+		hint_huge(p, nc * elem[i]);
 	}
 	*cap = nc;
 	return 0;
@@ -548,7 +580,8 @@ int swl_analysis_add(swl_analysis *a, int k, const swl_sample *s, size_t n)
 		nt->t[j] = s[i].t;
 		nt->gyro[j] = swl_vec3_from(s[i].gyro);
 		nt->acc[j] = swl_vec3_from(s[i].acc);
-		nt->mag[j] = swl_vec3_from(s[i].mag);
+		if (nt->mag)
+			nt->mag[j] = swl_vec3_from(s[i].mag);
 		nt->flags[j] = s[i].flags;
 		if (s[i].flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))
 			fd->missing[k]++;
@@ -567,7 +600,7 @@ int swl_analysis_add(swl_analysis *a, int k, const swl_sample *s, size_t n)
 		if (rc < 0)
 			return rc;
 	}
-	fuse_range(nt, fd->f[k], use_mag, from, nt->n);
+	fuse_range(nt, fd->f[k], use_mag, from, nt->n, s);
 	return 0;
 }
 

@@ -42,7 +42,7 @@ typedef struct swl_node_track {
 	size_t n;
 	double *t;
 	swl_quat *q;            /* fused, sensor to world */
-	swl_vec3 *gyro, *acc, *mag;
+	swl_vec3 *gyro, *acc, *mag; /* mag: NULL when fed causally (swl_analysis_begin) */
 	uint32_t *flags;
 	swl_fusion_stats fusion;
 } swl_node_track;

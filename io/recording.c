@@ -385,10 +385,109 @@ static int bad_value(parse_ctx *c, int field, const char *col, const char *b, co
 	return LINE_BAD;
 }
 
+/* Fill a sample from a parsed line: v holds acc, gyro, mag. */
+static void set_sample(swl_sample *s, double t, unsigned id, const double v[9], uint32_t flags)
+{
+	s->t = t;
+	s->node = (uint8_t)id;
+	memcpy(s->acc, v, sizeof s->acc);
+	memcpy(s->gyro, v + 3, sizeof s->gyro);
+	memcpy(s->mag, v + 6, sizeof s->mag);
+	s->flags = flags;
+}
+
+/* ---- the common data line, in one pass ------------------------------------ */
+
+static const double pow10_tab[23] = {
+	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+	1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+};
+
+/* A number of the common form [-]DIGITS[.DIGITS] (at most 19 digits, the
+ * value exact below 2^53 before the scaling) ending at ',' or e: *out gets
+ * exactly what swl_parse_double gives (the same integer mantissa divided
+ * by the same exact power of ten). Returns the end, or NULL for anything
+ * else, which the general path decides. */
+static const char *fast_num(const char *p, const char *e, double *out)
+{
+	int neg = 0;
+	if (p < e && *p == '-') {
+		neg = 1;
+		p++;
+	}
+	uint64_t m = 0;
+	const char *d = p;
+	while (p < e && (unsigned)(*p - '0') < 10u)
+		m = m * 10 + (uint64_t)(*p++ - '0');
+	long nd = p - d, frac = 0;
+	if (p < e && *p == '.') {
+		const char *f = ++p;
+		while (p < e && (unsigned)(*p - '0') < 10u && p - f < 23)
+			m = m * 10 + (uint64_t)(*p++ - '0');
+		frac = p - f;
+		nd += frac;
+	}
+	if (nd == 0 || nd > 19 || frac > 22 || m > (UINT64_C(1) << 53) || (p < e && *p != ','))
+		return NULL;
+	double v = (double)m;
+	if (frac)
+		v /= pow10_tab[frac];
+	*out = neg ? -v : v;
+	return p;
+}
+
+/* A recording line of exactly the 11 base columns, every acc/gyro field a
+ * plain number, mag three numbers or three empty fields (by far the common
+ * case): parsed in one pass into *s with the general path's result.
+ * Returns 1, or 0 (nothing changed) to leave the line to data_line(). */
+static int fast_line(const parse_ctx *c, const char *p, const char *e, swl_sample *s)
+{
+	double t, v[9];
+	const char *q = fast_num(p, e, &t);
+	if (!q || q == e)
+		return 0;
+	const char *ns = ++q;
+	unsigned id = 0;
+	while (q < e && (unsigned)(*q - '0') < 10u && q - ns < 4)
+		id = id * 10 + (unsigned)(*q++ - '0');
+	if (q == ns || q - ns > 3 || q == e || *q != ',' || id < 1 || id > 255 || !c->declared[id])
+		return 0;
+	q++;
+	uint32_t flags = 0;
+	for (int k = 0; k < 6; k++) {
+		q = fast_num(q, e, &v[k]);
+		if (!q || q == e)
+			return 0;
+		q++;
+		if (k < 3 ? fabs(v[k]) >= c->sat_acc[id] : fabs(v[k]) >= c->sat_gyro[id])
+			flags |= k < 3 ? SWL_FLAG_ACC_SAT(k) : SWL_FLAG_GYRO_SAT(k - 3);
+	}
+	int empty = 0;
+	for (int k = 6; k < 9; k++) {
+		if (q == e || *q == ',') {
+			v[k] = NAN;
+			empty++;
+		} else if (!(q = fast_num(q, e, &v[k]))) {
+			return 0;
+		}
+		if (k < 8) {
+			if (q == e)
+				return 0;
+			q++;
+		} else if (q != e) {
+			return 0;
+		}
+	}
+	set_sample(s, t, id, v, flags | (empty ? SWL_FLAG_MAG_MISSING : 0));
+	return 1;
+}
+
 /* Parse a data line into *s (recordings) or t/node/q (truth), and the
  * extras into c->extra_val. Returns LINE_DATA or LINE_BAD (why set). */
 static int data_line(parse_ctx *c, const char *p, const char *e, swl_sample *s, double q[4], char *why, size_t wlen)
 {
+	if (!c->truth && c->ncols == 11 && fast_line(c, p, e, s))
+		return LINE_DATA;
 	const char *fb[MAX_FIELDS], *fe[MAX_FIELDS];
 	int nf = split_fields(p, e, fb, fe, MAX_FIELDS);
 	if (nf != c->ncols) {
@@ -457,14 +556,7 @@ static int data_line(parse_ctx *c, const char *p, const char *e, swl_sample *s, 
 				mag_ok = 0;
 			}
 		}
-		if (!mag_ok)
-			flags |= SWL_FLAG_MAG_MISSING;
-		s->t = t;
-		s->node = (uint8_t)id;
-		memcpy(s->acc, v, sizeof s->acc);
-		memcpy(s->gyro, v + 3, sizeof s->gyro);
-		memcpy(s->mag, v + 6, sizeof s->mag);
-		s->flags = flags;
+		set_sample(s, t, (unsigned)id, v, flags | (mag_ok ? 0 : SWL_FLAG_MAG_MISSING));
 	}
 	for (int k = 0; k < c->nextra; k++) {
 		double v = NAN;
@@ -1351,7 +1443,7 @@ void recording_free(recording *rec)
 
 /* ---- whole file in blocks: the parallel streaming pipeline --------------- */
 
-#define SCAN_BLOCK (16u << 20)  /* bytes of a block */
+#define SCAN_BLOCK (16u << 20)  /* bytes of a block by default */
 
 typedef struct scan_part {
 	chunk k;                       /* context and byte range (k.s unused) */
@@ -1637,10 +1729,11 @@ int recording_scan(const char *path, int nthreads, const recording_scan_ops *ops
 		set_err(err, errlen, "%s: out of memory", path);
 	off_t pos = (off_t)(r->src.consumed - (long long)(r->src.end - r->src.start));
 	off_t size = sb.st_size > pos ? sb.st_size : pos;
+	size_t block = ops->block_bytes ? ops->block_bytes : SCAN_BLOCK;
 	int nparts = 2 * nthreads < RECORDING_SCAN_MAX_PARTS ? 2 * nthreads : RECORDING_SCAN_MAX_PARTS;
 	long parsed = 0, set_up = 0; /* blocks merged; blocks cut */
 	if (rc == 0 && pos < size) {
-		off_t end = size - pos > (off_t)SCAN_BLOCK ? line_start_after(r->src.fd, pos + SCAN_BLOCK - 1, size) : size;
+		off_t end = size - pos > (off_t)block ? line_start_after(r->src.fd, pos + (off_t)block - 1, size) : size;
 		block_setup(&st, &ring[0], 0, pos, end, nparts);
 		pos = end;
 		set_up = 1;
@@ -1686,7 +1779,7 @@ int recording_scan(const char *path, int nthreads, const recording_scan_ops *ops
 			break;
 		parsed = p + 1;
 		if (pos < size) {
-			off_t end = size - pos > (off_t)SCAN_BLOCK ? line_start_after(r->src.fd, pos + SCAN_BLOCK - 1, size) : size;
+			off_t end = size - pos > (off_t)block ? line_start_after(r->src.fd, pos + (off_t)block - 1, size) : size;
 			block_setup(&st, &ring[(p + 1) % RECORDING_SCAN_RING], p + 1, pos, end, nparts);
 			pos = end;
 			set_up = p + 2;

@@ -196,6 +196,7 @@ typedef struct recording_scan_ops {
 	int (*node)(void *ctx, const recording_block *b, int slot);
 	int (*part)(void *ctx, const recording_block *b, int i);
 	int (*done)(void *ctx, const recording_block *b);
+	size_t block_bytes;        /* bytes per block; 0: 16 MiB (tests use small ones) */
 } recording_scan_ops;
 
 /* Scan path with nthreads workers (1..16). Returns 0 and *out (free with

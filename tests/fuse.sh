@@ -1,8 +1,11 @@
 #!/bin/sh
 # swinglab fuse: one line per input sample in input order, unit quaternions,
-# accuracy against the truth of a bundled recording, joint columns, usage.
+# accuracy against the truth of a bundled recording, joint columns, usage;
+# the streamed path (a regular file: recording_scan's block pipeline) gives
+# the same bytes as the whole-file path (a pipe: recording_load), for fuse
+# and for analyze --json.
 . "$top_srcdir/tests/lib.sh"
-plan 9
+plan 13
 rec="$top_srcdir/recordings/novice-driver"
 out="$scratch/fused.csv"
 
@@ -36,3 +39,23 @@ then ok "--joints adds the wrist and hip columns"; else fail "--joints header: $
 if [ $? -eq 2 ]; then ok "bad --threads exits 2"; else fail "bad --threads did not exit 2"; fi
 "$SWINGLAB" fuse "$scratch/none.swrec" >/dev/null 2>"$scratch/err2"
 if [ $? -eq 1 ] && grep -q none.swrec "$scratch/err2"; then ok "missing file: exit 1 naming it"; else fail "missing file"; fi
+
+# Streamed (regular file) and whole-file (pipe) paths: identical bytes.
+for threads in 1 3; do
+	"$SWINGLAB" fuse --threads "$threads" "$rec.swrec" -o "$scratch/s.csv" 2>/dev/null
+	"$SWINGLAB" fuse --threads "$threads" /dev/stdin <"$rec.swrec" >"$scratch/w.csv" 2>/dev/null
+	if [ -s "$scratch/s.csv" ] && cmp -s "$scratch/s.csv" "$scratch/w.csv"; then ok "fuse --threads $threads: streamed = whole-file, byte for byte"
+	else fail "fuse --threads $threads: streamed and whole-file outputs differ ($(cmp "$scratch/s.csv" "$scratch/w.csv" 2>&1))"; fi
+done
+# A recording with bad lines and a "# event" line: same stderr too.
+bad="$top_srcdir/tests/data/recording/bad.swrec"
+"$SWINGLAB" fuse "$bad" >"$scratch/bs.csv" 2>"$scratch/bs.err"
+"$SWINGLAB" fuse /dev/stdin <"$bad" >"$scratch/bw.csv" 2>"$scratch/bw.err"
+sed 's#[^ ]*bad.swrec#FILE#; s#/dev/stdin#FILE#' "$scratch/bs.err" >"$scratch/bs.e"
+sed 's#[^ ]*bad.swrec#FILE#; s#/dev/stdin#FILE#' "$scratch/bw.err" >"$scratch/bw.e"
+if cmp -s "$scratch/bs.csv" "$scratch/bw.csv" && cmp -s "$scratch/bs.e" "$scratch/bw.e" && grep -q "bad lines skipped" "$scratch/bs.e"
+then ok "bad lines: streamed = whole-file (rows and messages)"; else fail "bad lines: streamed and whole-file differ"; fi
+"$SWINGLAB" analyze --json "$rec.swrec" 2>/dev/null | sed 's/"file": "[^"]*"//' >"$scratch/as.json"
+"$SWINGLAB" analyze --json /dev/stdin <"$rec.swrec" 2>/dev/null | sed 's/"file": "[^"]*"//' >"$scratch/aw.json"
+if [ -s "$scratch/as.json" ] && cmp -s "$scratch/as.json" "$scratch/aw.json"; then ok "analyze --json: streamed = whole-file"
+else fail "analyze --json: streamed and whole-file differ"; fi

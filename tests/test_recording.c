@@ -581,10 +581,96 @@ static recording *load_streaming(const char *path)
 	return rec;
 }
 
-static void compare_loaders(const char *p)
+/* recording_scan rebuilt into a recording: done() (called in block order)
+ * walks each part's rows in file order through the per-node arrays; node()
+ * and done() note any call out of order. */
+typedef struct scan_copy {
+	recording *rec;
+	size_t cap;
+	long last_node[SWL_MAX_NODES]; /* last block node() saw, per slot */
+	int order_bad[SWL_MAX_NODES];
+	long next_done;
+	int done_bad;
+} scan_copy;
+
+static int copy_node(void *ctx, const recording_block *b, int slot)
+{
+	scan_copy *sc = ctx;
+	if (b->index <= sc->last_node[slot])
+		sc->order_bad[slot] = 1;
+	sc->last_node[slot] = b->index;
+	return 0;
+}
+
+static int copy_done(void *ctx, const recording_block *b)
+{
+	scan_copy *sc = ctx;
+	if (b->index != sc->next_done++)
+		sc->done_bad = 1;
+	for (int i = 0; i < b->n_parts; i++) {
+		const recording_part *rp = &b->parts[i];
+		size_t cur[SWL_MAX_NODES + 1] = {0};
+		for (size_t r = 0; r < rp->n; r++) {
+			if (sc->rec->n_samples == sc->cap)
+				sc->rec->samples = realloc(sc->rec->samples, (sc->cap = 2 * sc->cap + 64) * sizeof(swl_sample));
+			unsigned sl = rp->slot[r];
+			sc->rec->samples[sc->rec->n_samples++] = rp->node_s[sl][cur[sl]++];
+		}
+		for (int k = 0; k <= SWL_MAX_NODES; k++)
+			if (cur[k] != rp->node_n[k])
+				sc->done_bad = 1;
+	}
+	return 0;
+}
+
+/* Scan p with th threads and blocks of block bytes; returns the recording
+ * (NULL if the file does not open), asserting the callback order. */
+static recording *load_scanned(const char *p, int th, size_t block)
+{
+	char err[512];
+	scan_copy sc;
+	memset(&sc, 0, sizeof sc);
+	for (int k = 0; k < SWL_MAX_NODES; k++)
+		sc.last_node[k] = -1;
+	sc.rec = calloc(1, sizeof *sc.rec);
+	recording_scan_ops ops = {.ctx = &sc, .node = copy_node, .done = copy_done, .block_bytes = block};
+	recording *out;
+	int rc = recording_scan(p, th, &ops, &out, err, sizeof err);
+	if (rc < 0) {
+		recording_free(sc.rec);
+		return NULL;
+	}
+	ck_assert_int_eq(rc, 0);
+	ck_assert_int_eq(sc.done_bad, 0);
+	for (int k = 0; k < SWL_MAX_NODES; k++)
+		ck_assert_int_eq(sc.order_bad[k], 0);
+	ck_assert_uint_eq(sc.rec->n_samples, out->n_samples);
+	ck_assert_ptr_null(out->samples);
+	out->samples = sc.rec->samples;
+	sc.rec->samples = NULL;
+	recording_free(sc.rec);
+	return out;
+}
+
+/* The streaming reader against recording_load with 1-3 threads and, when
+ * scans is set, against recording_scan with 1-2 threads and 3 block sizes. */
+static void compare_loaders(const char *p, int scans)
 {
 	char err[512];
 	recording *a = load_streaming(p);
+	/* The block pipeline: one block, and some ten to forty blocks (of a
+	 * few lines for the small files). */
+	struct stat sb;
+	size_t size = stat(p, &sb) == 0 ? (size_t)sb.st_size : 0;
+	const size_t blocks[3] = {0, size / 40 > 700 ? size / 40 : 700, size / 9 > 4096 ? size / 9 : 4096};
+	for (int th = 1; th <= 2 && scans; th++)
+		for (int k = 0; k < 3; k++) {
+			recording *b = load_scanned(p, th, blocks[k]);
+			ck_assert_int_eq(a == NULL, b == NULL);
+			if (a)
+				assert_same(a, b);
+			recording_free(b);
+		}
 	for (int th = 1; th <= 3; th++) {
 		recording *b;
 		int rc = recording_load_threads(p, th, &b, err, sizeof err);
@@ -637,7 +723,7 @@ START_TEST(garbage_never_crashes)
 			ck_assert_int_le(st->dropped_bytes, (long)len);
 			recording_free(a);
 		}
-		compare_loaders(p);
+		compare_loaders(p, it % 8 == 0); /* the scans of every 8th: time */
 	}
 	free(buf);
 	free(base);
@@ -671,7 +757,7 @@ START_TEST(parallel_load_equals_streaming)
 	}
 	fputs("59.999,1,1,2,3", fp);
 	fclose(fp);
-	compare_loaders(p);
+	compare_loaders(p, 1);
 	recording *rec;
 	char err[512];
 	ck_assert_int_eq(recording_load_threads(p, 2, &rec, err, sizeof err), 0);
@@ -1416,6 +1502,25 @@ START_TEST(broad_recordings_read_clean)
 }
 END_TEST
 
+/* recording_scan declines what it cannot cut into blocks without reading
+ * it (a pipe, a device), and reports a missing file like the loaders. */
+START_TEST(scan_only_regular_files)
+{
+	recording_scan_ops ops = {.ctx = NULL};
+	recording *out = (recording *)&ops;
+	char err[512];
+	ck_assert_int_eq(recording_scan("/dev/null", 2, &ops, &out, err, sizeof err), 1);
+	ck_assert_ptr_null(out);
+	ck_assert_int_eq(recording_scan(tmp_path("none.swrec"), 2, &ops, &out, err, sizeof err), 1);
+	/* A file whose header is fine but no data: zero samples, not an error. */
+	const char *p = tmp_path("empty.swrec");
+	write_text(p, HDR2);
+	ck_assert_int_eq(recording_scan(p, 2, &ops, &out, err, sizeof err), 0);
+	ck_assert_uint_eq(out->n_samples, 0);
+	recording_free(out);
+}
+END_TEST
+
 static Suite *recording_suite(void)
 {
 	Suite *s = suite_create("recording");
@@ -1437,6 +1542,7 @@ static Suite *recording_suite(void)
 	tcase_add_test(tc, line_cap_boundary);
 	tcase_add_test(tc, load_from_a_pipe);
 	tcase_add_test(tc, million_bad_lines);
+	tcase_add_test(tc, scan_only_regular_files);
 	suite_add_tcase(s, tc);
 
 	tc = tcase_create("writer");

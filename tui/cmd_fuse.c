@@ -91,7 +91,13 @@ static char *put_fixed(char *p, double v, int dec)
 	}
 	double s = v * scale[dec];
 	int neg = s < 0.0;
-	uint64_t u = (uint64_t)llround(fabs(s));
+	/* llround(fabs(s)) without the call: the integer part, plus one from
+	 * a fraction of at least one half (exact: |s| < 2^63, and below 2^52
+	 * the fraction is computed exactly). */
+	double a = fabs(s);
+	uint64_t u = (uint64_t)a;
+	if (a - (double)u >= 0.5)
+		u++;
 	if (neg && u != 0)
 		*p++ = '-';
 	uint64_t ip = u / (uint64_t)scale[dec], fp = u % (uint64_t)scale[dec];
