@@ -861,7 +861,7 @@ int main(int argc, char **argv)
 	}
 	if (trace >= 0 && trace < nt) {
 		trace_trial(&tri[trace]);
-		return 0;
+		goto done;
 	}
 	printf("# core/fusion benchmark\n");
 	if (accuracy) {
@@ -899,7 +899,8 @@ int main(int argc, char **argv)
 		};
 		if (quick == 2) {
 			golf_tables(golf_dir);
-			return 0;
+			accuracy = speed = 0;
+			goto done;
 		}
 		broad_table(tri, nt, e9, quick ? 1 : 4, 0);
 		est e6[] = {
@@ -931,6 +932,7 @@ int main(int argc, char **argv)
 		for (size_t e = 0; e < sizeof sp / sizeof sp[0]; e++)
 			printf("| %s | %.0f |\n", sp[e].label, time_est(&sp[e], &t->rec->session, t->rec->samples, n, runs));
 	}
+done:
 	for (int k = 0; k < nt; k++) {
 		recording_free(tri[k].rec);
 		truth_free(tri[k].tr);
