@@ -25,17 +25,53 @@ PKG_CHECK_MODULES([NCURSES], [ncursesw], [],
 PKG_CHECK_MODULES([SERIALPORT], [libserialport >= 0.1.1], [],
   [AC_MSG_ERROR([libserialport >= 0.1.1 not found: install the Debian package libserialport-dev])])
 
-# SUNDIALS 6.4 on Debian ships no .pc file: look for headers and libraries.
-AC_CHECK_HEADERS([cvode/cvode.h nvector/nvector_serial.h sunlinsol/sunlinsol_dense.h sunmatrix/sunmatrix_dense.h], [],
-  [AC_MSG_ERROR([SUNDIALS CVODE headers not found: install the Debian package libsundials-dev])])
-save_LIBS=$LIBS
-LIBS=
-AC_SEARCH_LIBS([N_VNew_Serial], [sundials_nvecserial], [],
-  [AC_MSG_ERROR([libsundials_nvecserial not found: install the Debian package libsundials-dev])])
-AC_SEARCH_LIBS([CVodeCreate], [sundials_cvode], [],
-  [AC_MSG_ERROR([libsundials_cvode not found: install the Debian package libsundials-dev])])
-SUNDIALS_LIBS=$LIBS
-LIBS=$save_LIBS
+# SUNDIALS CVODE. Debian's libsundials-dev 6.4.1 is compiled without
+# optimisation (its debian/rules passes CMAKE_C_FLAGS=-fcommon, which
+# replaces dpkg's -O2), which makes every CVODE step several times slower
+# than it should be. So ./bootstrap builds CVODE from Debian's own source
+# package with optimisation into $SWL_SUNDIALS_DEFAULT, and configure uses
+# that build when it is there. --with-sundials=PREFIX picks another such
+# build, --with-sundials=system the Debian package.
+SWL_SUNDIALS_DEFAULT=/usr/local/lib/swinglab-sundials
+AC_ARG_WITH([sundials],
+  [AS_HELP_STRING([--with-sundials=PREFIX],
+    [SUNDIALS CVODE built under PREFIX (include/, lib/), or "system" for the Debian package; default: /usr/local/lib/swinglab-sundials when ./bootstrap built it there, else system])],
+  [], [with_sundials=auto])
+sundials_prefix=
+AS_CASE([$with_sundials],
+  [auto], [AS_IF([test -f "$SWL_SUNDIALS_DEFAULT/lib/libsundials_cvode.a"], [sundials_prefix=$SWL_SUNDIALS_DEFAULT])],
+  [system|yes], [],
+  [no], [AC_MSG_ERROR([SUNDIALS CVODE is required])],
+  [sundials_prefix=$with_sundials])
+AS_IF([test -n "$sundials_prefix"], [
+  # A static, position-independent build: its libraries need the generic
+  # part (vectors, contexts) after the packages, in this order.
+  CPPFLAGS="-I$sundials_prefix/include $CPPFLAGS"
+  SUNDIALS_LIBS="-L$sundials_prefix/lib -lsundials_cvode -lsundials_nvecserial -lsundials_generic -lm"
+  AC_CHECK_HEADERS([cvode/cvode.h nvector/nvector_serial.h sunlinsol/sunlinsol_dense.h sunmatrix/sunmatrix_dense.h], [],
+    [AC_MSG_ERROR([SUNDIALS CVODE headers not found under $sundials_prefix/include])])
+  save_LIBS=$LIBS
+  LIBS="$SUNDIALS_LIBS $LIBS"
+  AC_MSG_CHECKING([for SUNDIALS CVODE under $sundials_prefix])
+  AC_LINK_IFELSE([AC_LANG_PROGRAM([[#include <cvode/cvode.h>]], [[return CVodeCreate(CV_ADAMS, 0) != 0;]])],
+    [AC_MSG_RESULT([yes])],
+    [AC_MSG_RESULT([no]); AC_MSG_ERROR([cannot link SUNDIALS CVODE from $sundials_prefix/lib (see config.log)])])
+  LIBS=$save_LIBS
+  sundials_kind="optimised build in $sundials_prefix"
+], [
+  # The Debian package ships no .pc file: look for headers and libraries.
+  AC_CHECK_HEADERS([cvode/cvode.h nvector/nvector_serial.h sunlinsol/sunlinsol_dense.h sunmatrix/sunmatrix_dense.h], [],
+    [AC_MSG_ERROR([SUNDIALS CVODE headers not found: install the Debian package libsundials-dev])])
+  save_LIBS=$LIBS
+  LIBS=
+  AC_SEARCH_LIBS([N_VNew_Serial], [sundials_nvecserial], [],
+    [AC_MSG_ERROR([libsundials_nvecserial not found: install the Debian package libsundials-dev])])
+  AC_SEARCH_LIBS([CVodeCreate], [sundials_cvode], [],
+    [AC_MSG_ERROR([libsundials_cvode not found: install the Debian package libsundials-dev])])
+  SUNDIALS_LIBS=$LIBS
+  LIBS=$save_LIBS
+  sundials_kind="Debian package (unoptimised; ./bootstrap builds a faster one)"
+])
 AC_SUBST([SUNDIALS_LIBS])
 AC_SEARCH_LIBS([sqrt], [m])
 AC_SEARCH_LIBS([pthread_create], [pthread])
@@ -95,7 +131,7 @@ AC_MSG_NOTICE([
     compiler ........... $CC
     ncursesw ........... $NCURSES_LIBS
     libserialport ...... $SERIALPORT_LIBS
-    SUNDIALS CVODE ..... $SUNDIALS_LIBS
+    SUNDIALS CVODE ..... $sundials_kind: $SUNDIALS_LIBS
     Check (make check).. $have_check
     tmux (e2e tests) ... ${TMUX:-not found}
     python3 (bench) .... ${PYTHON3:-not found}
