@@ -203,8 +203,9 @@ typedef struct recording_scan_ops {
  * recording_free; samples NULL, n_samples the count, session as of the end
  * of the file, events and stats as recording_load's); 1 if the file is not
  * a regular file or begin() declined (nothing read past the header, *out
- * NULL: use recording_load; a path that is not a regular file is not even
- * opened, so a pipe keeps its header); a negative SWL_ERR_* with err set for a file
+ * NULL: use recording_load; a path that is not a regular file, or does
+ * not exist, is not even opened, so a pipe keeps its header and
+ * recording_load reports the missing file); a negative SWL_ERR_* with err set for a file
  * error ("" when a callback failed). Blocks on reads and on the callbacks. */
 int recording_scan(const char *path, int nthreads, const recording_scan_ops *ops,
 		   recording **out, char *err, size_t errlen);

@@ -1,9 +1,17 @@
 /* swinglab fuse FILE [-o OUT] [--no-mag] [--smooth] [--joints] ...:
  * the fused orientation (sensor -> ENU) of every sample as CSV
  * t_s,node,qw,qx,qy,qz, one line per input sample in input order, plus
- * joint-angle columns with --joints. Nodes are fused in parallel threads;
- * the CSV is formatted in parallel chunks with a fixed-point formatter
- * and written in order. */
+ * joint-angle columns with --joints.
+ *
+ * The default (causal, no joints) of a regular file with a rate_hz header
+ * is streamed through recording_scan's block pipeline: parse, per-node
+ * fusion, formatting and writing overlap on the worker threads, in
+ * constant memory. --smooth, --joints, pipes and files without a rate take
+ * the whole-file path: load, fuse the nodes in parallel threads, format in
+ * parallel chunks, write in order. Both give the same bytes (tests/fuse.sh),
+ * except that a node redeclared mid-file with other ranges is fused
+ * streamed with the ranges it had at its first sample, whole-file with the
+ * last ones. */
 #include <config.h>
 
 #include <errno.h>
