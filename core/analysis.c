@@ -118,9 +118,12 @@ static void fuse_range(swl_node_track *nt, swl_fusion *f, int use_mag, size_t fr
 {
 	for (size_t i = from; i < to; i++) {
 		unsigned sat = 0;
-		for (int k = 0; k < 3; k++)
+		for (int k = 0; k < 3; k++) {
 			if (nt->flags[i] & SWL_FLAG_GYRO_SAT(k))
 				sat |= 1u << k;
+			if (nt->flags[i] & SWL_FLAG_ACC_SAT(k))
+				sat |= SWL_FUSION_SAT_ACC(k); /* hold the inclination through clipping */
+		}
 		if (nt->flags[i] & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING)) {
 			nt->q[i] = i > 0 ? nt->q[i - 1] : SWL_QUAT_IDENTITY;
 			continue;

@@ -53,6 +53,11 @@ static void json_translation(json_out *j, const char *key, const swl_translation
 	json_fixed(j, "lift_cm", t->lift_cm, 1);
 	json_fixed(j, "at_impact_cm", t->at_impact_cm, 1);
 	json_fixed(j, "expected_error_cm", t->error_cm, 1);
+	json_fixed(j, "band_cm", t->band_cm, 1);
+	if (t->flagged < 0)
+		json_null(j, "flagged");
+	else
+		json_bool(j, "flagged", t->flagged);
 	json_str(j, "note", "estimate: double-integrated acceleration, zero velocity at address and finish");
 	json_obj_end(j);
 }
@@ -124,6 +129,7 @@ static void print_json(const char *path, const recording *rec, const swl_analysi
 		json_translation(&j, "shoulder", &m->shoulder);
 		json_obj_end(&j);
 		json_fixed(&j, "club_speed_estimate_mps", m->club_speed_mps, 1);
+		json_str(&j, "club_speed_from", m->club_speed_from_hand ? "hand" : "arm");
 		json_arr_begin(&j, "checks");
 		for (int k = 0; k < m->n_checks; k++) {
 			const swl_check *c = &m->checks[k];
@@ -135,6 +141,14 @@ static void print_json(const char *path, const recording *rec, const swl_analysi
 			json_bool(&j, "pass", c->pass);
 			json_str(&j, "unit", c->unit);
 			json_str(&j, "source", c->source);
+			json_obj_begin(&j, "bands"); /* every level's band, whichever was chosen */
+			for (int l = 0; l < SWL_LEVEL_COUNT; l++) {
+				json_obj_begin(&j, swl_level_name(l));
+				json_num(&j, "tolerance", c->tolerance_level[l]);
+				json_bool(&j, "pass", c->pass_level[l]);
+				json_obj_end(&j);
+			}
+			json_obj_end(&j);
 			json_obj_end(&j);
 		}
 		json_arr_end(&j);
