@@ -263,6 +263,24 @@ static int split_nodes(swl_analysis *a, const swl_sample *samples, size_t n)
 	return 0;
 }
 
+/* The first index i with t[i] >= t0 (n if none; 0 for a NaN t0, as a
+ * linear scan with `t[i] < t0` would give): time stamps are in order, so
+ * a search instead of a pass over the whole hour for every swing. */
+static size_t first_at(const double *t, size_t n, double t0)
+{
+	if (!(t0 == t0))
+		return 0;
+	size_t lo = 0, hi = n;
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+		if (t[mid] < t0)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
 /* The mean rate of a node while still at address: its gyroscope bias. */
 static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
 {
@@ -270,9 +288,7 @@ static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
 	long c = 0;
 	if (isnan(t0))
 		t0 = t1 - 0.5;
-	for (size_t i = 0; i < nt->n; i++) {
-		if (nt->t[i] < t0)
-			continue;
+	for (size_t i = first_at(nt->t, nt->n, t0); i < nt->n; i++) {
 		if (nt->t[i] > t1 - 0.05)
 			break;
 		sum = swl_vec3_add(sum, nt->gyro[i]);
@@ -341,7 +357,13 @@ static int detect_swings(swl_analysis *a, double rate, const swl_analysis_opts *
 			const swl_node_track *nt = &a->nodes[k];
 			swl_vec3 bias = node_rest_bias(nt, sw[i].address, sw[i].takeaway);
 			double limit = i + 1 < ns ? sw[i + 1].address : sw[i].finish + 2.0;
-			double e = swl_phase_settle_time(nt->t, nt->gyro, nt->n, sw[i].impact, limit, bias, o->phase);
+			/* From one sample before the impact on (settle_time scans
+			 * for t_from and looks one sample back): the same result
+			 * without a scan from the start of the hour. */
+			size_t i0 = first_at(nt->t, nt->n, sw[i].impact);
+			i0 = i0 > 0 ? i0 - 1 : 0;
+			double e = swl_phase_settle_time(nt->t + i0, nt->gyro + i0, nt->n - i0, sw[i].impact, limit,
+							 bias, o->phase);
 			if (isfinite(e) && e > fin && e < sw[i].finish + 1.5)
 				fin = e;
 		}
