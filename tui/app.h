@@ -30,6 +30,7 @@
 #define APP_MIN_COLS 80
 #define APP_MIN_ROWS 24
 #define APP_MAX_DIRS 8
+#define APP_MAX_PORTS 8
 #define APP_MAX_FDS 16
 #define APP_STACK 8
 
@@ -88,6 +89,10 @@ typedef struct app_opts {
 	 * list: listing takes tens of ms); n_ports < 0: not listed. */
 	const transport_port_info *ports;
 	int n_ports;
+	/* Ports listed (and probed for nodes) on the start screen besides
+	 * those libserialport finds: --add-port (tty:PATH, ...). */
+	const char *extra_ports[APP_MAX_PORTS];
+	int n_extra_ports;
 } app_opts;
 
 /* Settings the user changes on the settings screen. */

@@ -49,6 +49,9 @@ static void usage(FILE *fp, const char *cmd)
 		    "                    the user's folder, where CSV exports are written)\n"
 		    "  --port PORT       open the live view on PORT (/dev/ttyUSB0, serial:NAME,\n"
 		    "                    tty:PATH for pseudo-terminals)\n"
+		    "  --add-port PORT   list PORT on the start screen with the nodes it hears,\n"
+		    "                    as for the ports found (repeatable; for ports the\n"
+		    "                    system does not list: tty:PATH, an rfcomm link)\n"
 		    "  --speed X         replay and demo speed at start, 0.01..1000 (default 1)\n"
 		    "  --frames N        exit after N redraws (for tests and timing)\n"
 		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
@@ -150,7 +153,8 @@ static int run(int argc, char **argv, int mode)
 		} else if (strcmp(a, "--no-color") == 0 || strcmp(a, "--no-colour") == 0) {
 			opt.color = 0;
 		} else if (strcmp(a, "--speed") == 0 || strcmp(a, "--frames") == 0 ||
-			   strcmp(a, "--recordings") == 0 || strcmp(a, "--port") == 0 || strcmp(a, "--stats") == 0) {
+			   strcmp(a, "--recordings") == 0 || strcmp(a, "--port") == 0 || strcmp(a, "--stats") == 0 ||
+			   strcmp(a, "--add-port") == 0) {
 			if (!val) {
 				opts_usage_error(cmd, "%s needs a value", a);
 				usage(stderr, cmd);
@@ -162,6 +166,12 @@ static int run(int argc, char **argv, int mode)
 					goto out;
 			} else if (strcmp(a, "--port") == 0) {
 				opt.port = val;
+			} else if (strcmp(a, "--add-port") == 0) {
+				if (opt.n_extra_ports >= APP_MAX_PORTS) {
+					opts_usage_error(cmd, "at most %d --add-port ports", APP_MAX_PORTS);
+					goto out;
+				}
+				opt.extra_ports[opt.n_extra_ports++] = val;
 			} else if (strcmp(a, "--stats") == 0) {
 				opt.stats_path = val;
 			} else if (strcmp(a, "--frames") == 0) {

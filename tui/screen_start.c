@@ -1,7 +1,19 @@
 /* swinglab tui: the start screen. What a new user sees first, with or
- * without hardware: the recordings in the bundled recordings/ folder and
- * in the user's folder, each with what its header says, and the way to
- * the settings. Enter opens the selected item. */
+ * without hardware: the serial ports found and the nodes behind each, the
+ * recordings in the bundled recordings/ folder and in the user's folder,
+ * each with what its header says, and the way to the settings. Enter
+ * opens the selected item.
+ *
+ * Nodes: each listed port is opened as a live source (io/live.h: the
+ * transport and the protocol parser the live view uses) and listened to
+ * for START_PROBE_S from the poll() loop (its descriptor registered with
+ * app_fd_add, ticks for the deadline); the nodes that sent frames show
+ * under the port with placement (INFO), rate (node clock of SAMPLEs),
+ * battery (STATUS) and the share of samples that arrived (sequence gaps).
+ * A port where nothing answers by then shows "no node answering". The
+ * probe waits up to START_PROBE_STATUS_S for a STATUS (nodes send one
+ * about every 5 s). Every probe is closed before another screen opens,
+ * so the live view opens the port alone; r probes again. */
 #include <config.h>
 
 #include <dirent.h>
@@ -11,12 +23,16 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "io/live.h"
 #include "io/recording.h"
 #include "io/transport.h"
 #include "tui/app.h"
 #include "tui/keys.h"
 
 #define START_MAX_ITEMS 400
+#define START_MAX_PORTS 8        /* ports probed for nodes */
+#define START_PROBE_S 1.5        /* listen this long for nodes */
+#define START_PROBE_STATUS_S 6.0 /* and up to this long for a STATUS */
 
 enum item_kind { ITEM_RECORDING, ITEM_DEMO, ITEM_PORT, ITEM_SIM_RELEASE, ITEM_SIM_ROBOT, ITEM_SETTINGS, ITEM_HELP };
 
@@ -28,6 +44,28 @@ struct item {
 	char detail[96];      /* rate, nodes, size: from the header */
 	off_t size;
 	int described;        /* detail is from the header (read lazily) */
+	int probe;            /* ports: index into probes, or -1 */
+};
+
+/* What a probe saw of one node (kept after the port is closed). */
+struct probe_node {
+	uint8_t id;
+	int placement;
+	int status_seen;
+	double battery_v;
+	long samples, lost;   /* protocol counters: arrived and gaps */
+	long count;           /* samples seen by the probe */
+	int64_t us0, us1;     /* node clock of the first and last sample */
+};
+
+struct probe {
+	live *src;            /* NULL when closed */
+	int fd;               /* registered with the app, or -1 */
+	double t0;            /* when it was opened */
+	int done;             /* listened long enough (or failed) */
+	char msg[LIVE_MSG_LEN]; /* why it could not be opened, or "" */
+	int n;
+	struct probe_node node[SWL_MAX_NODES];
 };
 
 struct start_state {
@@ -39,7 +77,152 @@ struct start_state {
 	int sel, top, page;
 	int scanned;
 	int undescribed;      /* recordings whose header is still to read */
+	struct probe probes[START_MAX_PORTS];
+	int n_probes;
+	int reprobe;          /* listen again when back on top (tick) */
 };
+
+static void probe_fd_ready(app *a, void *user, short revents);
+
+static void probe_close(app *a, struct probe *p)
+{
+	if (p->fd >= 0)
+		app_fd_remove(a, p->fd);
+	p->fd = -1;
+	live_free(p->src);
+	p->src = NULL;
+	p->done = 1;
+}
+
+static void probes_close(app *a, struct start_state *s)
+{
+	for (int i = 0; i < s->n_probes; i++)
+		probe_close(a, &s->probes[i]);
+}
+
+static int probes_active(const struct start_state *s)
+{
+	for (int i = 0; i < s->n_probes; i++)
+		if (!s->probes[i].done)
+			return 1;
+	return 0;
+}
+
+static void want_ticks(app *a, const struct start_state *s)
+{
+	app_want_ticks(a, s->undescribed > 0 || probes_active(s));
+}
+
+/* Read what the port sent, note its nodes; close it when done. */
+static void probe_service(app *a, struct probe *p)
+{
+	if (!p->src)
+		return;
+	double now = live_now();
+	live_service(p->src, now);
+	uint8_t ids[SWL_MAX_NODES];
+	int n = live_nodes(p->src, ids);
+	int all_status = n > 0;
+	for (int i = 0; i < n; i++) {
+		const protocol_node *ln = live_node(p->src, ids[i]);
+		if (!ln)
+			continue;
+		int k = 0;
+		while (k < p->n && p->node[k].id != ids[i])
+			k++;
+		if (k == p->n) {
+			if (p->n >= SWL_MAX_NODES)
+				continue;
+			memset(&p->node[k], 0, sizeof p->node[k]);
+			p->node[k].id = ids[i];
+			p->n++;
+		}
+		struct probe_node *pn = &p->node[k];
+		pn->placement = ln->info.placement;
+		pn->status_seen = ln->status_seen;
+		pn->battery_v = ln->battery_v;
+		pn->samples = ln->samples;
+		pn->lost = ln->lost;
+		all_status &= ln->status_seen;
+	}
+	/* The samples: their node clocks give each node's rate. */
+	swl_sample smp;
+	int64_t us;
+	while (live_next(p->src, now, 1, &smp, &us) == 1)
+		for (int k = 0; k < p->n; k++)
+			if (p->node[k].id == smp.node) {
+				struct probe_node *pn = &p->node[k];
+				if (pn->count++ == 0)
+					pn->us0 = us;
+				pn->us1 = us;
+				break;
+			}
+	double el = now - p->t0;
+	if ((el >= START_PROBE_S && (p->n == 0 || all_status)) || el >= START_PROBE_STATUS_S) {
+		probe_close(a, p);
+		return;
+	}
+	int fd = live_fd(p->src);
+	if (fd != p->fd) {
+		if (p->fd >= 0)
+			app_fd_remove(a, p->fd);
+		p->fd = -1;
+		if (fd >= 0 && app_fd_add(a, fd, POLLIN, probe_fd_ready, p) == 0)
+			p->fd = fd;
+	}
+}
+
+static void probe_fd_ready(app *a, void *user, short revents)
+{
+	(void)revents;
+	probe_service(a, user);
+	app_dirty(a);
+}
+
+static void probe_open(app *a, struct probe *p, const char *port)
+{
+	memset(p, 0, sizeof *p);
+	p->fd = -1;
+	p->t0 = live_now();
+	if (live_open(port, 0, 4096, &p->src, p->msg, sizeof p->msg) != 0) {
+		p->src = NULL;
+		p->done = 1;
+		return;
+	}
+	probe_service(a, p);
+}
+
+/* Listen to the listed ports again (back from another screen). */
+static void probes_reopen(app *a, struct start_state *s)
+{
+	for (int i = 0; i < s->n_items; i++)
+		if (s->items[i].kind == ITEM_PORT && s->items[i].probe >= 0)
+			probe_open(a, &s->probes[s->items[i].probe], s->items[i].path);
+}
+
+/* The line under a port: one node, or what the probe says. */
+static void probe_line(const struct probe *p, int k, char *buf, size_t len)
+{
+	if (k >= p->n) {
+		if (p->msg[0])
+			snprintf(buf, len, "cannot listen: %.100s", p->msg);
+		else if (!p->done)
+			snprintf(buf, len, "listening for nodes ...");
+		else
+			snprintf(buf, len, "no node answering");
+		return;
+	}
+	const struct probe_node *pn = &p->node[k];
+	char rate[24] = "  -- Hz", batt[16] = "-- V", sig[16] = "--";
+	if (pn->count >= 2 && pn->us1 > pn->us0)
+		snprintf(rate, sizeof rate, "%4.0f Hz", (double)(pn->count - 1) * 1e6 / (double)(pn->us1 - pn->us0));
+	if (pn->status_seen)
+		snprintf(batt, sizeof batt, "%.2f V", pn->battery_v);
+	if (pn->samples + pn->lost > 0)
+		snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)pn->samples / (double)(pn->samples + pn->lost));
+	snprintf(buf, len, "node %d %-11s %s  %s  %s of samples arrived", pn->id,
+		 swl_placement_name(pn->placement), rate, batt, sig);
+}
 
 static int cmp_item(const void *pa, const void *pb)
 {
@@ -149,18 +332,37 @@ static void scan(app *a, struct start_state *s)
 	} else {
 		np = transport_list_ports(&ports, perr, sizeof perr);
 	}
-	s->n_ports = np > 0 ? np : 0;
-	for (int i = 0; i < np && s->n_items < START_MAX_ITEMS - 4; i++) {
+	if (np < 0)
+		np = 0;
+	s->n_ports = 0;
+	probes_close(a, s);
+	s->n_probes = 0;
+	for (int i = 0; i < np + a->opt.n_extra_ports && s->n_items < START_MAX_ITEMS - 4; i++) {
 		struct item *f = &s->items[s->n_items++];
 		memset(f, 0, sizeof *f);
 		f->kind = ITEM_PORT;
-		snprintf(f->path, sizeof f->path, "%s", ports[i].name);
-		snprintf(f->name, sizeof f->name, "Port %.56s", ports[i].name);
-		if (ports[i].usb_vid >= 0)
-			snprintf(f->detail, sizeof f->detail, "%.60s %04x:%04x", ports[i].description,
-				 ports[i].usb_vid, ports[i].usb_pid);
-		else
-			snprintf(f->detail, sizeof f->detail, "%.90s", ports[i].description);
+		f->probe = -1;
+		s->n_ports++;
+		if (i >= np) {
+			/* A port asked for with --add-port (a pseudo-terminal,
+			 * an rfcomm link: libserialport does not list them). */
+			const char *name = a->opt.extra_ports[i - np];
+			snprintf(f->path, sizeof f->path, "%s", name);
+			snprintf(f->name, sizeof f->name, "Port %.58s", name);
+			snprintf(f->detail, sizeof f->detail, "added with --add-port");
+		} else {
+			snprintf(f->path, sizeof f->path, "%s", ports[i].name);
+			snprintf(f->name, sizeof f->name, "Port %.56s", ports[i].name);
+			if (ports[i].usb_vid >= 0)
+				snprintf(f->detail, sizeof f->detail, "%.60s %04x:%04x", ports[i].description,
+					 ports[i].usb_vid, ports[i].usb_pid);
+			else
+				snprintf(f->detail, sizeof f->detail, "%.90s", ports[i].description);
+		}
+		if (s->n_probes < START_MAX_PORTS) {
+			f->probe = s->n_probes++;
+			probe_open(a, &s->probes[f->probe], f->path);
+		}
 	}
 	free(ports);
 	static const struct {
@@ -190,7 +392,7 @@ static void scan(app *a, struct start_state *s)
 	if (s->sel >= s->n_items)
 		s->sel = s->n_items - 1;
 	s->scanned = 1;
-	app_want_ticks(a, s->undescribed > 0);
+	want_ticks(a, s);
 }
 
 /* Read the recordings' headers, a few milliseconds' worth a frame. */
@@ -205,8 +407,14 @@ static void start_tick(app *a, void *state, double now)
 		it->described = 1;
 		s->undescribed--;
 	}
-	if (s->undescribed <= 0)
-		app_want_ticks(a, 0);
+	if (s->reprobe) {
+		s->reprobe = 0;
+		probes_reopen(a, s);
+	}
+	/* The probes' deadlines come without input. */
+	for (int i = 0; i < s->n_probes; i++)
+		probe_service(a, &s->probes[i]);
+	want_ticks(a, s);
 	app_dirty(a);
 }
 
@@ -225,15 +433,18 @@ static int start_enter(app *a, void *state, const void *arg)
 
 static void start_leave(app *a, void *state)
 {
-	(void)a;
 	struct start_state *s = state;
+	probes_close(a, s);
 	free(s->items);
 	s->items = NULL;
 	s->n_items = 0;
 }
 
 /* Lines of the list: a heading per folder, then its recordings; then the
- * other entries. Line i maps to an item or to a heading (-1 - dir). */
+ * other entries, each port followed by its nodes. Line i maps to an item,
+ * to a heading (-1 - dir), or to node k of probe p (START_NODE_LINE -
+ * (p * SWL_MAX_NODES + k)). */
+#define START_NODE_LINE (-10000)
 static int list_lines(const app *a, const struct start_state *s, int *map, int max)
 {
 	int n = 0, it = 0;
@@ -246,15 +457,23 @@ static int list_lines(const app *a, const struct start_state *s, int *map, int m
 	}
 	if (n < max)
 		map[n++] = -1000; /* blank line */
-	for (; it < s->n_items && n < max; it++)
+	for (; it < s->n_items && n < max; it++) {
 		map[n++] = it;
+		/* Under a probed port its nodes, or one line saying why none. */
+		const struct item *f = &s->items[it];
+		if (f->kind == ITEM_PORT && f->probe >= 0) {
+			const struct probe *p = &s->probes[f->probe];
+			for (int k = 0; k < (p->n ? p->n : 1) && n < max; k++)
+				map[n++] = START_NODE_LINE - (f->probe * SWL_MAX_NODES + k);
+		}
+	}
 	return n;
 }
 
 static void start_draw(app *a, void *state, plot_grid *g)
 {
 	struct start_state *s = state;
-	int map[START_MAX_ITEMS + 2 * APP_MAX_DIRS + 4];
+	int map[START_MAX_ITEMS + 2 * APP_MAX_DIRS + 4 + START_MAX_PORTS * SWL_MAX_NODES];
 	int n = list_lines(a, s, map, (int)(sizeof map / sizeof map[0]));
 	int y0 = 2, rows = g->h - 4;
 	s->page = rows;
@@ -270,6 +489,13 @@ static void start_draw(app *a, void *state, plot_grid *g)
 	for (int i = s->top; i < n && i - s->top < rows; i++) {
 		int y = y0 + i - s->top;
 		int m = map[i];
+		if (m <= START_NODE_LINE) {
+			int pk = START_NODE_LINE - m;
+			char line[160];
+			probe_line(&s->probes[pk / SWL_MAX_NODES], pk % SWL_MAX_NODES, line, sizeof line);
+			plot_text(g, 5, y, g->w - 6, line, THEME_NORMAL);
+			continue;
+		}
 		if (m <= -1000)
 			continue;
 		if (m <= -100) {
@@ -287,8 +513,12 @@ static void start_draw(app *a, void *state, plot_grid *g)
 		if (m == s->sel)
 			app_fill_row(g, y, role);
 		plot_text(g, 1, y, 2, m == s->sel ? ">" : " ", role);
-		plot_text(g, 3, y, 36, it->name, role);
-		plot_text(g, 40, y, g->w - 41, it->detail,
+		/* A port's name is never cut (tty:PATH can be long): its
+		 * detail moves right instead. */
+		int xe = 3 + plot_text(g, 3, y, it->kind == ITEM_PORT ? g->w - 4 : 36, it->name, role);
+		int xd = it->kind == ITEM_PORT && xe + 2 > 40 ? xe + 2 : 40;
+		if (xd < g->w - 1)
+			plot_text(g, xd, y, g->w - xd - 1, it->detail,
 			  m == s->sel ? role : it->kind == ITEM_RECORDING ? THEME_NORMAL : THEME_DIM);
 	}
 	char st[160];
@@ -330,6 +560,13 @@ static int start_key(app *a, void *state, int action, int ch)
 	case KEYS_OPEN:
 		if (s->sel < 0 || s->sel >= s->n_items)
 			break;
+		/* The live view opens the port alone; other screens do not
+		 * need the probes either (r probes again). */
+		probes_close(a, s);
+		/* Ticks on for when this screen is back on top: the ports
+		 * are listened to again then. */
+		s->reprobe = s->n_probes > 0;
+		app_want_ticks(a, s->reprobe || s->undescribed > 0);
 		switch (s->items[s->sel].kind) {
 		case ITEM_RECORDING:
 			app_push(a, APP_SCREEN_REPLAY, s->items[s->sel].path);
