@@ -49,10 +49,13 @@ if wait_for 10 under_is "tty:$scratch/none" "cannot listen: "; then ok "a port t
 keys End Up Up Up Up
 if screen_is "> Port tty:$link"; then
 	keys Enter
-	if screen_is "Live" "tty:$link connected" "nodes 5" "node 4 pelvis"; then
-		ok "Enter opens the live view on the port (the probe has let it go)"
-	else fail "Enter opens the live view on the port (the probe has let it go)"; fi
-else fail "Enter opens the live view on the port (the probe has let it go)"; fi
+	# The port queued samples since the probe: the rate still comes
+	# out right (from the node clock, not the burst's arrival).
+	if screen_is "Live" "tty:$link connected" "nodes 5" "node 4 pelvis" &&
+		screen_re "node 1 lead_wrist .* deg +100 Hz [34]\.[0-9][0-9] V"; then
+		ok "Enter opens the live view on the port (the probe has let it go), at the node's rate"
+	else fail "Enter opens the live view on the port (the probe has let it go), at the node's rate"; fi
+else fail "Enter opens the live view on the port (the probe has let it go), at the node's rate"; fi
 keys q
 screen_is "Stop recording and leave the live view?" >/dev/null && keys y
 if screen_is "Recordings in $rec" && screen_re "node 4 pelvis +100 Hz"; then

@@ -61,7 +61,7 @@ struct live_node {
 	swl_fusion *fu;
 	double rate;           /* Hz, from the session or estimated */
 	long count;            /* samples seen */
-	double t_first;
+	int64_t us_first;      /* node clock of the first sample, us */
 	size_t n;              /* history length */
 	double *t, *speed;     /* s (session time), |w| rad/s */
 	swl_quat *q;
@@ -532,7 +532,7 @@ static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev,
 }
 
 /* One sample: history, fusion, detector, file. */
-static void take(app *a, struct live_view *s, swl_sample *smp)
+static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 {
 	if (s->t0 == 0)
 		s->t0 = smp->t;
@@ -546,10 +546,13 @@ static void take(app *a, struct live_view *s, swl_sample *smp)
 		return;
 	struct live_node *nd = &s->node[k];
 	if (nd->count++ == 0)
-		nd->t_first = smp->t;
+		nd->us_first = node_us;
 	if (!nd->fu) {
-		if (nd->rate <= 0 && nd->count >= LIVE_RATE_PROBE && smp->t > nd->t_first)
-			nd->rate = (nd->count - 1) / (smp->t - nd->t_first);
+		/* From the node's clock, not the arrival times: a port that
+		 * queued samples while nobody listened delivers them in a
+		 * burst at first. */
+		if (nd->rate <= 0 && nd->count >= LIVE_RATE_PROBE && node_us > nd->us_first)
+			nd->rate = (double)(nd->count - 1) * 1e6 / (double)(node_us - nd->us_first);
 		const protocol_node *pn = live_node(s->src, nd->id);
 		if (nd->rate > 0 && swl_fusion_new(NULL, nd->rate, pn ? pn->info.gyro_range_dps : 0, &nd->fu) != 0)
 			nd->fu = NULL;
@@ -627,9 +630,10 @@ static void service(app *a, struct live_view *s)
 	if (evs & LIVE_EV_BACK)
 		app_message(a, "%s: back", live_port(s->src));
 	swl_sample smp;
+	int64_t node_us;
 	int got = 0;
-	while (live_next(s->src, now, 0, &smp, NULL) == 1) {
-		take(a, s, &smp);
+	while (live_next(s->src, now, 0, &smp, &node_us) == 1) {
+		take(a, s, &smp, node_us);
 		got = 1;
 	}
 	if (got || evs)
