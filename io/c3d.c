@@ -173,6 +173,13 @@ static int parse_params(struct ctx *c, size_t start, size_t end)
 static void get_label(const struct ctx *c, const struct param *p, int idx, char *out, size_t outlen)
 {
 	size_t w = p->ndims >= 1 ? (size_t)p->dims[0] : 0;
+	/* only inside the parameter's data: a later dimension of 0 makes the
+	 * element count 0 while dims[1] still says how many labels (a heap
+	 * read past the end, found by fuzzing) */
+	if (w == 0 || ((size_t)idx + 1) * w > p->count) {
+		out[0] = '\0';
+		return;
+	}
 	const unsigned char *s = c->b + p->data + (size_t)idx * w;
 	size_t a = 0, e = w;
 	while (a < e && (s[a] == ' ' || s[a] == 0))
