@@ -30,9 +30,10 @@ wait_for 10 test -e "$link"
 # Ports in this order, the last before the simulations: End, Up x4 selects the node's.
 tui_start "$SWINGLAB --recordings $rec --add-port tty:$scratch/none --add-port tty:$fifo --add-port tty:$link"
 
-# port_line PORT: the line under PORT's line on the pane.
+# under PORT: the line under PORT's line on the pane.
 under() { pane | grep -A1 -F "Port $1 " | sed -n 2p; }
 under_is() { under "$1" | grep -qF -- "$2"; }
+under_re() { under "$1" | grep -Eq -- "$2"; }
 
 if screen_is "Port tty:$link" &&
 	screen_re "node 1 lead_wrist +100 Hz  [34]\.[0-9][0-9] V  100% of samples arrived" &&
@@ -61,7 +62,7 @@ screen_is "Stop recording and leave the live view?" >/dev/null && keys y
 if screen_is "Recordings in $rec" && screen_re "node 4 pelvis +100 Hz"; then
 	kill $ns; wait $ns 2>/dev/null
 	keys r
-	if wait_for 10 under_is "tty:$link" "o node answering" || wait_for 10 under_is "tty:$link" "cannot listen"; then
+	if wait_for 10 under_re "tty:$link" "no node answering|cannot listen"; then
 		"$SWINGLAB" node-sim "$demo" --loop --link "$link" > "$scratch/ns2.out" 2> "$scratch/ns2.err" &
 		ns=$!
 		wait_for 10 test -s "$scratch/ns2.out"
