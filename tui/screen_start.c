@@ -4,16 +4,18 @@
  * each with what its header says, and the way to the settings. Enter
  * opens the selected item.
  *
- * Nodes: each listed port is opened as a live source (io/live.h: the
- * transport and the protocol parser the live view uses) and listened to
- * for START_PROBE_S from the poll() loop (its descriptor registered with
- * app_fd_add, ticks for the deadline); the nodes that sent frames show
- * under the port with placement (INFO), rate (node clock of SAMPLEs),
- * battery (STATUS) and the share of samples that arrived (sequence gaps).
+ * Nodes: each listed port is opened (at a tick, after the first frame)
+ * as a live source (io/live.h: the transport and the protocol parser the
+ * live view uses) and listened to for START_PROBE_S from the poll() loop
+ * (its descriptor registered with app_fd_add, ticks for the deadline);
+ * the nodes that sent frames show under the port with placement (INFO),
+ * rate (node clock of SAMPLEs), battery (STATUS) and the share of samples
+ * that arrived (sequence gaps); they stay listed once the port is closed.
  * A port where nothing answers by then shows "no node answering". The
  * probe waits up to START_PROBE_STATUS_S for a STATUS (nodes send one
  * about every 5 s). Every probe is closed before another screen opens,
- * so the live view opens the port alone; r probes again. */
+ * so the live view opens the port alone; back on top, and with r, the
+ * ports are listened to again. */
 #include <config.h>
 
 #include <dirent.h>
@@ -79,7 +81,8 @@ struct start_state {
 	int undescribed;      /* recordings whose header is still to read */
 	struct probe probes[START_MAX_PORTS];
 	int n_probes;
-	int reprobe;          /* listen again when back on top (tick) */
+	int reprobe;          /* open the probes at the next tick (after the
+	                       * first frame, or back on top) */
 };
 
 static void probe_fd_ready(app *a, void *user, short revents);
@@ -360,8 +363,13 @@ static void scan(app *a, struct start_state *s)
 				snprintf(f->detail, sizeof f->detail, "%.90s", ports[i].description);
 		}
 		if (s->n_probes < START_MAX_PORTS) {
+			/* Opened at the first tick, after the first frame:
+			 * opening ports does not hold up the screen. */
 			f->probe = s->n_probes++;
-			probe_open(a, &s->probes[f->probe], f->path);
+			struct probe *p = &s->probes[f->probe];
+			memset(p, 0, sizeof *p);
+			p->fd = -1;
+			s->reprobe = 1;
 		}
 	}
 	free(ports);
