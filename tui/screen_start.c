@@ -12,8 +12,8 @@
  * rate (node clock of SAMPLEs), battery (STATUS) and the share of samples
  * that arrived (sequence gaps); they stay listed once the port is closed.
  * A port where nothing answers by then shows "no node answering". The
- * probe waits up to START_PROBE_STATUS_S for a STATUS (nodes send one
- * about every 5 s). Every probe is closed before another screen opens,
+ * probe waits up to START_PROBE_STATUS_S for each node's INFO and STATUS
+ * (nodes send them about every 1 and 5 s). Every probe is closed before another screen opens,
  * so the live view opens the port alone; back on top, and with r, the
  * ports are listened to again. */
 #include <config.h>
@@ -53,6 +53,7 @@ struct item {
 struct probe_node {
 	uint8_t id;
 	int placement;
+	int info_seen;        /* placement is the node's (INFO), not a default */
 	int status_seen;
 	double battery_v;
 	long samples, lost;   /* protocol counters: arrived and gaps */
@@ -125,7 +126,7 @@ static void probe_service(app *a, struct probe *p)
 	live_service(p->src, now);
 	uint8_t ids[SWL_MAX_NODES];
 	int n = live_nodes(p->src, ids);
-	int all_status = n > 0;
+	int all_status = n > 0; /* every node has sent INFO and STATUS */
 	for (int i = 0; i < n; i++) {
 		const protocol_node *ln = live_node(p->src, ids[i]);
 		if (!ln)
@@ -142,11 +143,12 @@ static void probe_service(app *a, struct probe *p)
 		}
 		struct probe_node *pn = &p->node[k];
 		pn->placement = ln->info.placement;
+		pn->info_seen = ln->info_seen;
 		pn->status_seen = ln->status_seen;
 		pn->battery_v = ln->battery_v;
 		pn->samples = ln->samples;
 		pn->lost = ln->lost;
-		all_status &= ln->status_seen;
+		all_status &= ln->status_seen && ln->info_seen;
 	}
 	/* The samples: their node clocks give each node's rate. */
 	swl_sample smp;
@@ -224,7 +226,7 @@ static void probe_line(const struct probe *p, int k, char *buf, size_t len)
 	if (pn->samples + pn->lost > 0)
 		snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)pn->samples / (double)(pn->samples + pn->lost));
 	snprintf(buf, len, "node %d %-11s %s  %s  %s of samples arrived", pn->id,
-		 swl_placement_name(pn->placement), rate, batt, sig);
+		 pn->info_seen ? swl_placement_name(pn->placement) : "(no INFO)", rate, batt, sig);
 }
 
 static int cmp_item(const void *pa, const void *pb)
