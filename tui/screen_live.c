@@ -34,6 +34,7 @@
 #include "core/metrics.h"
 #include "core/phase.h"
 #include "io/live.h"
+#include "io/liverec.h"
 #include "io/nodesim.h"
 #include "io/recording.h"
 #include "tui/app.h"
@@ -235,8 +236,10 @@ static void golfer_club(const app *a, const struct live_view *s, char *name, siz
 	}
 }
 
-/* Open the session file in the user's folder. */
-static void open_writer(app *a, struct live_view *s)
+/* Open the session file in the user's folder, at the first sample, so that
+ * its header note can say which wall-clock time t_s 0 is (t0_unix), as
+ * record's does. */
+static void open_writer(app *a, struct live_view *s, double t0_unix)
 {
 	char stamp[32];
 	time_t now = time(NULL);
@@ -262,9 +265,9 @@ static void open_writer(app *a, struct live_view *s)
 	ses.rate_hz = s->known_rate;
 	ses.handedness = golfer_handedness(a, s);
 	golfer_club(a, s, ses.club, sizeof ses.club, &ses.club_length_m);
-	char err[RECORDING_MSG_LEN];
-	if (recording_writer_open(s->file, &ses, s->demo_rec ? "live: swinglab demo" : "live", &s->w, err,
-				  sizeof err) != 0) {
+	char err[RECORDING_MSG_LEN], note[LIVEREC_NOTE_LEN];
+	liverec_note(note, sizeof note, s->demo_rec ? s->title : s->port, t0_unix);
+	if (recording_writer_open(s->file, &ses, note, &s->w, err, sizeof err) != 0) {
 		snprintf(s->werr, sizeof s->werr, "%s", err);
 		s->w = NULL;
 	}
@@ -322,7 +325,6 @@ static int live_enter(app *a, void *state, const void *arg)
 		live_leave(a, s);
 		return -1;
 	}
-	open_writer(a, s);
 	app_want_ticks(a, 1);
 	return 0;
 }
@@ -534,8 +536,12 @@ static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev,
 /* One sample: history, fusion, detector, file. */
 static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 {
-	if (s->t0 == 0)
+	if (s->t0 == 0) {
 		s->t0 = smp->t;
+		struct timespec rt;
+		clock_gettime(CLOCK_REALTIME, &rt);
+		open_writer(a, s, (double)rt.tv_sec + rt.tv_nsec * 1e-9 - (live_now() - s->t0));
+	}
 	if (smp->t > s->newest_host)
 		s->newest_host = smp->t;
 	/* The session's time axis starts at its first sample. */
