@@ -5,11 +5,11 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include "core/analysis.h"
 #include "core/error.h"
+#include "core/series.h"
 
 /* The incremental use (swl_analysis_begin): options, rate, a filter and
  * counts per node, and the capacity of each track. */
@@ -263,24 +263,6 @@ static int split_nodes(swl_analysis *a, const swl_sample *samples, size_t n)
 	return 0;
 }
 
-/* The first index i with t[i] >= t0 (n if none; 0 for a NaN t0, as a
- * linear scan with `t[i] < t0` would give): time stamps are in order, so
- * a search instead of a pass over the whole hour for every swing. */
-static size_t first_at(const double *t, size_t n, double t0)
-{
-	if (!(t0 == t0))
-		return 0;
-	size_t lo = 0, hi = n;
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-		if (t[mid] < t0)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
 /* The mean rate of a node while still at address: its gyroscope bias. */
 static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
 {
@@ -288,7 +270,7 @@ static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
 	long c = 0;
 	if (isnan(t0))
 		t0 = t1 - 0.5;
-	for (size_t i = first_at(nt->t, nt->n, t0); i < nt->n; i++) {
+	for (size_t i = swl_series_index_at(nt->t, nt->n, t0); i < nt->n; i++) {
 		if (nt->t[i] > t1 - 0.05)
 			break;
 		sum = swl_vec3_add(sum, nt->gyro[i]);
@@ -360,7 +342,7 @@ static int detect_swings(swl_analysis *a, double rate, const swl_analysis_opts *
 			/* From one sample before the impact on (settle_time scans
 			 * for t_from and looks one sample back): the same result
 			 * without a scan from the start of the hour. */
-			size_t i0 = first_at(nt->t, nt->n, sw[i].impact);
+			size_t i0 = swl_series_index_at(nt->t, nt->n, sw[i].impact);
 			i0 = i0 > 0 ? i0 - 1 : 0;
 			double e = swl_phase_settle_time(nt->t + i0, nt->gyro + i0, nt->n - i0, sw[i].impact, limit,
 							 bias, o->phase);
@@ -531,20 +513,6 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 /* Ask for transparent huge pages on a big track array: an hour at 1 kHz
  * is 3.6 M samples per node, and 4 KiB page faults cost more than the
  * copy. Only a hint; realloc (mremap) keeps it. */
-static void hint_huge(void *p, size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-	const uintptr_t huge = (uintptr_t)2 << 20;
-	uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-	uintptr_t e = ((uintptr_t)p + bytes) & ~(huge - 1);
-	if (e > a)
-		madvise((void *)a, e - a, MADV_HUGEPAGE);
-#else
-	(void)p;
-	(void)bytes;
-#endif
-}
-
 /* Room for `need` samples in track k. */
 static int track_reserve(swl_analysis *a, int k, size_t need)
 {
@@ -574,7 +542,7 @@ static int track_reserve(swl_analysis *a, int k, size_t need)
 		if (!(p = realloc(old, nc * elem[i])))
 			return SWL_ERR_MEM;
 		memcpy(arr[i], &p, sizeof p);
-		hint_huge(p, nc * elem[i]);
+		swl_series_hint_huge(p, nc * elem[i]);
 	}
 	*cap = nc;
 	return 0;

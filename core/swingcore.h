@@ -15,6 +15,7 @@
 #include "core/numparse.h"
 #include "core/rng.h"
 #include "core/ode.h"
+#include "core/series.h"
 #include "core/robot.h"
 #include "core/pendulum.h"
 #include "core/synth.h"

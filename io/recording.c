@@ -19,12 +19,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/error.h"
 #include "core/numparse.h"
+#include "core/series.h"
 #include "io/recording.h"
 
 #define BUF_SIZE (1u << 20)     /* read block and line buffer, at most */
@@ -1075,20 +1075,6 @@ typedef struct chunk {
 /* Ask for transparent huge pages on a big sample array: a 2.6 GB file
  * means ~30 M samples, and 4 KiB page faults would cost more than the
  * parsing. Only a hint; mremap() (realloc of a big block) keeps it. */
-static void hint_huge(void *p, size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-	const uintptr_t huge = (uintptr_t)2 << 20;
-	uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
-	uintptr_t e = ((uintptr_t)p + bytes) & ~(huge - 1);
-	if (e > a)
-		madvise((void *)a, e - a, MADV_HUGEPAGE);
-#else
-	(void)p;
-	(void)bytes;
-#endif
-}
-
 static int chunk_push(chunk *k, const swl_sample *s)
 {
 	if (k->n == k->cap) {
@@ -1096,7 +1082,7 @@ static int chunk_push(chunk *k, const swl_sample *s)
 		swl_sample *ns = realloc(k->s, cap * sizeof *ns);
 		if (!ns)
 			return SWL_ERR_MEM;
-		hint_huge(ns, cap * sizeof *ns);
+		swl_series_hint_huge(ns, cap * sizeof *ns);
 		k->s = ns;
 		k->cap = cap;
 	}
@@ -1122,7 +1108,7 @@ static void *chunk_run(void *arg)
 	k->s = malloc(guess * sizeof *k->s);
 	k->cap = k->s ? guess : 0;
 	if (k->s)
-		hint_huge(k->s, guess * sizeof *k->s);
+		swl_series_hint_huge(k->s, guess * sizeof *k->s);
 	int rc;
 	while ((rc = next_line(&k->c, &k->src, &s, q)) == 1) {
 		if (chunk_push(k, &s) < 0) {

@@ -4,6 +4,7 @@
 #include <locale.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/swingcore.h"
@@ -335,6 +336,43 @@ START_TEST(ode_failure_is_reported)
 }
 END_TEST
 
+/* The index search gives what a linear scan gives, for times between,
+ * on and outside the stamps, repeated stamps, NaN and an empty series. */
+START_TEST(series_index_at_matches_scan)
+{
+	const double t[] = {0.0, 0.01, 0.01, 0.01, 0.03, 0.5, 2.0};
+	const size_t n = sizeof t / sizeof t[0];
+	const double probes[] = {-1.0, 0.0, 0.005, 0.01, 0.02, 0.03, 0.4999, 0.5, 1.9, 2.0, 2.5};
+	for (size_t k = 0; k < sizeof probes / sizeof probes[0]; k++) {
+		size_t want = 0;
+		while (want < n && t[want] < probes[k])
+			want++;
+		ck_assert_uint_eq(swl_series_index_at(t, n, probes[k]), want);
+	}
+	ck_assert_uint_eq(swl_series_index_at(t, n, 0.01), 1);
+	ck_assert_uint_eq(swl_series_index_at(t, n, NAN), 0);
+	ck_assert_uint_eq(swl_series_index_at(t, 0, 1.0), 0);
+	ck_assert_uint_eq(swl_series_index_at(t, n, INFINITY), n);
+}
+END_TEST
+
+/* The huge-page hint leaves the memory as it was, on a range that holds
+ * whole huge pages and on one too small to hold any. */
+START_TEST(series_hint_keeps_contents)
+{
+	size_t bytes = (size_t)6 << 20;
+	unsigned char *p = malloc(bytes);
+	ck_assert_ptr_nonnull(p);
+	for (size_t i = 0; i < bytes; i += 4093)
+		p[i] = (unsigned char)(i * 7u);
+	swl_series_hint_huge(p, bytes);
+	swl_series_hint_huge(p + 1, 100);
+	for (size_t i = 0; i < bytes; i += 4093)
+		ck_assert_uint_eq(p[i], (unsigned char)(i * 7u));
+	free(p);
+}
+END_TEST
+
 static Suite *core_suite(void)
 {
 	Suite *s = suite_create("core");
@@ -355,6 +393,8 @@ static Suite *core_suite(void)
 	suite_add_tcase(s, tn);
 	TCase *ts = tcase_create("sample");
 	tcase_add_test(ts, placements_and_sessions);
+	tcase_add_test(ts, series_index_at_matches_scan);
+	tcase_add_test(ts, series_hint_keeps_contents);
 	suite_add_tcase(s, ts);
 	TCase *tr = tcase_create("rng_ode");
 	tcase_add_test(tr, rng_deterministic_and_normal);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/series.h"
 #include "tui/plot.h"
 
 #define CH_SPACE 0x20u
@@ -150,20 +151,6 @@ static int dot_row(const plot_axes *ax, int H, double v)
 	return (int)row;
 }
 
-/* First index with t[i] >= t0 (t non-decreasing). */
-static size_t lower_bound(const double *t, size_t n, double t0)
-{
-	size_t lo = 0, hi = n;
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-		if (t[mid] < t0)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
 struct trace_state {
 	int prev_col, prev_last;   /* last finished column and its last row */
 	int col, lo, hi, first, last;
@@ -213,7 +200,7 @@ int plot_trace(plot_grid *g, const plot_axes *ax, const double *t,
 		return 0;
 	double dt = (ax->t1 - ax->t0) / W;
 	struct trace_state s = {-1, 0, -1, 0, 0, 0, 0, 0};
-	for (size_t i = lower_bound(t, n, ax->t0); i < n && t[i] <= ax->t1; i++) {
+	for (size_t i = swl_series_index_at(t, n, ax->t0); i < n && t[i] <= ax->t1; i++) {
 		if (isnan(y[i])) {
 			trace_flush(g, ax, sx, sy, &s, role);
 			s.prev_col = -1;
