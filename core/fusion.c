@@ -164,6 +164,9 @@ struct swl_fusion {
 	double hi_a[10], hi_g[4];
 	double hi_b[3], hi_h;   /* offset estimate (uT), fitted field norm */
 	swl_quat hi_q;          /* q_gyr when the last field sample was fed */
+	double hi_sens[3];      /* d delta / d hi_b (rad/uT): how the heading offset
+				 * depends on the offset the field samples it averaged
+				 * were corrected with */
 	double hi_mm;           /* forgotten mean of |m|^2 of the fed samples */
 	double hi_wsum;         /* forgotten number of fed samples */
 	double k_hi;            /* forgetting factor per block */
@@ -280,6 +283,7 @@ void swl_fusion_reset(swl_fusion *f)
 	memset(f->hi_a, 0, sizeof f->hi_a);
 	memset(f->hi_g, 0, sizeof f->hi_g);
 	memset(f->hi_b, 0, sizeof f->hi_b);
+	memset(f->hi_sens, 0, sizeof f->hi_sens);
 	f->hi_h = 0.0;
 	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
 	f->hi_mm = f->hi_wsum = 0.0;
@@ -805,20 +809,17 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		return;
 	if (p->mag_hi_tau > 0.0) {
 		double b0[3] = {f->hi_b[0], f->hi_b[1], f->hi_b[2]};
-		hard_iron_step(f, mag_raw);
-		if (p->mag_hi_follow > 0.0 && f->used_mag && f->k_mag_init == 0.0 && !f->mag_dist &&
-		    (b0[0] != f->hi_b[0] || b0[1] != f->hi_b[1] || b0[2] != f->hi_b[2])) {
-			/* The heading offset has followed the field corrected with the
-			 * old offset: move it by the change the new one makes now. */
-			double m0[3], m1[3], e0[3], e1[3];
-			swl_quat q6 = swl_quat_mul(f->q_inc, f->q_gyr);
-			for (int i = 0; i < 3; i++) {
-				m0[i] = mag_raw[i] - b0[i];
-				m1[i] = mag_raw[i] - f->hi_b[i];
-			}
-			qrot(q6, m0, e0);
-			qrot(q6, m1, e1);
-			double dh = wrap_pi(atan2(e1[0], e1[1]) - atan2(e0[0], e0[1]));
+		/* A field judged disturbed (against a learnt reference) is not
+		 * the sensor's offset: it does not enter the fit. */
+		if (!(p->mag_reject && f->mag_dist && f->mag_ref_norm > 0.0))
+			hard_iron_step(f, mag_raw);
+		if (p->mag_hi_follow > 0.0) {
+			/* delta is a weighted mean of field headings, each computed
+			 * with the offset of its time: move it by what the change
+			 * of the offset makes to that mean (hi_sens, tracked with
+			 * the same weights), not to the current sample's heading. */
+			double dh = f->hi_sens[0] * (f->hi_b[0] - b0[0]) + f->hi_sens[1] * (f->hi_b[1] - b0[1]) +
+				    f->hi_sens[2] * (f->hi_b[2] - b0[2]);
 			f->delta = wrap_pi(f->delta + p->mag_hi_follow * dh);
 		}
 	}
@@ -832,7 +833,8 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		mc[1] -= L * (w[2] * mag[0] - w[0] * mag[2]);
 		mc[2] -= L * (w[0] * mag[1] - w[1] * mag[0]);
 	}
-	qrot(swl_quat_mul(f->q_inc, f->q_gyr), mc, me);
+	swl_quat q6m = swl_quat_mul(f->q_inc, f->q_gyr);
+	qrot(q6m, mc, me);
 	f->stats.mag_used++;
 	f->used_mag = 1;
 	if (p->mag_reject) {
@@ -910,6 +912,17 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 			f->k_mag_init = 0.0;
 	}
 	f->delta = wrap_pi(f->delta + k * dis);
+	if (k > 0.0) {
+		/* This sample's heading atan2(e_x, e_y), e = R (m - b), moves by
+		 * -R^T (e_y, -e_x, 0) / h^2 per uT of b: delta averages it. */
+		double h2 = me[0] * me[0] + me[1] * me[1];
+		if (h2 > 1e-6) {
+			double u[3] = {-me[1] / h2, me[0] / h2, 0.0}, g[3];
+			qrot(swl_quat_conj(q6m), u, g);
+			for (int i = 0; i < 3; i++)
+				f->hi_sens[i] += k * (g[i] - f->hi_sens[i]);
+		}
+	}
 	f->q_head = swl_quat_from_yaw(f->delta);
 }
 

@@ -98,8 +98,10 @@ typedef struct swl_fusion_params {
 				  * inhomogeneity over the room, not sensor noise) */
 	double mag_hi_robust;    /* uT, Cauchy scale of the residual weight (3) */
 	double mag_hi_follow;    /* 1: when the offset estimate changes, the heading
-				  * moves by the change it makes to the current field
-				  * sample's heading (0: the slow correction only) */
+				  * offset moves by the change it makes to the mean of
+				  * field headings that offset is (its derivative by
+				  * the offset is tracked with the same weights);
+				  * 0: the slow correction only */
 	/* A clipped accelerometer axis (SWL_FLAG_ACC_SAT) holds the inclination
 	 * correction until the node is quiet (rate < acc_quiet_gyr and |acc|
 	 * within acc_quiet_acc of g for acc_quiet_s) or for acc_hold_max_s,

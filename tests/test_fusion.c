@@ -624,6 +624,66 @@ START_TEST(test_smooth_hard_iron_start)
 }
 END_TEST
 
+static swl_vec3 rate_rest_tumble_rest(double t, void *ctx)
+{
+	return t < 5.0 || t > 13.0 ? swl_vec3_make(0, 0, 0) : rate_tumble(t, ctx);
+}
+
+/* 5 s at rest (address), 8 s of tumbling, rest again, with a hard-iron
+ * offset: the heading offset learnt at the start from the offset field
+ * is wrong by the offset's turn of the field there; once the offset is
+ * learnt, the heading moves by what the change makes to the headings it
+ * averaged (follow 1) instead of waiting for the slow correction
+ * (follow 0). Returns the RMS heading error (deg) over 15-20 s; *addr
+ * gets it over 1-5 s, *b_err the largest per-axis offset error (uT). */
+static double run_follow(double follow, double *addr, double *b_err)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.mag_hi_follow = follow;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 13);
+	s.mag_bias = swl_vec3_make(1.5, -2.0, 1.0);
+	swl_sample x;
+	double sa = 0.0, se = 0.0;
+	int na = 0, ne = 0;
+	for (int k = 0; k < (int)(20 * RATE); k++) {
+		sim_step(&s, rate_rest_tumble_rest, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		double e = head_err(swl_fusion_get_quat(f), s.q);
+		if (s.t > 1.0 && s.t < 5.0) {
+			sa += e * e;
+			na++;
+		}
+		if (s.t > 15.0) {
+			se += e * e;
+			ne++;
+		}
+	}
+	double b[3];
+	swl_fusion_get_mag_bias(f, b);
+	*b_err = fmax(fabs(b[0] - 1.5), fmax(fabs(b[1] + 2.0), fabs(b[2] - 1.0)));
+	*addr = sqrt(sa / na);
+	swl_fusion_free(f);
+	return sqrt(se / ne);
+}
+
+START_TEST(test_hard_iron_follow)
+{
+	double a1, a0, b1, b0;
+	double h1 = run_follow(1.0, &a1, &b1);
+	double h0 = run_follow(0.0, &a0, &b0);
+	fprintf(stderr, "offset learnt after rest: heading at rest before %.2f deg, after: %.2f deg with "
+		"the follow, %.2f without (offset error %.2f uT)\n", a1, h1, h0, b1);
+	ck_assert_double_gt(a1, 3.0); /* the offset turns the field at rest */
+	ck_assert_double_lt(b1, 0.5);
+	ck_assert_double_lt(h1, 0.8);
+	ck_assert_double_gt(h0, 3.0 * h1);
+}
+END_TEST
+
 /* Swings whose motion acceleration clips a 2 g accelerometer: the
  * inclination between the swings, with the hold (the default) and
  * without it; returns the RMS inclination error (deg) at rest, *nsat the
@@ -688,6 +748,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_hard_iron);
 	tcase_add_test(tc, test_acc_clip_hold);
 	tcase_add_test(tc, test_smooth_hard_iron_start);
+	tcase_add_test(tc, test_hard_iron_follow);
 	suite_add_tcase(s, tc);
 	return s;
 }

@@ -422,11 +422,11 @@ static double time_est(const est *e, const swl_session *ses, const swl_sample *s
 
 /* Print a trace of one trial (diagnostics): every 0.5 s the heading and
  * inclination error of the causal 9D filter and its flags. */
-static void trace_trial(const trial *t)
+static void trace_trial(const trial *t, const swl_fusion_params *fp)
 {
 	swl_fusion *f = NULL;
 	const swl_session *ses = &t->rec->session;
-	swl_fusion_new(NULL, ses->rate_hz, ses->nodes[0].gyro_range_dps, &f);
+	swl_fusion_new(fp, ses->rate_hz, ses->nodes[0].gyro_range_dps, &f);
 	long every = (long)(0.5 * ses->rate_hz);
 	printf("t_s,head_err_deg,incl_err_deg,mag_dist,rest,movement,mag_bias_x,mag_bias_y,mag_bias_z\n");
 	for (size_t i = 0; i < t->rec->n_samples; i++) {
@@ -575,6 +575,84 @@ static void golf_diag(const char *name, const node_data *d, const swl_quat *e, d
 		sqrt(a1 / c1));
 }
 
+/* Diagnostics (BENCH_PHASES): heading / inclination RMSE and the mean
+ * signed heading error of one node per phase of the truth's events:
+ * address (before the first takeaway), swing (takeaway to impact), after
+ * impact (to the next takeaway or the end), and within 0.3 s after a
+ * clipped gyroscope sample; and the true gyroscope bias (mean of the
+ * reading minus the truth's rate where the node is still). */
+static void golf_phases(const char *name, const node_data *d, const swl_quat *e, double rate,
+			const truth *tr)
+{
+	enum { P_ADDR, P_SWING, P_AFTER, P_SAT, NP };
+	static const char *pn[NP] = {"address", "swing", "after", "sat+0.3s"};
+	double sh[NP] = {0}, si[NP] = {0}, mh[NP] = {0};
+	size_t cnt[NP] = {0};
+	double t_take = 1e30, last_sat = -1e30;
+	double gb[3] = {0}, mb[3] = {0};
+	size_t gbn = 0, mbn = 0;
+	/* the synthesizer's earth field: 49 uT, dip 60 deg, north = +Y */
+	const double fe[3] = {0.0, 49.0 * cos(60 * DEG), -49.0 * sin(60 * DEG)};
+	for (int k = 0; k < tr->n_events; k++)
+		if (!strcmp(tr->events[k].name, "takeaway") && tr->events[k].t < t_take)
+			t_take = tr->events[k].t;
+	for (size_t i = 0; i < d->n; i++) {
+		double t = d->s[i].t;
+		swl_quat x = swl_quat_mul(e[i], swl_quat_conj(d->truth[i]));
+		if (x.w < 0) {
+			x.w = -x.w; x.x = -x.x; x.y = -x.y; x.z = -x.z;
+		}
+		double h = 2.0 * atan(x.z / x.w) / DEG;
+		double in = 2.0 * acos(fmin(1.0, sqrt(x.w * x.w + x.z * x.z))) / DEG;
+		int ph = P_ADDR;
+		if (t >= t_take) {
+			/* last event before t */
+			const char *lev = "";
+			for (int k = 0; k < tr->n_events; k++)
+				if (tr->events[k].t <= t)
+					lev = tr->events[k].name;
+			ph = (!strcmp(lev, "takeaway") || !strcmp(lev, "top")) ? P_SWING : P_AFTER;
+		}
+		sh[ph] += h * h; si[ph] += in * in; mh[ph] += h; cnt[ph]++;
+		if (d->s[i].flags & SWL_FLAG_GYRO_SAT_ANY)
+			last_sat = t;
+		if (!(d->s[i].flags & SWL_FLAG_MAG_MISSING)) {
+			double ms[3];
+			swl_vec3 v = swl_quat_rotate(swl_quat_conj(d->truth[i]), swl_vec3_make(fe[0], fe[1], fe[2]));
+			ms[0] = v.x; ms[1] = v.y; ms[2] = v.z;
+			for (int a = 0; a < 3; a++)
+				mb[a] += d->s[i].mag[a] - ms[a];
+			mbn++;
+		}
+		if (t - last_sat < 0.3) {
+			sh[P_SAT] += h * h; si[P_SAT] += in * in; mh[P_SAT] += h; cnt[P_SAT]++;
+		}
+		if (i > 0) {
+			swl_quat dq = swl_quat_mul(swl_quat_conj(d->truth[i - 1]), d->truth[i]);
+			double w[3] = {2 * dq.x * rate, 2 * dq.y * rate, 2 * dq.z * rate};
+			if (dq.w < 0)
+				for (int a = 0; a < 3; a++)
+					w[a] = -w[a];
+			if (sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) < 1.0 * DEG) {
+				for (int a = 0; a < 3; a++)
+					gb[a] += d->s[i].gyro[a] - w[a];
+				gbn++;
+			}
+		}
+	}
+	fprintf(stderr, "%-14s %-14s", name, swl_placement_name(d->info.placement));
+	for (int k = 0; k < NP; k++)
+		if (cnt[k])
+			fprintf(stderr, " | %s h %.2f (mean %+.2f) i %.2f", pn[k], sqrt(sh[k] / cnt[k]),
+				mh[k] / cnt[k], sqrt(si[k] / cnt[k]));
+	if (gbn)
+		fprintf(stderr, " | true bias %.3f %.3f %.3f dps", gb[0] / gbn / DEG, gb[1] / gbn / DEG,
+			gb[2] / gbn / DEG);
+	if (mbn)
+		fprintf(stderr, " | true mag offset %.2f %.2f %.2f uT", mb[0] / mbn, mb[1] / mbn, mb[2] / mbn);
+	fprintf(stderr, "\n");
+}
+
 typedef struct jstat { double rmse[3], r[3]; } jstat;
 
 /* Joint angles from two nodes' orientation series (same instants),
@@ -665,6 +743,8 @@ static void golf_tables(const char *dir)
 			double es = rms_angle(sm, nd[k].truth, nd[k].n, !mag);
 			if (getenv("BENCH_DIAG"))
 				golf_diag(names[r], &nd[k], q_est[k], rec->session.rate_hz);
+			if (getenv("BENCH_PHASES"))
+				golf_phases(names[r], &nd[k], q_est[k], rec->session.rate_hz, tr);
 			long sat = 0;
 			for (size_t i = 0; i < nd[k].n; i++)
 				sat += (nd[k].s[i].flags & SWL_FLAG_GYRO_SAT_ANY) != 0;
@@ -860,7 +940,7 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	if (trace >= 0 && trace < nt) {
-		trace_trial(&tri[trace]);
+		trace_trial(&tri[trace], &fp);
 		goto done;
 	}
 	printf("# core/fusion benchmark\n");
