@@ -20,7 +20,44 @@ struct swl_analysis_feed {
 	size_t cap[SWL_MAX_NODES];
 	swl_fusion *f[SWL_MAX_NODES];
 	long missing[SWL_MAX_NODES], saturated[SWL_MAX_NODES];
+	/* A causal feed detects as the driver's samples come (window 1). */
+	int window;
+	swl_phase *ph;          /* the driver's detector, NULL without a driver */
+	struct swing_list *pend; /* decided swings without metrics yet */
+	int cap_swings;         /* of a->swings */
+	int whole[SWL_MAX_NODES]; /* 1: the gait needs the whole track */
+	int limit_free;         /* 1: a settling limit past finish + 2 s changes nothing */
 };
+
+/* Swings in order of detection. */
+struct swing_list {
+	swl_swing *v;
+	int n, cap;
+};
+
+/* Room for n + 1 elements of elem bytes in the array *pp (a pointer to
+ * the array's pointer, read and written with memcpy) of *cap: doubled. */
+static int grow_one(void *pp, int *cap, int n, size_t elem)
+{
+	if (n < *cap)
+		return 0;
+	int nc = *cap ? 2 * *cap : 16;
+	void *old, *p;
+	memcpy(&old, pp, sizeof old);
+	if (!(p = realloc(old, (size_t)nc * elem)))
+		return SWL_ERR_MEM;
+	memcpy(pp, &p, sizeof p);
+	*cap = nc;
+	return 0;
+}
+
+static int swing_push(struct swing_list *l, const swl_swing *sw)
+{
+	if (grow_one(&l->v, &l->cap, l->n, sizeof *l->v) < 0)
+		return SWL_ERR_MEM;
+	l->v[l->n++] = *sw;
+	return 0;
+}
 
 static const char *const sm_names[SWL_SM_COUNT] = {
 	"backswing_s", "downswing_s", "tempo_ratio", "shoulder_turn_deg",
@@ -59,9 +96,14 @@ void swl_analysis_free(swl_analysis *a)
 	for (int i = 0; i < a->n_legs; i++)
 		free(a->legs[i].strides);
 	free(a->swings);
-	if (a->feed)
+	if (a->feed) {
 		for (int i = 0; i < SWL_MAX_NODES; i++)
 			swl_fusion_free(a->feed->f[i]);
+		swl_phase_free(a->feed->ph);
+		if (a->feed->pend)
+			free(a->feed->pend->v);
+		free(a->feed->pend);
+	}
 	free(a->feed);
 	free(a);
 }
@@ -279,6 +321,92 @@ static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
 	return c > 0 ? swl_vec3_scale(sum, 1.0 / (double)c) : sum;
 }
 
+/* The detector's events: swings into l, rejections counted. */
+static int take_events(swl_analysis *a, struct swing_list *l, const swl_phase_event *ev, int ne)
+{
+	for (int e = 0; e < ne; e++) {
+		if (ev[e].type == SWL_EVENT_REJECTED) {
+			a->n_rejected++;
+			if (ev[e].reason >= 0 && ev[e].reason < 8)
+				a->rejected_by[ev[e].reason]++;
+		}
+		if (ev[e].type == SWL_EVENT_SWING && swing_push(l, &ev[e].swing) < 0)
+			return SWL_ERR_MEM;
+	}
+	return 0;
+}
+
+/* Feed samples [from, to) of the driver's track to the detector. */
+static int feed_detector(swl_analysis *a, swl_phase *ph, struct swing_list *l, size_t from, size_t to)
+{
+	const swl_node_track *d = &a->nodes[a->driver];
+	swl_phase_event ev[8];
+	for (size_t i = from; i < to; i++) {
+		swl_sample s = {.t = d->t[i], .flags = d->flags[i], .node = d->info.id};
+		s.acc[0] = d->acc[i].x; s.acc[1] = d->acc[i].y; s.acc[2] = d->acc[i].z;
+		s.gyro[0] = d->gyro[i].x; s.gyro[1] = d->gyro[i].y; s.gyro[2] = d->gyro[i].z;
+		int rc = take_events(a, l, ev, swl_phase_add(ph, &s, d->q[i], ev, 8));
+		if (rc < 0)
+			return rc;
+	}
+	return 0;
+}
+
+/* Replay knows the whole swing: the finish is when every node that took
+ * part has settled, not only the driver (the trunk turns on), within
+ * SETTLE_ACCEPT_S of the driver's. limit: the next swing's address, else sw->finish +
+ * SETTLE_LIMIT_S. */
+#define SETTLE_LIMIT_S 2.0
+#define SETTLE_ACCEPT_S 1.5
+
+static double swing_finish(const swl_analysis *a, const swl_swing *sw, double limit, const swl_analysis_opts *o)
+{
+	if (isnan(sw->finish))
+		return sw->finish;
+	double fin = sw->finish;
+	for (int k = 0; k < a->n_nodes; k++) {
+		const swl_node_track *nt = &a->nodes[k];
+		swl_vec3 bias = node_rest_bias(nt, sw->address, sw->takeaway);
+		/* From one sample before the impact on (settle_time scans for
+		 * t_from and looks one sample back): the same result without a
+		 * scan from the start of the hour. */
+		size_t i0 = swl_series_index_at(nt->t, nt->n, sw->impact);
+		i0 = i0 > 0 ? i0 - 1 : 0;
+		double e = swl_phase_settle_time(nt->t + i0, nt->gyro + i0, nt->n - i0, sw->impact, limit,
+						 bias, o->phase);
+		if (isfinite(e) && e > fin && e < sw->finish + SETTLE_ACCEPT_S)
+			fin = e;
+	}
+	return fin;
+}
+
+/* The metrics of swing sw (its finish refined) into a->swings[a->n_swings],
+ * which has room; counted when the swing has them. */
+static void swing_metrics(swl_analysis *a, const swl_swing *sw, const swl_analysis_opts *o)
+{
+	swl_track tracks[SWL_MAX_NODES];
+	for (int k = 0; k < a->n_nodes; k++)
+		swl_analysis_track(a, k, &tracks[k]);
+	swl_metrics_opts mo;
+	swl_metrics_opts_default(&mo);
+	mo.level = o->level;
+	mo.club_length_m = o->club_length_m > 0 ? o->club_length_m : a->session.club_length_m;
+	swl_swing_metrics *m = &a->swings[a->n_swings];
+	memset(m, 0, sizeof *m);
+	if (swl_metrics_compute(sw, tracks, a->n_nodes, &mo, m) == 0)
+		a->n_swings++;
+}
+
+/* Finish and metrics of swing i of l (the next one, if any, gives the
+ * limit of the settling). */
+static void swing_complete(swl_analysis *a, const struct swing_list *l, int i, const swl_analysis_opts *o)
+{
+	swl_swing sw = l->v[i];
+	double limit = i + 1 < l->n ? l->v[i + 1].address : sw.finish + SETTLE_LIMIT_S;
+	sw.finish = swing_finish(a, &sw, limit, o);
+	swing_metrics(a, &sw, o);
+}
+
 static int detect_swings(swl_analysis *a, double rate, const swl_analysis_opts *o)
 {
 	a->driver = swl_phase_driver_node(&a->session);
@@ -287,88 +415,18 @@ static int detect_swings(swl_analysis *a, double rate, const swl_analysis_opts *
 	swl_phase *ph = swl_phase_new(rate, o->phase);
 	if (!ph)
 		return SWL_ERR_MEM;
-	const swl_node_track *d = &a->nodes[a->driver];
-	int cap = 16;
-	swl_swing *sw = malloc((size_t)cap * sizeof *sw);
-	int ns = 0;
-	if (!sw) {
-		swl_phase_free(ph);
-		return SWL_ERR_MEM;
-	}
+	struct swing_list l = {NULL, 0, 0};
 	swl_phase_event ev[8];
-	for (size_t i = 0; i <= d->n; i++) {
-		int ne;
-		if (i < d->n) {
-			swl_sample s = {.t = d->t[i], .flags = d->flags[i], .node = d->info.id};
-			s.acc[0] = d->acc[i].x; s.acc[1] = d->acc[i].y; s.acc[2] = d->acc[i].z;
-			s.gyro[0] = d->gyro[i].x; s.gyro[1] = d->gyro[i].y; s.gyro[2] = d->gyro[i].z;
-			ne = swl_phase_add(ph, &s, d->q[i], ev, 8);
-		} else {
-			ne = swl_phase_finish(ph, ev, 8);
-		}
-		for (int e = 0; e < ne; e++) {
-			if (ev[e].type == SWL_EVENT_REJECTED) {
-				a->n_rejected++;
-				if (ev[e].reason >= 0 && ev[e].reason < 8)
-					a->rejected_by[ev[e].reason]++;
-			}
-			if (ev[e].type != SWL_EVENT_SWING)
-				continue;
-			if (ns == cap) {
-				cap *= 2;
-				swl_swing *nsw = realloc(sw, (size_t)cap * sizeof *sw);
-				if (!nsw) {
-					free(sw);
-					swl_phase_free(ph);
-					return SWL_ERR_MEM;
-				}
-				sw = nsw;
-			}
-			sw[ns++] = ev[e].swing;
-		}
-	}
+	int rc = feed_detector(a, ph, &l, 0, a->nodes[a->driver].n);
+	if (rc == 0)
+		rc = take_events(a, &l, ev, swl_phase_finish(ph, ev, 8));
 	swl_phase_free(ph);
-
-	/* Replay knows the whole swing: the finish is when every node that
-	 * took part has settled, not only the driver (the trunk turns on). */
-	for (int i = 0; i < ns; i++) {
-		if (isnan(sw[i].finish))
-			continue;
-		double fin = sw[i].finish;
-		for (int k = 0; k < a->n_nodes; k++) {
-			const swl_node_track *nt = &a->nodes[k];
-			swl_vec3 bias = node_rest_bias(nt, sw[i].address, sw[i].takeaway);
-			double limit = i + 1 < ns ? sw[i + 1].address : sw[i].finish + 2.0;
-			/* From one sample before the impact on (settle_time scans
-			 * for t_from and looks one sample back): the same result
-			 * without a scan from the start of the hour. */
-			size_t i0 = swl_series_index_at(nt->t, nt->n, sw[i].impact);
-			i0 = i0 > 0 ? i0 - 1 : 0;
-			double e = swl_phase_settle_time(nt->t + i0, nt->gyro + i0, nt->n - i0, sw[i].impact, limit,
-							 bias, o->phase);
-			if (isfinite(e) && e > fin && e < sw[i].finish + 1.5)
-				fin = e;
-		}
-		sw[i].finish = fin;
-	}
-
-	a->swings = calloc(ns ? (size_t)ns : 1, sizeof *a->swings);
-	if (!a->swings) {
-		free(sw);
-		return SWL_ERR_MEM;
-	}
-	swl_track tracks[SWL_MAX_NODES];
-	for (int k = 0; k < a->n_nodes; k++)
-		swl_analysis_track(a, k, &tracks[k]);
-	swl_metrics_opts mo;
-	swl_metrics_opts_default(&mo);
-	mo.level = o->level;
-	mo.club_length_m = o->club_length_m > 0 ? o->club_length_m : a->session.club_length_m;
-	for (int i = 0; i < ns; i++)
-		if (swl_metrics_compute(&sw[i], tracks, a->n_nodes, &mo, &a->swings[a->n_swings]) == 0)
-			a->n_swings++;
-	free(sw);
-	return 0;
+	if (rc == 0 && !(a->swings = calloc(l.n ? (size_t)l.n : 1, sizeof *a->swings)))
+		rc = SWL_ERR_MEM;
+	for (int i = 0; rc == 0 && i < l.n; i++)
+		swing_complete(a, &l, i, o);
+	free(l.v);
+	return rc;
 }
 
 /* Gait of the lead and trail legs from their thigh/shank/foot nodes. */
@@ -501,7 +559,24 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 	a->feed->expect = expect;
 	a->session = *s;
 	a->driver = -1;
-	int rc = swl_analysis_add_session(a, s);
+	int rc = 0;
+	/* Causally fused, the detector follows the samples as they come. */
+	if (!a->feed->opts.smooth) {
+		a->feed->window = 1;
+		if (!(a->feed->pend = calloc(1, sizeof *a->feed->pend)))
+			rc = SWL_ERR_MEM;
+		a->driver = swl_phase_driver_node(s);
+		swl_phase_params pp;
+		if (a->feed->opts.phase)
+			pp = *a->feed->opts.phase;
+		else
+			swl_phase_params_default(&pp);
+		a->feed->limit_free = pp.finish_time + 3.0 / s->rate_hz < SETTLE_LIMIT_S - SETTLE_ACCEPT_S;
+		if (rc == 0 && a->driver >= 0 && !(a->feed->ph = swl_phase_new(s->rate_hz, a->feed->opts.phase)))
+			rc = SWL_ERR_MEM;
+	}
+	if (rc == 0)
+		rc = swl_analysis_add_session(a, s);
 	if (rc < 0) {
 		swl_analysis_free(a);
 		return rc;
@@ -548,13 +623,39 @@ static int track_reserve(swl_analysis *a, int k, size_t need)
 	return 0;
 }
 
+/* The tracks the gait needs whole: thigh, shank and foot of a leg with a
+ * shank node (as detect_gait finds them). */
+static void mark_whole(swl_analysis *a)
+{
+	static const int places[2][3] = {
+		{SWL_PLACE_LEAD_THIGH, SWL_PLACE_LEAD_SHANK, SWL_PLACE_LEAD_FOOT},
+		{SWL_PLACE_TRAIL_THIGH, SWL_PLACE_TRAIL_SHANK, SWL_PLACE_TRAIL_FOOT},
+	};
+	for (int leg = 0; leg < 2; leg++) {
+		if (swl_session_find_placement(&a->session, places[leg][1]) < 0)
+			continue;
+		for (int j = 0; j < 3; j++) {
+			int k = swl_session_find_placement(&a->session, places[leg][j]);
+			if (k >= 0)
+				a->feed->whole[k] = 1;
+		}
+	}
+}
+
 int swl_analysis_add_session(swl_analysis *a, const swl_session *s)
 {
+	struct swl_analysis_feed *fd = a->feed;
 	for (int k = a->n_nodes; k < s->n_nodes; k++) {
 		a->nodes[k].info = s->nodes[k];
 		a->n_nodes = k + 1;
-		if (track_reserve(a, k, a->feed->expect) < 0)
+		/* A window needs no room for the whole file. */
+		if (track_reserve(a, k, fd->window ? 0 : fd->expect) < 0)
 			return SWL_ERR_MEM;
+	}
+	if (fd->window) {
+		a->session.n_nodes = s->n_nodes;
+		memcpy(a->session.nodes, s->nodes, sizeof s->nodes);
+		mark_whole(a);
 	}
 	return 0;
 }
@@ -594,6 +695,90 @@ int swl_analysis_add(swl_analysis *a, int k, const swl_sample *s, size_t n)
 			return rc;
 	}
 	fuse_range(nt, fd->f[k], use_mag, from, nt->n, s);
+	if (fd->ph && k == a->driver)
+		return feed_detector(a, fd->ph, fd->pend, from, nt->n);
+	return 0;
+}
+
+/* Metrics of the pending swings that can have them: all, at the end;
+ * else those whose samples are all in on every node (up to avail, the
+ * oldest of the nodes' newest time stamps) and whose settling limit is
+ * known: the next swing is decided, or none can have its address before
+ * the finish plus SETTLE_LIMIT_S (the horizon). Then that limit gives the
+ * same as any later one: a node's settling accepted lies within 1.5 s of
+ * the finish and is decided 0.3 s and a sample later (finish_time); one
+ * found past the limit starts after finish + 1.7 s less three samples,
+ * not accepted either when finish_time and three samples are below 0.5 s
+ * (limit_free; at 0.3 s from 16 Hz on). */
+static int complete_ready(swl_analysis *a, double avail, double horizon, int at_end)
+{
+	struct swl_analysis_feed *fd = a->feed;
+	struct swing_list *l = fd->pend;
+	int done = 0;
+	for (; done < l->n; done++) {
+		const swl_swing *sw = &l->v[done];
+		if (!at_end) {
+			double last = fmax(fmax(sw->finish, sw->impact), sw->takeaway);
+			if (!(avail > last + SWL_ANALYSIS_AFTER_S))
+				break;
+			if (done + 1 >= l->n && !isnan(sw->finish) &&
+			    !(horizon >= sw->finish + SETTLE_LIMIT_S && fd->limit_free))
+				break;
+		}
+		if (grow_one(&a->swings, &fd->cap_swings, a->n_swings, sizeof *a->swings) < 0)
+			return SWL_ERR_MEM;
+		swing_complete(a, l, done, &fd->opts);
+	}
+	l->n -= done;
+	memmove(l->v, l->v + done, (size_t)l->n * sizeof *l->v);
+	return 0;
+}
+
+/* Drop the samples of track k before t0, but one (a time between samples
+ * interpolates) and never the newest. */
+static void track_drop_before(swl_node_track *nt, double t0)
+{
+	size_t i = swl_series_index_at(nt->t, nt->n, t0);
+	if (i > 0)
+		i--;
+	if (nt->n > 0 && i >= nt->n)
+		i = nt->n - 1;
+	if (i == 0)
+		return;
+	size_t keep = nt->n - i;
+	memmove(nt->t, nt->t + i, keep * sizeof *nt->t);
+	memmove(nt->q, nt->q + i, keep * sizeof *nt->q);
+	memmove(nt->gyro, nt->gyro + i, keep * sizeof *nt->gyro);
+	memmove(nt->acc, nt->acc + i, keep * sizeof *nt->acc);
+	memmove(nt->flags, nt->flags + i, keep * sizeof *nt->flags);
+	nt->off += i;
+	nt->n = keep;
+}
+
+int swl_analysis_flush(swl_analysis *a)
+{
+	struct swl_analysis_feed *fd = a->feed;
+	if (!fd || !fd->window)
+		return 0;
+	double avail = INFINITY;
+	for (int k = 0; k < a->n_nodes; k++) {
+		const swl_node_track *nt = &a->nodes[k];
+		double last = nt->n > 0 ? nt->t[nt->n - 1] : -INFINITY;
+		if (!(last < avail))
+			continue;
+		avail = last;
+	}
+	double horizon = fd->ph ? swl_phase_horizon(fd->ph) : avail;
+	int rc = complete_ready(a, avail, horizon, 0);
+	if (rc < 0)
+		return rc;
+	double keep = horizon;
+	if (fd->pend->n > 0)
+		keep = fmin(keep, fmin(fd->pend->v[0].address, fd->pend->v[0].takeaway));
+	keep -= SWL_ANALYSIS_BEFORE_S;
+	for (int k = 0; k < a->n_nodes; k++)
+		if (!fd->whole[k])
+			track_drop_before(&a->nodes[k], keep);
 	return 0;
 }
 
@@ -614,6 +799,19 @@ int swl_analysis_end(swl_analysis *a, const swl_session *s, long samples)
 			swl_fusion_free(fd->f[k]);
 			fd->f[k] = NULL;
 		}
+	}
+	if (fd->window) {
+		if (fd->ph) {
+			swl_phase_event ev[8];
+			rc = take_events(a, fd->pend, ev, swl_phase_finish(fd->ph, ev, 8));
+		}
+		if (rc == 0)
+			rc = complete_ready(a, INFINITY, INFINITY, 1);
+		if (rc == 0)
+			rc = detect_gait(a);
+		if (rc == 0)
+			summarise(a);
+		return rc;
 	}
 	if (fd->opts.smooth && (rc = fuse_all(a, fd->rate, &fd->opts)) < 0)
 		return rc;

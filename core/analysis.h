@@ -36,10 +36,14 @@ typedef struct swl_analysis_opts {
 
 void swl_analysis_opts_default(swl_analysis_opts *o);
 
-/* One node's samples, split out of the interleaved input. */
+/* One node's samples, split out of the interleaved input: samples
+ * [off, off + n) of the node's whole track. swl_analysis_run() keeps every
+ * sample (off 0); fed causally with swl_analysis_flush() between the adds,
+ * a track keeps only a sliding window (see there). */
 typedef struct swl_node_track {
 	swl_node_info info;
-	size_t n;
+	size_t off;             /* the node's samples dropped before t[0] */
+	size_t n;               /* samples held, t[0..n-1] */
 	double *t;
 	swl_quat *q;            /* fused, sensor to world */
 	swl_vec3 *gyro, *acc, *mag; /* mag: NULL when fed causally (swl_analysis_begin) */
@@ -92,17 +96,41 @@ void swl_analysis_free(swl_analysis *a);
  * (rate_hz > 0 needed: SWL_ERR_ARG otherwise) and the expected samples per
  * node (a capacity hint, 0 if unknown); _add_session when the session
  * gained nodes (never concurrently with _add); _add one node's next samples
- * in time order: the causal filter fuses them at once (--smooth: at the
- * end); calls for different node indices may run in parallel threads, calls
- * for one node must not overlap; _end with the final session and the count
- * of all samples read (nodes outside the session included) runs the
- * detectors. The result equals swl_analysis_run's on the same samples.
+ * in time order: the causal filter fuses them at once and the driver's
+ * are fed to the swing detector (--smooth: both at the end); calls for
+ * different node indices may run in parallel threads, calls for one node
+ * must not overlap; _end with the final session and the count of all
+ * samples read (nodes outside the session included) completes the swings,
+ * the gait and the statistics. The driver node is chosen from the session
+ * given to _begin (nodes added later have no placement). The result
+ * equals swl_analysis_run's on the same samples.
  * Returns 0 or SWL_ERR_MEM / SWL_ERR_ARG; after a failure only _free. */
 int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size_t expect,
 		       swl_analysis **out);
 int swl_analysis_add_session(swl_analysis *a, const swl_session *s);
 int swl_analysis_add(swl_analysis *a, int node_index, const swl_sample *s, size_t n);
 int swl_analysis_end(swl_analysis *a, const swl_session *s, long samples);
+
+/* Between _add calls (none running), in a causal feed (no --smooth): the
+ * swings the detector has decided and whose samples are all in (up to
+ * SWL_ANALYSIS_AFTER_S past the finish) get their metrics now, and every
+ * track drops the samples that neither a pending swing nor one still to
+ * come can need (older than SWL_ANALYSIS_BEFORE_S before the address of
+ * the oldest pending swing or of the detector's candidate, see
+ * swl_phase_horizon). Memory then stays bounded by the longest address
+ * (stillness before a swing) plus swing, not the length of the file; a
+ * swing followed within 2 s by the next address waits for that swing,
+ * and a node that stops sending holds every later swing back until _end
+ * (memory grows again from there, the result is still exact). The tracks
+ * a gait analysis needs (a leg with a shank node) are kept whole. The
+ * result of _end is the same as without the calls; afterwards a track
+ * holds its last samples only (off > 0). Returns 0, SWL_ERR_MEM, or 0
+ * doing nothing for a --smooth feed. Blocks for the metrics of the swings
+ * it completes and a copy of each window. */
+int swl_analysis_flush(swl_analysis *a);
+
+#define SWL_ANALYSIS_BEFORE_S 2.0
+#define SWL_ANALYSIS_AFTER_S 4.0
 
 /* Build a metrics track (core/metrics.h) over one node's samples. */
 void swl_analysis_track(const swl_analysis *a, int node_index, swl_track *tr);

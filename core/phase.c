@@ -181,6 +181,18 @@ int swl_phase_get_state(const swl_phase *ph)
 	return ph->state;
 }
 
+double swl_phase_horizon(const swl_phase *ph)
+{
+	/* A swing's address is the address_t of the candidate it grew from,
+	 * which is the still_since of the stillness that made the address. */
+	double h = ph->last_t;
+	if (!isnan(ph->still_since) && ph->still_since < h)
+		h = ph->still_since;
+	if (ph->state != SWL_PHASE_IDLE && ph->state != SWL_PHASE_FINISH && ph->address_t < h)
+		h = ph->address_t;
+	return h;
+}
+
 /* k-th newest history entry (0 = newest); k < count. */
 static struct hist *hist_at(swl_phase *ph, int k)
 {

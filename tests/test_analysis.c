@@ -608,6 +608,229 @@ START_TEST(detector_decision_latency)
 }
 END_TEST
 
+/* ---- the causal feed with a sliding window equals the whole-file run ---- */
+
+/* Bitwise the same double (NANs alike). */
+static int same(double x, double y)
+{
+	return memcmp(&x, &y, sizeof x) == 0;
+}
+
+static void assert_same_translation(const swl_translation *x, const swl_translation *y, int i)
+{
+	ck_assert_msg(x->placement == y->placement && same(x->sway_cm, y->sway_cm) && same(x->lift_cm, y->lift_cm) &&
+		      same(x->at_impact_cm, y->at_impact_cm) && same(x->error_cm, y->error_cm) &&
+		      same(x->band_cm, y->band_cm) && x->flagged == y->flagged,
+		      "swing %d: translation %.6f vs %.6f cm", i + 1, x->sway_cm, y->sway_cm);
+}
+
+/* Every number analyze prints, bit for bit. */
+static void assert_same_analysis(const swl_analysis *a, const swl_analysis *b)
+{
+	ck_assert_int_eq(a->n_swings, b->n_swings);
+	ck_assert_int_eq(a->n_rejected, b->n_rejected);
+	ck_assert_int_eq(a->driver, b->driver);
+	ck_assert_int_eq(a->samples, b->samples);
+	ck_assert_int_eq(a->missing_samples, b->missing_samples);
+	ck_assert_int_eq(a->saturated_samples, b->saturated_samples);
+	for (int r = 0; r < 8; r++)
+		ck_assert_int_eq(a->rejected_by[r], b->rejected_by[r]);
+	for (int i = 0; i < a->n_swings; i++) {
+		const swl_swing_metrics *x = &a->swings[i], *y = &b->swings[i];
+		const double vx[] = {x->ev.address, x->ev.takeaway, x->ev.top, x->ev.impact, x->ev.finish,
+				     x->backswing_s, x->downswing_s, x->tempo_ratio, x->shoulder_turn_deg,
+				     x->hip_turn_deg, x->thigh_turn_deg, x->turn_ratio, x->x_factor_deg,
+				     x->x_factor_stretch_deg, x->hinge_address_deg, x->hinge_top_deg,
+				     x->hinge_impact_deg, x->release_t, x->release_hinge_deg, x->club_speed_mps};
+		const double vy[] = {y->ev.address, y->ev.takeaway, y->ev.top, y->ev.impact, y->ev.finish,
+				     y->backswing_s, y->downswing_s, y->tempo_ratio, y->shoulder_turn_deg,
+				     y->hip_turn_deg, y->thigh_turn_deg, y->turn_ratio, y->x_factor_deg,
+				     y->x_factor_stretch_deg, y->hinge_address_deg, y->hinge_top_deg,
+				     y->hinge_impact_deg, y->release_t, y->release_hinge_deg, y->club_speed_mps};
+		for (size_t v = 0; v < sizeof vx / sizeof vx[0]; v++)
+			ck_assert_msg(same(vx[v], vy[v]), "swing %d value %zu: %.9f vs %.9f", i + 1, v, vx[v], vy[v]);
+		ck_assert_int_eq(x->ev.impact_from_shock, y->ev.impact_from_shock);
+		ck_assert_int_eq(x->n_peaks, y->n_peaks);
+		for (int k = 0; k < x->n_peaks; k++) {
+			ck_assert_int_eq(x->peaks[k].placement, y->peaks[k].placement);
+			ck_assert(same(x->peaks[k].speed_dps, y->peaks[k].speed_dps) && same(x->peaks[k].t, y->peaks[k].t));
+			ck_assert_int_eq(x->peaks[k].saturated, y->peaks[k].saturated);
+			if (k + 1 < x->n_peaks)
+				ck_assert(same(x->gain[k], y->gain[k]) && same(x->lag_s[k], y->lag_s[k]));
+		}
+		ck_assert_int_eq(x->sequence_ok, y->sequence_ok);
+		ck_assert_int_eq(x->club_speed_from_hand, y->club_speed_from_hand);
+		assert_same_translation(&x->thigh, &y->thigh, i);
+		assert_same_translation(&x->wrist, &y->wrist, i);
+		assert_same_translation(&x->shoulder, &y->shoulder, i);
+		ck_assert_int_eq(x->n_checks, y->n_checks);
+		for (int k = 0; k < x->n_checks; k++) {
+			ck_assert_str_eq(x->checks[k].id, y->checks[k].id);
+			ck_assert(same(x->checks[k].value, y->checks[k].value));
+			ck_assert_int_eq(x->checks[k].pass, y->checks[k].pass);
+		}
+	}
+	for (int m = 0; m < SWL_SM_COUNT; m++)
+		ck_assert(same(a->summary[m].mean, b->summary[m].mean) && same(a->summary[m].sd, b->summary[m].sd) &&
+			  same(a->summary[m].trend, b->summary[m].trend));
+	ck_assert_int_eq(a->n_legs, b->n_legs);
+	for (int l = 0; l < a->n_legs; l++) {
+		ck_assert_int_eq(a->legs[l].n_strides, b->legs[l].n_strides);
+		ck_assert(same(a->legs[l].summary.stride_time_s, b->legs[l].summary.stride_time_s));
+		for (int k = 0; k < a->legs[l].n_strides; k++)
+			ck_assert(same(a->legs[l].strides[k].ic, b->legs[l].strides[k].ic) &&
+				  same(a->legs[l].strides[k].to, b->legs[l].strides[k].to) &&
+				  same(a->legs[l].strides[k].vt, b->legs[l].strides[k].vt));
+	}
+}
+
+/* Feed r to swl_analysis_begin/_add in pieces of `chunk` interleaved
+ * samples, with swl_analysis_flush after each, and check the result is
+ * the whole-file run's. Returns the most samples one track held. */
+static size_t windowed_equals_run(const struct synth_run *r, size_t chunk, swl_analysis **out)
+{
+	swl_analysis *whole;
+	ck_assert_int_eq(swl_analysis_run(&r->session, r->s, r->n, NULL, &whole), 0);
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_begin(&r->session, NULL, 0, &a), 0);
+	swl_sample *part[SWL_MAX_NODES];
+	size_t np[SWL_MAX_NODES], held = 0;
+	for (int k = 0; k < SWL_MAX_NODES; k++) {
+		part[k] = malloc(chunk * sizeof *part[k]);
+		ck_assert_ptr_nonnull(part[k]);
+	}
+	for (size_t i0 = 0; i0 < r->n; i0 += chunk) {
+		memset(np, 0, sizeof np);
+		for (size_t i = i0; i < r->n && i < i0 + chunk; i++) {
+			int k = swl_session_node_index(&r->session, r->s[i].node);
+			ck_assert_int_ge(k, 0);
+			part[k][np[k]++] = r->s[i];
+		}
+		for (int k = 0; k < r->session.n_nodes; k++) {
+			ck_assert_int_eq(swl_analysis_add(a, k, part[k], np[k]), 0);
+			if (a->nodes[k].n > held)
+				held = a->nodes[k].n;
+		}
+		ck_assert_int_eq(swl_analysis_flush(a), 0);
+	}
+	ck_assert_int_eq(swl_analysis_end(a, &r->session, (long)r->n), 0);
+	for (int k = 0; k < SWL_MAX_NODES; k++)
+		free(part[k]);
+	assert_same_analysis(a, whole);
+	/* What a track dropped and holds adds up to the node's samples. */
+	for (int k = 0; k < a->n_nodes; k++)
+		ck_assert_uint_eq(a->nodes[k].off + a->nodes[k].n, whole->nodes[k].n);
+	swl_analysis_free(whole);
+	*out = a;
+	return held;
+}
+
+START_TEST(window_long_session_same_as_whole)
+{
+	/* Two minutes of swings, waggles and walking, every node: the tracks
+	 * hold a few seconds, and every number is the whole run's. */
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.session_min = 2.0;
+	p.seed = 15;
+	struct synth_run r;
+	synth_run(&p, &r);
+	const size_t chunks[] = {3001, 97};
+	for (int c = 0; c < 2; c++) {
+		swl_analysis *a;
+		size_t held = windowed_equals_run(&r, chunks[c], &a);
+		size_t per_node = r.n / (size_t)r.session.n_nodes;
+		ck_assert_int_ge(a->n_swings, 3);
+		printf("# window, pieces of %zu: a track held at most %zu of its %zu samples\n", chunks[c], held, per_node);
+		ck_assert_msg(held < per_node / 4, "a track held %zu of %zu samples", held, per_node);
+		for (int k = 0; k < a->n_nodes; k++)
+			ck_assert_uint_gt(a->nodes[k].off, per_node / 2);
+		swl_analysis_free(a);
+	}
+	free(r.s);
+}
+END_TEST
+
+START_TEST(window_swings_same_as_whole)
+{
+	/* Left-handed novice, a tour player at 1 kHz, a lone wrist. */
+	swl_synth_params p[3];
+	swl_synth_params_default(&p[0], SWL_SYNTH_NOVICE);
+	p[0].handedness = SWL_LEFT_HANDED;
+	p[0].swings = 3;
+	p[0].seed = 12;
+	swl_synth_params_default(&p[1], SWL_SYNTH_TOUR);
+	p[1].rate_hz = 1000;
+	p[1].swings = 2;
+	p[1].seed = 13;
+	swl_synth_params_default(&p[2], SWL_SYNTH_MID);
+	p[2].swings = 3;
+	p[2].seed = 14;
+	p[2].n_nodes = 1;
+	p[2].placement[0] = SWL_PLACE_LEAD_WRIST;
+	for (int i = 0; i < 3; i++) {
+		struct synth_run r;
+		synth_run(&p[i], &r);
+		swl_analysis *a;
+		windowed_equals_run(&r, 211, &a);
+		ck_assert_int_eq(a->n_swings, truth_swings(&r));
+		ck_assert_uint_gt(a->nodes[0].off, 0);
+		swl_analysis_free(a);
+		free(r.s);
+	}
+}
+END_TEST
+
+START_TEST(window_keeps_gait_tracks_whole)
+{
+	/* Walking with a wrist node: the leg's nodes stay whole (the gait is
+	 * not streamed), the wrist's is a window, and the strides are the
+	 * whole run's. */
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_WALK);
+	p.duration_s = 20;
+	p.seed = 17;
+	struct synth_run r;
+	synth_run(&p, &r);
+	/* The walk has legs only: a copy of the foot's samples becomes a
+	 * lead wrist node. */
+	int foot = swl_session_find_placement(&r.session, SWL_PLACE_TRAIL_FOOT);
+	ck_assert_int_ge(foot, 0);
+	swl_node_info wi = r.session.nodes[foot];
+	wi.id = 40;
+	wi.placement = SWL_PLACE_LEAD_WRIST;
+	ck_assert_int_ge(swl_session_set_node(&r.session, &wi), 0);
+	swl_sample *s2 = malloc(2 * r.n * sizeof *s2);
+	ck_assert_ptr_nonnull(s2);
+	size_t n2 = 0;
+	for (size_t i = 0; i < r.n; i++) {
+		s2[n2++] = r.s[i];
+		if (r.s[i].node == r.session.nodes[foot].id) {
+			s2[n2] = r.s[i];
+			s2[n2++].node = 40;
+		}
+	}
+	free(r.s);
+	r.s = s2;
+	r.n = n2;
+	swl_analysis *a;
+	windowed_equals_run(&r, 500, &a);
+	ck_assert_int_ge(a->n_legs, 1);
+	ck_assert_int_ge(a->legs[0].n_strides, 5);
+	const int legs[] = {SWL_PLACE_TRAIL_THIGH, SWL_PLACE_TRAIL_SHANK, SWL_PLACE_TRAIL_FOOT};
+	for (int j = 0; j < 3; j++) {
+		int k = swl_session_find_placement(&a->session, legs[j]);
+		ck_assert_int_ge(k, 0);
+		ck_assert_uint_eq(a->nodes[k].off, 0);
+	}
+	int w = swl_session_find_placement(&a->session, SWL_PLACE_LEAD_WRIST);
+	ck_assert_int_ge(w, 0);
+	ck_assert_uint_gt(a->nodes[w].off, 1000);
+	swl_analysis_free(a);
+	free(r.s);
+}
+END_TEST
+
 static Suite *analysis_suite(void)
 {
 	Suite *s = suite_create("analysis");
@@ -629,6 +852,9 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, synth_hinge_on_truth_orientations);
 	tcase_add_test(ts, synth_left_handed_mirrors_right);
 	tcase_add_test(ts, detector_decision_latency);
+	tcase_add_test(ts, window_long_session_same_as_whole);
+	tcase_add_test(ts, window_swings_same_as_whole);
+	tcase_add_test(ts, window_keeps_gait_tracks_whole);
 	suite_add_tcase(s, ts);
 	return s;
 }

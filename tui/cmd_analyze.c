@@ -277,10 +277,15 @@ static int feed_begin(void *ctx, const swl_session *s)
 	return af->rc = swl_analysis_begin(s, af->o, per, &af->a);
 }
 
+/* Between blocks (no node() running): new nodes, then the swings whose
+ * samples are in, and the samples no swing can need any more are dropped
+ * (constant memory). */
 static int feed_parsed(void *ctx, const recording_block *b)
 {
 	analyze_feed *af = ctx;
-	return af->rc = swl_analysis_add_session(af->a, b->session);
+	if ((af->rc = swl_analysis_add_session(af->a, b->session)) < 0)
+		return af->rc;
+	return af->rc = swl_analysis_flush(af->a);
 }
 
 static int feed_node(void *ctx, const recording_block *b, int slot)
