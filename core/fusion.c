@@ -1041,6 +1041,18 @@ void swl_fusion_get_mag_bias(const swl_fusion *f, double b[3])
 	memcpy(b, f->hi_b, sizeof f->hi_b);
 }
 
+void swl_fusion_mark_get(const swl_fusion *f, swl_fusion_mark *m)
+{
+	memcpy(m->b, f->hi_b, sizeof m->b);
+	memcpy(m->sens, f->hi_sens, sizeof m->sens);
+}
+
+double swl_fusion_mark_heading(const swl_fusion *f, const swl_fusion_mark *m)
+{
+	return f->p.mag_hi_follow * (m->sens[0] * (f->hi_b[0] - m->b[0]) + m->sens[1] * (f->hi_b[1] - m->b[1]) +
+				     m->sens[2] * (f->hi_b[2] - m->b[2]));
+}
+
 void swl_fusion_get_bias(const swl_fusion *f, double bias[3])
 {
 	memcpy(bias, f->bias, sizeof f->bias);

@@ -170,6 +170,24 @@ swl_quat swl_fusion_get_quat6d(const swl_fusion *f);
  * from every field sample before use (zeros when mag_hi_tau is 0). */
 void swl_fusion_get_mag_bias(const swl_fusion *f, double b[3]);
 
+/* What the filter knew of the magnetometer offset at one instant: with
+ * it, the heading correction that offset knowledge gained later makes to
+ * the orientation estimated then (e.g. a joint calibration at address,
+ * made before the offset could be seen). */
+typedef struct swl_fusion_mark {
+	double b[3];    /* offset estimate then, uT */
+	double sens[3]; /* d heading / d offset then, rad/uT */
+} swl_fusion_mark;
+
+/* Take a mark now (*m is filled; no allocation). */
+void swl_fusion_mark_get(const swl_fusion *f, swl_fusion_mark *m);
+
+/* Heading error (rad, about world up) of the orientation estimated at the
+ * mark, as the current offset estimate says: the orientation then is
+ * better taken as yaw(h) * q(then). 0 when the estimate has not changed
+ * (or without a magnetometer / with mag_hi_follow 0). */
+double swl_fusion_mark_heading(const swl_fusion *f, const swl_fusion_mark *m);
+
 /* Estimated gyroscope bias, rad/s, sensor frame. */
 void swl_fusion_get_bias(const swl_fusion *f, double bias[3]);
 

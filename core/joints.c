@@ -68,6 +68,7 @@ int swl_joint_init(swl_joint *j, int kind, int lead, int handedness)
 	j->left = (j->lead == right_handed);
 	j->seg_prox = SWL_QUAT_IDENTITY;
 	j->seg_dist = SWL_QUAT_IDENTITY;
+	j->seg = j->seg_prox0 = j->seg_dist0 = SWL_QUAT_IDENTITY;
 	j->calibrated = 0;
 	return 0;
 }
@@ -94,7 +95,22 @@ void swl_joint_calibrate(swl_joint *j, swl_quat q_prox, swl_quat q_dist, double 
 	}
 	j->seg_prox = swl_quat_normalize(swl_quat_mul(swl_quat_conj(q_prox), seg));
 	j->seg_dist = swl_quat_normalize(swl_quat_mul(swl_quat_conj(q_dist), seg));
+	j->seg = seg;
+	j->seg_prox0 = j->seg_prox;
+	j->seg_dist0 = j->seg_dist;
 	j->calibrated = 1;
+}
+
+void swl_joint_shift_address(swl_joint *j, double h_prox, double h_dist)
+{
+	if (!j->calibrated)
+		return;
+	/* conj(yaw(h) q) seg = conj(q) seg conj(seg) yaw(-h) seg */
+	swl_quat cs = swl_quat_conj(j->seg);
+	j->seg_prox = swl_quat_normalize(swl_quat_mul(swl_quat_mul(j->seg_prox0, cs),
+		swl_quat_mul(swl_quat_from_yaw(-h_prox), j->seg)));
+	j->seg_dist = swl_quat_normalize(swl_quat_mul(swl_quat_mul(j->seg_dist0, cs),
+		swl_quat_mul(swl_quat_from_yaw(-h_dist), j->seg)));
 }
 
 void swl_joint_angles(const swl_joint *j, swl_quat q_prox, swl_quat q_dist, double angles[3])

@@ -53,6 +53,8 @@ typedef struct swl_joint {
 	int left;            /* 1: anatomical left side (mirrored signs) */
 	swl_quat seg_prox;   /* proximal segment -> its sensor */
 	swl_quat seg_dist;   /* distal segment -> its sensor */
+	swl_quat seg;        /* the segment frames at address -> ENU */
+	swl_quat seg_prox0, seg_dist0; /* as calibrated (before any shift) */
 	int calibrated;
 } swl_joint;
 
@@ -76,6 +78,13 @@ int swl_joint_init(swl_joint *j, int kind, int lead, int handedness);
 /* Calibrate at address from the two sensors' orientations (sensor -> ENU,
  * e.g. the mean over the still address pose) and the facing yaw (rad). */
 void swl_joint_calibrate(swl_joint *j, swl_quat q_prox, swl_quat q_dist, double facing);
+
+/* The heading of the address orientations given to swl_joint_calibrate
+ * was wrong by h_prox / h_dist (rad, about world up), as the fusion found
+ * out later (swl_fusion_mark_heading): calibrate as if they had been
+ * yaw(h) q. Absolute: each call replaces the previous shift (0, 0 undoes
+ * it). No effect before calibration. */
+void swl_joint_shift_address(swl_joint *j, double h_prox, double h_dist);
 
 /* Joint angles (rad) of the calibrated joint for the sensor orientations
  * q_prox, q_dist. Before calibration the sensor frames are taken as the

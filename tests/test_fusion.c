@@ -636,7 +636,7 @@ static swl_vec3 rate_rest_tumble_rest(double t, void *ctx)
  * averaged (follow 1) instead of waiting for the slow correction
  * (follow 0). Returns the RMS heading error (deg) over 15-20 s; *addr
  * gets it over 1-5 s, *b_err the largest per-axis offset error (uT). */
-static double run_follow(double follow, double *addr, double *b_err)
+static double run_follow(double follow, double *addr, double *b_err, double mark_err[2])
 {
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
@@ -649,9 +649,18 @@ static double run_follow(double follow, double *addr, double *b_err)
 	swl_sample x;
 	double sa = 0.0, se = 0.0;
 	int na = 0, ne = 0;
+	swl_fusion_mark mk;
+	swl_quat q_mark = SWL_QUAT_IDENTITY, t_mark = SWL_QUAT_IDENTITY;
 	for (int k = 0; k < (int)(20 * RATE); k++) {
 		sim_step(&s, rate_rest_tumble_rest, NULL, NULL, &x);
 		swl_fusion_update(f, &x);
+		if (k == (int)(4.5 * RATE)) {
+			/* at rest before the motion: what the filter knows then */
+			swl_fusion_mark_get(f, &mk);
+			q_mark = swl_fusion_get_quat(f);
+			t_mark = s.q;
+			ck_assert_double_eq_tol(swl_fusion_mark_heading(f, &mk), 0.0, 1e-15);
+		}
 		double e = head_err(swl_fusion_get_quat(f), s.q);
 		if (s.t > 1.0 && s.t < 5.0) {
 			sa += e * e;
@@ -666,17 +675,27 @@ static double run_follow(double follow, double *addr, double *b_err)
 	swl_fusion_get_mag_bias(f, b);
 	*b_err = fmax(fabs(b[0] - 1.5), fmax(fabs(b[1] + 2.0), fabs(b[2] - 1.0)));
 	*addr = sqrt(sa / na);
+	/* The orientation at the mark, corrected by what the offset learnt
+	 * since says of it: nearly the truth then (the follow off: no
+	 * correction). */
+	double h = swl_fusion_mark_heading(f, &mk);
+	mark_err[0] = head_err(q_mark, t_mark);
+	mark_err[1] = head_err(swl_quat_mul(swl_quat_from_yaw(h), q_mark), t_mark);
 	swl_fusion_free(f);
 	return sqrt(se / ne);
 }
 
 START_TEST(test_hard_iron_follow)
 {
-	double a1, a0, b1, b0;
-	double h1 = run_follow(1.0, &a1, &b1);
-	double h0 = run_follow(0.0, &a0, &b0);
+	double a1, a0, b1, b0, m1[2], m0[2];
+	double h1 = run_follow(1.0, &a1, &b1, m1);
+	double h0 = run_follow(0.0, &a0, &b0, m0);
 	fprintf(stderr, "offset learnt after rest: heading at rest before %.2f deg, after: %.2f deg with "
-		"the follow, %.2f without (offset error %.2f uT)\n", a1, h1, h0, b1);
+		"the follow, %.2f without (offset error %.2f uT); the orientation at 4.5 s: %.2f deg, "
+		"corrected by the mark %.2f deg\n", a1, h1, h0, b1, m1[0], m1[1]);
+	ck_assert_double_gt(m1[0], 3.0);
+	ck_assert_double_lt(m1[1], 0.8);
+	ck_assert_double_eq_tol(m0[1], m0[0], 1e-12); /* follow 0: no correction */
 	ck_assert_double_gt(a1, 3.0); /* the offset turns the field at rest */
 	ck_assert_double_lt(b1, 0.5);
 	ck_assert_double_lt(h1, 0.8);

@@ -148,6 +148,43 @@ START_TEST(test_calibration_removes_strap)
 }
 END_TEST
 
+/* The address orientations the calibration saw had heading errors (the
+ * magnetometer offset not yet known); later orientations are right. The
+ * shift by the errors the fusion found out later gives the true angles. */
+START_TEST(test_shift_address)
+{
+	swl_joint j;
+	swl_joint_init(&j, SWL_JOINT_WRIST, 1, SWL_RIGHT_HANDED);
+	swl_quat op = strap(37, -20, 105), od = strap(-80, 44, 12);
+	swl_quat b = body_north();
+	b = swl_quat_mul(b, swl_quat_from_axis_angle(swl_vec3_make(0, 1, 0), -M_PI / 2));
+	double ep = 4.0 * DEG, ed = -5.0 * DEG; /* heading errors at address */
+	swl_joint_shift_address(&j, 1.0, 1.0); /* before calibration: no effect */
+	ck_assert_int_eq(j.calibrated, 0);
+	swl_joint_calibrate(&j, swl_quat_mul(swl_quat_from_yaw(ep), sensor_of(b, op)),
+			    swl_quat_mul(swl_quat_from_yaw(ed), sensor_of(b, od)), 90 * DEG);
+	/* Top of the backswing: arm turned and tilted, the wrist cocked. */
+	swl_quat qp = swl_quat_mul(swl_quat_mul(swl_quat_from_yaw(60 * DEG),
+				   swl_quat_from_axis_angle(swl_vec3_make(1, 0, 0), 70 * DEG)), b);
+	double e[3] = {10 * DEG, 50 * DEG, -20 * DEG}, want[3] = {10, -50, 20}, a[3], a0[3];
+	swl_quat qd = swl_quat_mul(qp, swl_quat_from_euler(ZXY, e));
+	swl_joint_angles(&j, sensor_of(qp, op), sensor_of(qd, od), a0);
+	double err0 = 0.0;
+	for (int i = 0; i < 3; i++)
+		err0 = fmax(err0, fabs(a0[i] / DEG - want[i]));
+	ck_assert_double_gt(err0, 3.0); /* the address errors stay in the angles */
+	swl_joint_shift_address(&j, -ep, -ed);
+	swl_joint_angles(&j, sensor_of(qp, op), sensor_of(qd, od), a);
+	for (int i = 0; i < 3; i++)
+		ck_assert_double_eq_tol(a[i] / DEG, want[i], 1e-6);
+	/* Absolute: (0, 0) is the calibration as made. */
+	swl_joint_shift_address(&j, 0.0, 0.0);
+	swl_joint_angles(&j, sensor_of(qp, op), sensor_of(qd, od), a);
+	for (int i = 0; i < 3; i++)
+		ck_assert_double_eq_tol(a[i], a0[i], 1e-12);
+}
+END_TEST
+
 START_TEST(test_quat_mean_and_names)
 {
 	swl_quat q[4];
@@ -184,6 +221,7 @@ static Suite *joints_suite(void)
 	tcase_add_test(tc, test_wrist_cock_axis);
 	tcase_add_test(tc, test_calibration_removes_strap);
 	tcase_add_test(tc, test_quat_mean_and_names);
+	tcase_add_test(tc, test_shift_address);
 	suite_add_tcase(s, tc);
 	return s;
 }

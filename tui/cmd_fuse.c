@@ -59,7 +59,8 @@ static void usage(FILE *fp)
 		"  --facing DEG      the golfer's facing at address, ENU yaw from east towards\n"
 		"                    north (default 90: facing north)\n"
 		"  --calib S         the address pose used for the calibration: the first S\n"
-		"                    seconds of the recording (default 0.5)\n"
+		"                    seconds of the recording (default 0.5); its headings are\n"
+		"                    corrected as the magnetometer offsets get learnt later\n"
 		"  --threads N       worker threads, 1..16 (default 2)\n"
 		"  --timing          print the wall time of each stage (read, fuse, joints,\n"
 		"                    format+write) and the samples on stderr\n");
@@ -133,6 +134,11 @@ typedef struct node_job {
 	double rate;
 	swl_quat *q_out;           /* shared: q_out[row] */
 	unsigned char *valid;      /* shared: 1 where q_out[row] is set */
+	float *shift;              /* shared, or NULL: per row, the heading error (rad)
+				    * of the node's orientation at the end of the
+				    * calibration window, as the offset learnt since
+				    * says (swl_fusion_mark_heading; 0 inside it) */
+	double calib_end;          /* t_s where that window ends */
 	swl_fusion_stats stats;
 	int rc;
 } node_job;
@@ -173,13 +179,23 @@ static void *fuse_node(void *arg)
 	j->rc = swl_fusion_new(&p, j->rate, range, &f);
 	if (j->rc != 0)
 		return NULL;
-	int started = 0;
+	int started = 0, marked = 0;
+	swl_fusion_mark mk;
 	for (size_t k = 0; k < j->n; k++) {
 		size_t r = j->idx[k];
 		if (swl_fusion_update(f, &all[r]))
 			started = 1;
 		j->q_out[r] = swl_fusion_get_quat(f);
 		j->valid[r] = (unsigned char)started;
+		if (j->shift) {
+			if (!marked || all[r].t <= j->calib_end) {
+				swl_fusion_mark_get(f, &mk);
+				marked = 1;
+				j->shift[r] = 0.0f;
+			} else {
+				j->shift[r] = (float)swl_fusion_mark_heading(f, &mk);
+			}
+		}
 	}
 	j->stats = *swl_fusion_get_stats(f);
 	swl_fusion_free(f);
@@ -594,12 +610,12 @@ int cmd_fuse(int argc, char **argv)
 	swl_quat *q = malloc((n ? n : 1) * sizeof *q);
 	unsigned char *valid = calloc(n ? n : 1, 1);
 	size_t *idx = malloc((n ? n : 1) * sizeof *idx);
-	float *ang = NULL;
+	float *ang = NULL, *shift = joints && !smooth ? malloc((n ? n : 1) * sizeof *shift) : NULL;
 	node_job jobs[SWL_MAX_NODES];
 	int nj = 0;
 	fmt_job fj[MAX_THREADS];
 	int nf = 0;
-	if (!q || !valid || !idx) {
+	if (!q || !valid || !idx || (joints && !smooth && !shift)) {
 		fprintf(stderr, "swinglab fuse: %s: out of memory\n", path);
 		goto done;
 	}
@@ -635,6 +651,8 @@ int cmd_fuse(int argc, char **argv)
 		j->rate = node_rate(rec, j->idx, j->n);
 		j->q_out = q;
 		j->valid = valid;
+		j->shift = shift;
+		j->calib_end = (n ? rec->samples[0].t : 0.0) + calib_s;
 	}
 	/* Fuse: the threads take the nodes from a shared queue. */
 	{
@@ -703,12 +721,15 @@ int cmd_fuse(int argc, char **argv)
 			swl_joint_calibrate(&jc[k].j, swl_quat_normalize(sum[jc[k].prox]),
 					    swl_quat_normalize(sum[jc[k].dist]), facing_deg * DEG);
 		swl_quat cur[SWL_MAX_NODES];
+		float cur_sh[SWL_MAX_NODES] = {0};
 		int cur_ok[SWL_MAX_NODES] = {0};
 		for (size_t r = 0; r < n; r++) {
 			int si = slot[rec->samples[r].node];
 			if (si < SWL_MAX_NODES && valid[r]) {
 				cur[si] = q[r];
 				cur_ok[si] = 1;
+				if (shift)
+					cur_sh[si] = shift[r];
 			}
 			for (int k = 0; k < n_joint; k++) {
 				float *o = &ang[(r * (size_t)n_joint + (size_t)k) * 3];
@@ -717,6 +738,9 @@ int cmd_fuse(int argc, char **argv)
 					continue;
 				}
 				double a[3];
+				/* the address headings, as the offset learnt since says */
+				if (shift)
+					swl_joint_shift_address(&jc[k].j, cur_sh[jc[k].prox], cur_sh[jc[k].dist]);
 				swl_joint_angles(&jc[k].j, cur[jc[k].prox], cur[jc[k].dist], a);
 				for (int i = 0; i < 3; i++)
 					o[i] = (float)(a[i] / DEG);
@@ -800,6 +824,7 @@ done:
 	free(valid);
 	free(idx);
 	free(ang);
+	free(shift);
 	recording_free(rec);
 	return ret;
 }

@@ -494,7 +494,11 @@ static void integrate_only(const node_data *d, double rate, swl_quat *q)
 /* Parameters of the golf and thesis tables (the defaults unless --param). */
 static swl_fusion_params golf_params;
 
-static void fuse_node_data(const node_data *d, double rate, int use_mag, int smooth, swl_quat *q)
+/* Causal: sh (may be NULL) gets, per sample, the heading correction the
+ * offset learnt since sample calib_n - 1 makes to the orientation then
+ * (swl_fusion_mark_heading; 0 before it). */
+static void fuse_node_data(const node_data *d, double rate, int use_mag, int smooth, swl_quat *q,
+			   double *sh, size_t calib_n)
 {
 	swl_fusion_params p = golf_params;
 	p.use_mag = use_mag;
@@ -504,9 +508,14 @@ static void fuse_node_data(const node_data *d, double rate, int use_mag, int smo
 	}
 	swl_fusion *f = NULL;
 	swl_fusion_new(&p, rate, d->info.gyro_range_dps, &f);
+	swl_fusion_mark mk;
 	for (size_t i = 0; i < d->n; i++) {
 		swl_fusion_update(f, &d->s[i]);
 		q[i] = swl_fusion_get_quat(f);
+		if (i + 1 == calib_n)
+			swl_fusion_mark_get(f, &mk);
+		if (sh)
+			sh[i] = i + 1 > calib_n ? swl_fusion_mark_heading(f, &mk) : 0.0;
 	}
 	if (getenv("BENCH_DIAG")) {
 		double mb[3];
@@ -653,24 +662,40 @@ static void golf_phases(const char *name, const node_data *d, const swl_quat *e,
 	fprintf(stderr, "\n");
 }
 
-typedef struct jstat { double rmse[3], r[3]; } jstat;
+/* rmse[3]: per angle; total: RMS angle (deg) of the error of the joint's
+ * relative rotation itself (no decomposition); x_max: largest |angle[1]|
+ * of the truth (deg; Z-X'-Y'' is singular at 90). */
+typedef struct jstat { double rmse[3], r[3], total, x_max; } jstat;
 
 /* Joint angles from two nodes' orientation series (same instants),
  * calibrated on the first calib_n samples, against the same computed from
  * the truth: RMSE (deg) and Pearson correlation per angle. */
 static jstat joint_compare(int kind, int lead, int hand, const swl_quat *ep, const swl_quat *ed,
-			   const swl_quat *tp, const swl_quat *td, size_t n, size_t calib_n)
+			   const swl_quat *tp, const swl_quat *td, size_t n, size_t calib_n,
+			   const double *shp, const double *shd)
 {
 	swl_joint je, jt;
 	swl_joint_init(&je, kind, lead, hand);
 	swl_joint_init(&jt, kind, lead, hand);
-	swl_joint_calibrate(&je, swl_joint_quat_mean(ep, calib_n), swl_joint_quat_mean(ed, calib_n), M_PI / 2);
+	if (getenv("BENCH_CALIB_TRUTH"))
+		swl_joint_calibrate(&je, swl_joint_quat_mean(tp, calib_n), swl_joint_quat_mean(td, calib_n), M_PI / 2);
+	else
+		swl_joint_calibrate(&je, swl_joint_quat_mean(ep, calib_n), swl_joint_quat_mean(ed, calib_n), M_PI / 2);
 	swl_joint_calibrate(&jt, swl_joint_quat_mean(tp, calib_n), swl_joint_quat_mean(td, calib_n), M_PI / 2);
 	double se[3] = {0}, sx[3] = {0}, sy[3] = {0}, sxx[3] = {0}, syy[3] = {0}, sxy[3] = {0};
+	double st = 0, xm = 0;
 	for (size_t i = 0; i < n; i++) {
 		double a[3], b[3];
+		if (shp && shd)
+			swl_joint_shift_address(&je, shp[i], shd[i]);
 		swl_joint_angles(&je, ep[i], ed[i], a);
 		swl_joint_angles(&jt, tp[i], td[i], b);
+		swl_quat je_q = swl_quat_mul(swl_quat_conj(swl_quat_mul(ep[i], je.seg_prox)), swl_quat_mul(ed[i], je.seg_dist));
+		swl_quat jt_q = swl_quat_mul(swl_quat_conj(swl_quat_mul(tp[i], jt.seg_prox)), swl_quat_mul(td[i], jt.seg_dist));
+		double ge = swl_quat_angle_between(je_q, jt_q) / DEG;
+		st += ge * ge;
+		if (fabs(b[1]) / DEG > xm)
+			xm = fabs(b[1]) / DEG;
 		for (int k = 0; k < 3; k++) {
 			double x = a[k] / DEG, y = b[k] / DEG;
 			se[k] += (x - y) * (x - y);
@@ -678,6 +703,8 @@ static jstat joint_compare(int kind, int lead, int hand, const swl_quat *ep, con
 		}
 	}
 	jstat r;
+	r.total = sqrt(st / n);
+	r.x_max = xm;
 	for (int k = 0; k < 3; k++) {
 		r.rmse[k] = sqrt(se[k] / n);
 		double cov = sxy[k] / n - sx[k] / n * sy[k] / n;
@@ -731,14 +758,17 @@ static void golf_tables(const char *dir)
 		node_data nd[SWL_MAX_NODES];
 		int nn = split_nodes(rec, tr, nd);
 		swl_quat *q_est[SWL_MAX_NODES], *q_sm[SWL_MAX_NODES];
+		double *sh[SWL_MAX_NODES];
 		double worst = 0, worst_sm = 0;
+		size_t calib_n = (size_t)((getenv("BENCH_CALIB") ? atof(getenv("BENCH_CALIB")) : 0.3) * rec->session.rate_hz);
 		printf("| %s |", names[r]);
 		for (int k = 0; k < nn; k++) {
 			int mag = nd[k].info.has_mag;
 			q_est[k] = malloc(nd[k].n * sizeof(swl_quat));
 			swl_quat *sm = q_sm[k] = malloc(nd[k].n * sizeof(swl_quat));
-			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 0, q_est[k]);
-			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 1, sm);
+			sh[k] = malloc(nd[k].n * sizeof(double));
+			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 0, q_est[k], sh[k], calib_n);
+			fuse_node_data(&nd[k], rec->session.rate_hz, mag, 1, sm, NULL, 0);
 			double e = rms_angle(q_est[k], nd[k].truth, nd[k].n, !mag);
 			double es = rms_angle(sm, nd[k].truth, nd[k].n, !mag);
 			if (getenv("BENCH_DIAG"))
@@ -758,7 +788,6 @@ static void golf_tables(const char *dir)
 			printf(";");
 		}
 		printf(" | %.2f / %.2f |", worst, worst_sm);
-		size_t calib_n = (size_t)(0.3 * rec->session.rate_hz);
 		for (int kind = 0; kind < SWL_JOINT_KIND_COUNT; kind++)
 			for (int lead = 1; lead >= 0; lead--) {
 				int pp[2], dp[2];
@@ -773,17 +802,20 @@ static void golf_tables(const char *dir)
 				if (pi < 0 || di < 0 || nd[pi].n != nd[di].n || !nd[pi].info.has_mag)
 					continue;
 				jstat js = joint_compare(kind, lead, rec->session.handedness, q_est[pi], q_est[di],
-							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n);
+							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n,
+							 getenv("BENCH_NO_SHIFT") ? NULL : sh[pi], sh[di]);
 				jstat jo = joint_compare(kind, lead, rec->session.handedness, q_sm[pi], q_sm[di],
-							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n);
-				printf(" %s %s %.2f / %.2f / %.2f (offline %.2f / %.2f / %.2f);", lead ? "lead" : "trail",
-				       swl_joint_name(kind), js.rmse[0], js.rmse[1], js.rmse[2], jo.rmse[0], jo.rmse[1],
-				       jo.rmse[2]);
+							 nd[pi].truth, nd[di].truth, nd[pi].n, calib_n, NULL, NULL);
+				printf(" %s %s %.2f / %.2f / %.2f, rotation error %.2f (offline %.2f / %.2f / %.2f, %.2f; "
+				       "largest abs. %s %.0f);", lead ? "lead" : "trail",
+				       swl_joint_name(kind), js.rmse[0], js.rmse[1], js.rmse[2], js.total, jo.rmse[0], jo.rmse[1],
+				       jo.rmse[2], jo.total, swl_joint_angle_name(kind, 1), js.x_max);
 			}
 		printf(" |\n");
 		for (int k = 0; k < nn; k++) {
 			free(q_est[k]);
 			free(q_sm[k]);
+			free(sh[k]);
 			free(nd[k].s);
 			free(nd[k].truth);
 		}
@@ -841,26 +873,29 @@ static void thesis_table(void)
 		}
 		double rate = ses->rate_hz;
 		swl_quat *with[4], *without[4];
+		double *sh[4];
+		size_t calib_n = (size_t)(0.3 * rate), n = nd[0].n;
 		for (int k = 0; k < 4; k++) {
 			with[k] = malloc(nd[k].n * sizeof(swl_quat));
 			without[k] = malloc(nd[k].n * sizeof(swl_quat));
-			fuse_node_data(&nd[k], rate, 1, 0, with[k]);
+			sh[k] = malloc(nd[k].n * sizeof(double));
+			fuse_node_data(&nd[k], rate, 1, 0, with[k], sh[k], calib_n);
 			integrate_only(&nd[k], rate, without[k]);
 		}
-		size_t calib_n = (size_t)(0.3 * rate), n = nd[0].n;
 		static const char *const jn[3] = {"hip", "knee", "ankle"};
 		static const int kinds[3] = {SWL_JOINT_HIP, SWL_JOINT_KNEE, SWL_JOINT_ANKLE};
 		for (int j = 0; j < 3; j++) {
 			jstat a = joint_compare(kinds[j], 0, SWL_RIGHT_HANDED, without[j], without[j + 1], nd[j].truth,
-						nd[j + 1].truth, n, calib_n);
+						nd[j + 1].truth, n, calib_n, NULL, NULL);
 			jstat b = joint_compare(kinds[j], 0, SWL_RIGHT_HANDED, with[j], with[j + 1], nd[j].truth,
-						nd[j + 1].truth, n, calib_n);
+						nd[j + 1].truth, n, calib_n, sh[j], sh[j + 1]);
 			printf("| %s | %s | %.2f | %.2f | %.3f | %.3f |\n", runs[r].label, jn[j], a.rmse[0], b.rmse[0],
 			       a.r[0], b.r[0]);
 		}
 		for (int k = 0; k < 4; k++) {
 			free(with[k]);
 			free(without[k]);
+			free(sh[k]);
 			free(nd[k].s);
 			free(nd[k].truth);
 		}
