@@ -729,8 +729,10 @@ static int complete_ready(swl_analysis *a, double avail, double horizon, int at_
 			return SWL_ERR_MEM;
 		swing_complete(a, l, done, &fd->opts);
 	}
-	l->n -= done;
-	memmove(l->v, l->v + done, (size_t)l->n * sizeof *l->v);
+	if (done > 0) {
+		l->n -= done;
+		memmove(l->v, l->v + done, (size_t)l->n * sizeof *l->v);
+	}
 	return 0;
 }
 
