@@ -20,6 +20,7 @@ struct swl_ode {
 	SUNContext ctx;
 	void *cv;
 	N_Vector y;
+	N_Vector dky; /* swl_ode_dense's output */
 	SUNMatrix A;
 	SUNLinearSolver LS;
 	SUNNonlinearSolver NLS;
@@ -159,6 +160,10 @@ static realtype k_maxnorm(N_Vector x)
 	return m;
 }
 
+/* sqrt(sum (x w)^2 / n), summed in SUNDIALS' order. For 4 and 8 states the
+ * division is a multiplication by 1/4 or 1/8: the same number (a power of
+ * two), without the division's latency (CVODE waits for this norm several
+ * times per step). */
 static realtype k_wrmsnorm(N_Vector x, N_Vector w)
 {
 	const realtype *xd = VD(x), *wd = VD(w);
@@ -177,6 +182,10 @@ static realtype k_wrmsnorm(N_Vector x, N_Vector w)
 		realtype p = xd[i] * wd[i];
 		s += p * p;
 	}
+	if (n == 4)
+		return sqrt(s * 0.25);
+	if (n == 8)
+		return sqrt(s * 0.125);
 	return sqrt(s / n);
 }
 
@@ -510,7 +519,15 @@ swl_ode *swl_ode_new(int n, int n_roots, swl_ode_rhs_fn rhs, swl_ode_root_fn roo
 	ode->y = N_VNew_Serial(n, ode->ctx);
 	if (!ode->y)
 		goto fail;
-	fast_ops(ode->y);
+	if (opts->vectors == SWL_ODE_VEC_SERIAL_FUSED) {
+		if (N_VEnableFusedOps_Serial(ode->y, SUNTRUE) != 0)
+			goto fail;
+	} else if (opts->vectors != SWL_ODE_VEC_SERIAL) {
+		fast_ops(ode->y); /* the clones CVODE makes copy the operations */
+	}
+	ode->dky = N_VClone(ode->y);
+	if (!ode->dky)
+		goto fail;
 	memcpy(N_VGetArrayPointer(ode->y), y0, sizeof(double) * (size_t)n);
 	ode->cv = CVodeCreate(opts->adams ? CV_ADAMS : CV_BDF, ode->ctx);
 	if (!ode->cv)
@@ -537,6 +554,8 @@ swl_ode *swl_ode_new(int n, int n_roots, swl_ode_rhs_fn rhs, swl_ode_root_fn roo
 	if (opts->max_step > 0)
 		CVodeSetMaxStep(ode->cv, opts->max_step);
 	if (opts->eta_fixed > 1 && CVodeSetEtaFixedStepBounds(ode->cv, 0.0, opts->eta_fixed) != CV_SUCCESS)
+		goto fail;
+	if (opts->nls_coef > 0 && CVodeSetNonlinConvCoef(ode->cv, opts->nls_coef) != CV_SUCCESS)
 		goto fail;
 	if (n_roots > 0) {
 		ode->rootsfound = calloc((size_t)n_roots, sizeof(int));
@@ -593,13 +612,9 @@ int swl_ode_advance(swl_ode *ode, double tout, int one_step, double *t, double *
 
 int swl_ode_dense(swl_ode *ode, double t, double *y)
 {
-	N_Vector v = N_VNew_Serial(ode->n, ode->ctx);
-	if (!v)
-		return SWL_ERR_MEM;
-	int flag = CVodeGetDky(ode->cv, t, 0, v);
+	int flag = CVodeGetDky(ode->cv, t, 0, ode->dky);
 	if (flag == CV_SUCCESS)
-		memcpy(y, N_VGetArrayPointer(v), sizeof(double) * (size_t)ode->n);
-	N_VDestroy(v);
+		memcpy(y, N_VGetArrayPointer(ode->dky), sizeof(double) * (size_t)ode->n);
 	return flag == CV_SUCCESS ? 0 : fail(ode, flag, "CVodeGetDky");
 }
 
@@ -634,6 +649,8 @@ void swl_ode_free(swl_ode *ode)
 		SUNMatDestroy(ode->A);
 	if (ode->NLS)
 		SUNNonlinSolFree(ode->NLS);
+	if (ode->dky)
+		N_VDestroy(ode->dky);
 	if (ode->y)
 		N_VDestroy(ode->y);
 	if (ode->ctx)

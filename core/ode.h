@@ -16,6 +16,8 @@
  * arithmetic operations, the error weights and the fixed-point corrector
  * are implemented in ode.c (same algorithms as SUNDIALS' own), and the
  * solver is reused across runs with swl_ode_reinit (no allocation).
+ * swl_ode_opts.vectors selects SUNDIALS' own serial kernels instead, for
+ * tests and benchmarks of that choice.
  */
 #ifndef SWL_ODE_H
 #define SWL_ODE_H
@@ -36,7 +38,17 @@ typedef struct swl_ode_opts {
 	double eta_fixed; /* keep the step size while CVODE's proposed change is
 			   * below this factor (CVodeSetEtaFixedStepBounds upper
 			   * bound, > 1); 0: CVODE's default 1.5 */
+	double nls_coef;  /* safety factor of the corrector's convergence test
+			   * (CVodeSetNonlinConvCoef, > 0); 0: CVODE's default 0.1 */
+	int vectors;      /* vector kernels: SWL_ODE_VEC_OWN (default), or
+			   * SUNDIALS' serial ones (for tests and benchmarks) */
 } swl_ode_opts;
+
+enum {
+	SWL_ODE_VEC_OWN = 0,          /* ode.c's kernels, fused operations included */
+	SWL_ODE_VEC_SERIAL = 1,       /* SUNDIALS' serial kernels as distributed (fused off) */
+	SWL_ODE_VEC_SERIAL_FUSED = 2, /* the same with N_VEnableFusedOps_Serial */
+};
 
 typedef struct swl_ode swl_ode;
 
@@ -68,7 +80,8 @@ int swl_ode_set_stop_time(swl_ode *ode, double tstop);
  * or SWL_ERR_SOLVER (see swl_ode_error()). */
 int swl_ode_advance(swl_ode *ode, double tout, int one_step, double *t, double *y, int *roots);
 
-/* The interpolated state at t within the last step (CVodeGetDky). */
+/* The interpolated state at t within the last step (CVodeGetDky; no
+ * allocation). */
 int swl_ode_dense(swl_ode *ode, double t, double *y);
 
 /* The last solver error as "CV_TOO_MUCH_WORK: message" ("" if none). */

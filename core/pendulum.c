@@ -18,6 +18,13 @@
  * (swl_ode_opts.eta_fixed): with CVODE's 1.5 the Adams method sits at one
  * step size and order for ~40 steps of phase 1; 1.1 lets it grow. */
 #define ETA_FIXED 1.1
+/* Safety factor of the corrector's convergence test with fixed-point
+ * iteration unless the options set one (swl_ode_opts.nls_coef): with
+ * CVODE's 0.1 about half the Adams steps take a second iteration (164 right-
+ * hand sides for 86 steps of the default downswing); 0.5 stops at the first
+ * iteration more often (118 for 87), with the same errors against an
+ * rtol 1e-13 reference (bench_release, tests/test_pendulum.c). */
+#define NLS_COEF_FP 0.5
 
 /* Root functions, in this order. Every root function falls through zero at
  * its event, and each phase asks only for those it can meet: CVODE's root
@@ -48,8 +55,9 @@ struct swl_pend {
 	double k_m11;     /* J1s + J2 + m2 (L1^2 + R2^2) */
 	double k_g1, k_g2; /* g_phi (m1 R1 + m2 L1), g_phi m2 R2 */
 	double q1_const;  /* the shoulder torque when constant (NaN otherwise) */
-	/* sin and cos of the last th2 seen (constant through phase 1) */
-	double trig_th2, trig_s2, trig_c2;
+	/* phase 1: sin and cos of the last th2 seen (constant through the
+	 * phase), M11, M12 and 1/M11 there */
+	double trig_th2, trig_s2, trig_c2, trig_m11, trig_m12, trig_inv_m11;
 	int phase;        /* 1 or 2 */
 	int hold_root;    /* phase 1: release at Q2hold = hold_target */
 	double hold_target;
@@ -236,28 +244,42 @@ static void set_model(swl_pend *pd, const swl_pend_config *c)
 }
 
 /* Accelerations and torques of the current phase at (t, y): the equations
- * of pendulum.h with the run's constants (mass_matrix, G1, G2 expanded). */
+ * of pendulum.h with the run's constants (mass_matrix, G1, G2 expanded).
+ * Phase 1 takes th2's trigonometry and 1/M11 from the cache (th2 is held);
+ * phase 2 divides once (1/det). */
 static void dynamics(swl_pend *pd, double t, const double *y, dyn_out *d)
 {
 	double th1 = y[0], th2 = y[1], w1 = y[2], w2 = y[3];
-	if (th2 != pd->trig_th2) { /* phase 1 holds th2 fixed: computed once */
-		pd->trig_th2 = th2;
-		pd->trig_s2 = sin(th2);
-		pd->trig_c2 = cos(th2);
+	double s1, c1, s2, c2, m11, m12, m22 = pd->k_m22;
+	sincos(th1, &s1, &c1);
+	if (pd->phase == 1) {
+		if (th2 != pd->trig_th2) {
+			pd->trig_th2 = th2;
+			sincos(th2, &pd->trig_s2, &pd->trig_c2);
+			double a = pd->k_h * pd->trig_c2;
+			pd->trig_m11 = pd->k_m11 + 2 * a;
+			pd->trig_m12 = pd->k_m22 + a;
+			pd->trig_inv_m11 = 1.0 / pd->trig_m11;
+		}
+		s2 = pd->trig_s2;
+		c2 = pd->trig_c2;
+		m11 = pd->trig_m11;
+		m12 = pd->trig_m12;
+	} else {
+		sincos(th2, &s2, &c2);
+		double a = pd->k_h * c2;
+		m11 = pd->k_m11 + 2 * a;
+		m12 = pd->k_m22 + a;
 	}
-	double s2 = pd->trig_s2, c2 = pd->trig_c2;
-	double s1 = sin(th1), c1 = cos(th1);
-	double a = pd->k_h * c2;
-	double m11 = pd->k_m11 + 2 * a, m12 = pd->k_m22 + a, m22 = pd->k_m22;
 	double h = pd->k_h * s2;
 	double c12 = c1 * c2 - s1 * s2; /* cos(th1 + th2) */
 	double C1 = -h * (2 * w1 * w2 + w2 * w2);
 	double C2 = h * w1 * w1;
-	double G1 = pd->k_g1 * c1 + pd->k_g2 * c12;
 	double G2 = pd->k_g2 * c12;
+	double G1 = pd->k_g1 * c1 + G2;
 	d->q1 = isnan(pd->q1_const) ? swl_pend_shoulder_torque(pd->c, t) : pd->q1_const;
 	if (pd->phase == 1) {
-		d->a1 = (d->q1 - C1 - G1) / m11;
+		d->a1 = (d->q1 - C1 - G1) * pd->trig_inv_m11;
 		d->a2 = 0;
 		d->q2hold = m12 * d->a1 + C2 + G2;
 		d->q2 = d->q2hold;
@@ -265,9 +287,9 @@ static void dynamics(swl_pend *pd, double t, const double *y, dyn_out *d)
 		d->q2 = pd->torque_on ? pd->c->wrist_torque : 0.0;
 		d->q2hold = NAN;
 		double b1 = d->q1 - C1 - G1, b2 = d->q2 - C2 - G2;
-		double det = m11 * m22 - m12 * m12;
-		d->a1 = (m22 * b1 - m12 * b2) / det;
-		d->a2 = (m11 * b2 - m12 * b1) / det;
+		double inv_det = 1.0 / (m11 * m22 - m12 * m12);
+		d->a1 = (m22 * b1 - m12 * b2) * inv_det;
+		d->a2 = (m11 * b2 - m12 * b1) * inv_det;
 	}
 }
 
@@ -402,6 +424,8 @@ swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts)
 		swl_ode_opts_default(&o);
 	if (!(o.eta_fixed > 0))
 		o.eta_fixed = ETA_FIXED;
+	if (!(o.nls_coef > 0) && o.fixed_point)
+		o.nls_coef = NLS_COEF_FP;
 	pd->opts = o;
 	pd->ode_run = swl_ode_new(pd->n, N_ROOTS_RUN, rhs, roots, pd, &o, 0.0, y0);
 	pd->ode_marks = swl_ode_new(pd->n, N_ROOTS_MARKS, rhs, roots, pd, &o, 0.0, y0);
@@ -416,6 +440,11 @@ swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts)
 swl_pend *swl_pend_clone(const swl_pend *pd)
 {
 	return swl_pend_new(pd->with_energy, &pd->opts);
+}
+
+const swl_ode_opts *swl_pend_opts(const swl_pend *pd)
+{
+	return &pd->opts;
 }
 
 void swl_pend_free(swl_pend *pd)

@@ -159,12 +159,19 @@ typedef struct swl_pend swl_pend;
  * of swl_ode_opts_default (BDF + Newton/dense, rtol 1e-9, atol 1e-11);
  * an eta_fixed of 0 becomes 1.1 (the step size may grow by 10 % at a
  * time: with CVODE's 1.5 the Adams method keeps one step size and order
- * for long stretches of phase 1; 86 instead of 122 steps per downswing).
+ * for long stretches of phase 1; 86 instead of 122 steps per downswing);
+ * with fixed-point iteration an nls_coef of 0 becomes 0.5 (the corrector
+ * stops at its first iteration more often: 118 instead of 164 right-hand
+ * sides, same errors against a tight reference).
  * Returns NULL on bad arguments or out of memory. */
 swl_pend *swl_pend_new(int with_energy, const swl_ode_opts *opts);
 void swl_pend_free(swl_pend *pd);
 /* A new context with the same options as pd (e.g. one per thread). */
 swl_pend *swl_pend_clone(const swl_pend *pd);
+
+/* The solver options the context uses (those given, with the defaults
+ * filled in: eta_fixed, nls_coef). Owned by the context. */
+const swl_ode_opts *swl_pend_opts(const swl_pend *pd);
 
 /* Simulate one downswing from the top (th1 = top_deg, th2 = -cock_deg, at
  * rest) to impact. fn (may be NULL) is called with every output: every

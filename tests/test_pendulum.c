@@ -233,6 +233,103 @@ static int track_vx(const swl_pend_sample *s, void *user)
 	return 0;
 }
 
+/* core/ode.c's vector kernels against SUNDIALS' own serial ones (fused
+ * operations off and on): the same solver run, for 4 states and 8 (work
+ * integrals), Adams + fixed point and BDF + Newton/dense (whose dense linear
+ * solver works on the same vectors). SUNDIALS computes a x - a y as
+ * a (x - y) (in CVODE's initial step estimate), ours as written: the
+ * numbers may differ in the last bits (more after BDF's Newton
+ * iterations), the steps and right-hand sides may not. */
+START_TEST(vector_kernels_match_sundials)
+{
+	swl_pend_config c;
+	swl_pend_config_default(&c);
+	const int kinds[2] = {SWL_ODE_VEC_SERIAL, SWL_ODE_VEC_SERIAL_FUSED};
+	for (int energy = 0; energy < 2; energy++) {
+		for (int adams = 0; adams < 2; adams++) {
+			for (int w = SWL_PEND_WRIST_NATURAL; w <= SWL_PEND_WRIST_DELAYED_ACTIVE; w += 3) {
+				c.wrist = w;
+				swl_pend *own = new_ctx(energy, adams);
+				swl_pend_result ro;
+				run_ok(own, &c, &ro);
+				for (int k = 0; k < 2; k++) {
+					swl_ode_opts o = *swl_pend_opts(own);
+					o.vectors = kinds[k];
+					swl_pend *sun = swl_pend_new(energy, &o);
+					ck_assert_ptr_nonnull(sun);
+					swl_pend_result rs;
+					run_ok(sun, &c, &rs);
+					ck_assert_int_eq(rs.steps, ro.steps);
+					ck_assert_int_eq(rs.rhs, ro.rhs);
+					/* measured: at most 1.1e-12 s, 5.5e-11 rad, 1.1e-9 m/s, 2.3e-8 J
+					 * apart (BDF, energies), 2.2e-13 m/s with Adams */
+					ck_assert_double_eq_tol(rs.release_t, ro.release_t, 1e-10);
+					ck_assert_double_eq_tol(rs.impact.t, ro.impact.t, 1e-10);
+					ck_assert_double_eq_tol(rs.impact.th1, ro.impact.th1, 1e-9);
+					ck_assert_double_eq_tol(rs.impact.head_speed, ro.impact.head_speed, 1e-8);
+					if (energy)
+						ck_assert_double_eq_tol(rs.impact.w_wrist_joint_club,
+									ro.impact.w_wrist_joint_club, 1e-6);
+					swl_pend_free(sun);
+				}
+				swl_pend_free(own);
+			}
+		}
+	}
+}
+END_TEST
+
+/* The corrector's convergence coefficient of the fixed-point default (0.5)
+ * against CVODE's 0.1: fewer right-hand sides, and both within a few
+ * rtol-sized errors of a reference at rtol 1e-13 for every wrist action and
+ * criterion (measured: at most 1.8e-9 s and 2.3e-7 m/s with either). */
+START_TEST(corrector_coefficient_keeps_the_accuracy)
+{
+	swl_ode_opts o;
+	swl_ode_opts_default(&o);
+	o.adams = o.fixed_point = 1;
+	swl_pend *fast = swl_pend_new(0, &o);
+	ck_assert_ptr_nonnull(fast);
+	ck_assert_double_eq(swl_pend_opts(fast)->nls_coef, 0.5);
+	o.nls_coef = 0.1;
+	swl_pend *cvode = swl_pend_new(0, &o);
+	o.nls_coef = 0;
+	o.rtol = 1e-13;
+	o.atol = 1e-15;
+	swl_pend *ref = swl_pend_new(0, &o);
+	ck_assert_ptr_nonnull(cvode);
+	ck_assert_ptr_nonnull(ref);
+	swl_pend_config c;
+	swl_pend_config_default(&c);
+	long rhs_fast = 0, rhs_cvode = 0;
+	for (int w = SWL_PEND_WRIST_NATURAL; w <= SWL_PEND_WRIST_DELAYED_ACTIVE; w++) {
+		for (int crit = 0; crit < 2; crit++) {
+			c.wrist = w;
+			c.criterion = crit;
+			swl_pend_result rf, rc, rr;
+			run_ok(fast, &c, &rf);
+			run_ok(cvode, &c, &rc);
+			run_ok(ref, &c, &rr);
+			const swl_pend_result *r[2] = {&rf, &rc};
+			for (int k = 0; k < 2; k++) {
+				ck_assert_double_eq_tol(r[k]->release_t, rr.release_t, 1e-8);
+				ck_assert_double_eq_tol(r[k]->release_w1, rr.release_w1, 1e-6);
+				ck_assert_double_eq_tol(r[k]->impact.t, rr.impact.t, 1e-8);
+				ck_assert_double_eq_tol(r[k]->impact.th1, rr.impact.th1, 1e-7);
+				ck_assert_double_eq_tol(r[k]->impact.head_speed, rr.impact.head_speed, 1e-6);
+				ck_assert_double_eq_tol(r[k]->impact.head_vx, rr.impact.head_vx, 1e-6);
+			}
+			rhs_fast += rf.rhs;
+			rhs_cvode += rc.rhs;
+		}
+	}
+	ck_assert_msg(rhs_fast < 0.85 * rhs_cvode, "right-hand sides: %ld (0.5) vs %ld (0.1)", rhs_fast, rhs_cvode);
+	swl_pend_free(fast);
+	swl_pend_free(cvode);
+	swl_pend_free(ref);
+}
+END_TEST
+
 START_TEST(event_residuals_and_every_action)
 {
 	swl_pend *pd = new_ctx(0, 1);
@@ -562,6 +659,8 @@ static Suite *pendulum_suite(void)
 	tcase_add_test(tc, gravity_free_release_matches_closed_form);
 	tcase_add_test(tc, gravity_closed_form_is_a_few_percent_off);
 	tcase_add_test(tc, bdf_and_adams_agree);
+	tcase_add_test(tc, vector_kernels_match_sundials);
+	tcase_add_test(tc, corrector_coefficient_keeps_the_accuracy);
 	tcase_add_test(tc, event_residuals_and_every_action);
 	tcase_add_test(tc, shoulder_patterns);
 	tcase_add_test(tc, no_impact_is_reported);

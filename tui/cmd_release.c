@@ -336,9 +336,14 @@ static int run_single(const swl_pend_config *c, const swl_ode_opts *so, int json
 		json_peak(&j, "club_wrist_muscle", pk.p_muscle_club, pk.t_muscle_club);
 		json_peak(&j, "club_wrist_joint_force", pk.p_joint_club, pk.t_joint_club);
 		json_obj_end(&j);
+		const swl_ode_opts *eo = swl_pend_opts(pd); /* as used: defaults filled in */
 		json_obj_begin(&j, "solver");
-		json_str(&j, "method", so->adams ? "adams" : "bdf");
-		json_num(&j, "rtol", so->rtol);
+		json_str(&j, "method", eo->adams ? "adams" : "bdf");
+		json_str(&j, "corrector", eo->fixed_point ? "fixed-point" : "newton-dense");
+		json_num(&j, "rtol", eo->rtol);
+		json_num(&j, "atol", eo->atol);
+		json_num(&j, "eta_fixed", eo->eta_fixed);
+		json_num(&j, "nls_coef", eo->nls_coef > 0 ? eo->nls_coef : 0.1);
 		json_int(&j, "steps", r.steps);
 		json_int(&j, "rhs_evals", r.rhs);
 		json_obj_end(&j);

@@ -3,8 +3,10 @@
  *
  *   1. one simulated downswing (Table 3.1, natural release found by root
  *      finding, vertical-shaft impact found by root finding, rtol 1e-9),
- *      with Adams + fixed point (the default of `simulate release`) and
- *      BDF + Newton/dense;
+ *      with Adams + fixed point (the default of `simulate release`), the
+ *      same with CVODE's default corrector coefficient, with SUNDIALS'
+ *      own serial vector kernels (fused operations off and on) instead of
+ *      core/ode.c's, and BDF + Newton/dense, taking turns batch by batch;
  *   2. the full wrist-action sweep of eqs 3.32-3.34 (1 deg steps);
  *   3. side by side, in the same run: tests/bench/release_scipy.py, the
  *      same model in SciPy solve_ivp with terminal events (rtol 1e-9).
@@ -67,34 +69,54 @@ static double median(double *v, int n)
 #define BATCHES 15
 #define PER_BATCH 200
 
-/* Median over batches of the mean time per downswing, in seconds. */
-static int time_downswing(int adams, double *wall, double *cpu, swl_pend_result *r)
+/* The downswing variants timed side by side. */
+typedef struct variant {
+	const char *what;
+	int adams, nls_default, vectors;
+	swl_pend *pd;
+	double w[BATCHES], u[BATCHES];
+	double wall, cpu; /* medians per downswing, s */
+	swl_pend_result r;
+} variant;
+
+/* Median over batches of the mean time per downswing, in seconds. The
+ * variants take turns batch by batch, so that a change of the machine's
+ * load falls on all of them alike. */
+static int time_downswings(variant *v, int nv)
 {
-	swl_ode_opts o;
-	swl_ode_opts_default(&o);
-	o.adams = o.fixed_point = adams;
-	swl_pend *pd = swl_pend_new(0, &o);
-	if (!pd)
-		return -1;
 	swl_pend_config c;
 	swl_pend_config_default(&c);
-	double w[BATCHES], u[BATCHES];
-	if (swl_pend_run(pd, &c, r, NULL, 0, NULL) != 0) {
-		fprintf(stderr, "bench_release: %s\n", swl_pend_error(pd));
-		swl_pend_free(pd);
-		return -1;
+	for (int k = 0; k < nv; k++) {
+		swl_ode_opts o;
+		swl_ode_opts_default(&o);
+		o.adams = o.fixed_point = v[k].adams;
+		o.vectors = v[k].vectors;
+		if (v[k].nls_default)
+			o.nls_coef = 0.1; /* CVODE's default */
+		v[k].pd = swl_pend_new(0, &o);
+		if (!v[k].pd)
+			return -1;
+		if (swl_pend_run(v[k].pd, &c, &v[k].r, NULL, 0, NULL) != 0) {
+			fprintf(stderr, "bench_release: %s\n", swl_pend_error(v[k].pd));
+			return -1;
+		}
 	}
 	for (int b = 0; b < BATCHES; b++) {
-		clockpair t0 = now();
-		for (int i = 0; i < PER_BATCH; i++)
-			swl_pend_run(pd, &c, r, NULL, 0, NULL);
-		clockpair t1 = now();
-		w[b] = (t1.wall - t0.wall) / PER_BATCH;
-		u[b] = (t1.cpu - t0.cpu) / PER_BATCH;
+		for (int k = 0; k < nv; k++) {
+			clockpair t0 = now();
+			for (int i = 0; i < PER_BATCH; i++)
+				swl_pend_run(v[k].pd, &c, &v[k].r, NULL, 0, NULL);
+			clockpair t1 = now();
+			v[k].w[b] = (t1.wall - t0.wall) / PER_BATCH;
+			v[k].u[b] = (t1.cpu - t0.cpu) / PER_BATCH;
+		}
 	}
-	*wall = median(w, BATCHES);
-	*cpu = median(u, BATCHES);
-	swl_pend_free(pd);
+	for (int k = 0; k < nv; k++) {
+		v[k].wall = median(v[k].w, BATCHES);
+		v[k].cpu = median(v[k].u, BATCHES);
+		swl_pend_free(v[k].pd);
+		v[k].pd = NULL;
+	}
 	return 0;
 }
 
@@ -181,10 +203,18 @@ int main(int argc, char **argv)
 	if (!python)
 		python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
 
-	swl_pend_result ra, rb;
-	double wa, ca, wb, cb;
-	if (time_downswing(1, &wa, &ca, &ra) < 0 || time_downswing(0, &wb, &cb, &rb) < 0)
+	variant var[] = {
+		{"one downswing, Adams + fixed point (default), rtol 1e-9", 1, 0, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
+		{"the same, corrector test coefficient 0.1 (CVODE's default)", 1, 1, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
+		{"the same, SUNDIALS' serial vector kernels", 1, 0, SWL_ODE_VEC_SERIAL, NULL, {0}, {0}, 0, 0, {0}},
+		{"the same, SUNDIALS' serial kernels + fused operations", 1, 0, SWL_ODE_VEC_SERIAL_FUSED, NULL, {0}, {0}, 0, 0, {0}},
+		{"one downswing, BDF + Newton/dense, rtol 1e-9", 0, 0, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
+	};
+	int nvar = (int)(sizeof var / sizeof var[0]);
+	if (time_downswings(var, nvar) < 0)
 		return 1;
+	swl_pend_result ra = var[0].r, rb = var[nvar - 1].r;
+	double wa = var[0].wall, ca = var[0].cpu;
 	swl_pend_sweep sw, sw1;
 	double ws, cs, ws1, cs1;
 	if (time_sweep(1, &ws1, &cs1, &sw1) < 0 || time_sweep(0, &ws, &cs, &sw) < 0)
@@ -252,10 +282,9 @@ int main(int argc, char **argv)
 	printf("Machine: %s, %ld cores online, %s %s %s, load average %.2f at the end.\n\n", cpu,
 	       sysconf(_SC_NPROCESSORS_ONLN), un.sysname, un.release, un.machine, load[0]);
 	printf("| what | median wall | median CPU | work | target |\n|---|---|---|---|---|\n");
-	printf("| one downswing, Adams + fixed point (default), rtol 1e-9 | %.1f us | %.1f us | %ld steps, %ld f evals | <= 40 us |\n",
-	       wa * 1e6, ca * 1e6, ra.steps, ra.rhs);
-	printf("| one downswing, BDF + Newton/dense, rtol 1e-9 | %.1f us | %.1f us | %ld steps, %ld f evals | |\n",
-	       wb * 1e6, cb * 1e6, rb.steps, rb.rhs);
+	for (int k = 0; k < nvar; k++)
+		printf("| %s | %.1f us | %.1f us | %ld steps, %ld f evals | %s |\n", var[k].what, var[k].wall * 1e6,
+		       var[k].cpu * 1e6, var[k].r.steps, var[k].r.rhs, k == 0 ? "<= 40 us" : "");
 	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams), 1 thread | %.3f s | %.3f s | %ld downswings | <= 1 s |\n", ws1,
 	       cs1, sweep_runs);
 	printf("| eqs 3.32-3.34 sweep, 1 deg steps (Adams), %ld threads | %.3f s | %.3f s (all threads) | %s | <= 1 s |\n",
@@ -271,11 +300,18 @@ int main(int argc, char **argv)
 		}
 		printf("\nResults agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
 		       ra.release_t, sp_rel, ra.impact.t, sp_imp, ra.impact.head_speed, sp_head);
-		printf("Against a reference run at rtol 1e-13: swinglab Adams %.1e s / %.1e s / %.1e m/s, BDF %.1e s / %.1e s / %.1e m/s, "
+		printf("Against a reference run at rtol 1e-13: swinglab Adams %.1e s / %.1e s / %.1e m/s (coefficient 0.1: "
+		       "%.1e / %.1e / %.1e), BDF %.1e s / %.1e s / %.1e m/s, "
 		       "SciPy %.1e s / %.1e s / %.1e m/s (release, impact, head speed).\n",
 		       ra.release_t - rref.release_t, ra.impact.t - rref.impact.t, ra.impact.head_speed - rref.impact.head_speed,
+		       var[1].r.release_t - rref.release_t, var[1].r.impact.t - rref.impact.t,
+		       var[1].r.impact.head_speed - rref.impact.head_speed,
 		       rb.release_t - rref.release_t, rb.impact.t - rref.impact.t, rb.impact.head_speed - rref.impact.head_speed,
 		       sp_rel - rref.release_t, sp_imp - rref.impact.t, sp_head - rref.impact.head_speed);
+		double dv = fabs(var[2].r.impact.head_speed - ra.impact.head_speed) / ra.impact.head_speed;
+		printf("SUNDIALS' serial kernels give the same run as ours: %s (%ld vs %ld steps, head speed %.1e apart, relative; "
+		       "SUNDIALS computes a x - a y as a (x - y), ours as written).\n",
+		       var[2].r.steps == ra.steps && dv < 1e-12 ? "yes" : "**no**", var[2].r.steps, ra.steps, dv);
 	} else {
 		printf("| SciPy solve_ivp (%s) | not run: %s | | | |\n\n", python, out[0] ? out : "no output");
 	}
