@@ -221,6 +221,68 @@ double swl_pend_shoulder_torque(const swl_pend_config *c, double t)
 	}
 }
 
+/* ---- sine and cosine ------------------------------------------------------ */
+
+/*
+ * sin x and cos x together, for the right-hand side (two or three pairs per
+ * evaluation, called 100-300 times per downswing: libm's sincos was 15 % of
+ * a downswing's time). fdlibm's method: x = n pi/2 + r with pi/2 in three
+ * parts (Cody-Waite; the products n * part are exact for |n| < 2^20), then
+ * fdlibm's polynomials of __kernel_sin and __kernel_cos on |r| <= pi/4
+ * (error below 2^-58 there) and the quadrant n mod 4. Within about one
+ * unit in the last place of libm (tests/test_pendulum.c); |x| >= 1e5 and
+ * non-finite x go to libm.
+ */
+static inline void fast_sincos(double x, double *sp, double *cp)
+{
+	if (!(fabs(x) < 1e5)) {
+		sincos(x, sp, cp);
+		return;
+	}
+	double fn = x * 6.36619772367581382433e-01; /* 2/pi */
+	fn = (fn + 0x1.8p52) - 0x1.8p52;            /* round to the nearest integer */
+	int n = (int)fn;
+	double r = x - fn * 1.57079632673412561417e+00; /* pi/2: first 33 bits */
+	r -= fn * 6.07710050630396597660e-11;           /* next 33 bits */
+	r -= fn * 2.02226624879595063154e-21;           /* the rest */
+	double z = r * r;
+	double sv = r + r * z * (-1.66666666666666324348e-01 +
+				 z * (8.33333333332248946124e-03 +
+				      z * (-1.98412698298579493134e-04 +
+					   z * (2.75573137070700676789e-06 +
+						z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+	double cr = z * (4.16666666666666019037e-02 +
+			 z * (-1.38888888888741095749e-03 +
+			      z * (2.48015872894767294178e-05 +
+				   z * (-2.75573143513906633035e-07 +
+					z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+	double hz = 0.5 * z, w = 1.0 - hz;
+	double cv = w + (((1.0 - w) - hz) + z * cr);
+	switch (n & 3) {
+	case 0:
+		*sp = sv;
+		*cp = cv;
+		break;
+	case 1:
+		*sp = cv;
+		*cp = -sv;
+		break;
+	case 2:
+		*sp = -sv;
+		*cp = -cv;
+		break;
+	default:
+		*sp = -cv;
+		*cp = sv;
+		break;
+	}
+}
+
+void swl_pend_sincos(double x, double *s, double *c)
+{
+	fast_sincos(x, s, c);
+}
+
 /* ---- dynamics ----------------------------------------------------------- */
 
 typedef struct dyn_out {
@@ -251,11 +313,11 @@ static void dynamics(swl_pend *pd, double t, const double *y, dyn_out *d)
 {
 	double th1 = y[0], th2 = y[1], w1 = y[2], w2 = y[3];
 	double s1, c1, s2, c2, m11, m12, m22 = pd->k_m22;
-	sincos(th1, &s1, &c1);
+	fast_sincos(th1, &s1, &c1);
 	if (pd->phase == 1) {
 		if (th2 != pd->trig_th2) {
 			pd->trig_th2 = th2;
-			sincos(th2, &pd->trig_s2, &pd->trig_c2);
+			fast_sincos(th2, &pd->trig_s2, &pd->trig_c2);
 			double a = pd->k_h * pd->trig_c2;
 			pd->trig_m11 = pd->k_m11 + 2 * a;
 			pd->trig_m12 = pd->k_m22 + a;
@@ -266,7 +328,7 @@ static void dynamics(swl_pend *pd, double t, const double *y, dyn_out *d)
 		m11 = pd->trig_m11;
 		m12 = pd->trig_m12;
 	} else {
-		sincos(th2, &s2, &c2);
+		fast_sincos(th2, &s2, &c2);
 		double a = pd->k_h * c2;
 		m11 = pd->k_m11 + 2 * a;
 		m12 = pd->k_m22 + a;
@@ -298,9 +360,10 @@ static double joint_power(const swl_pend *pd, const double *y, const dyn_out *d)
 {
 	const swl_pend_params *p = &pd->c->p;
 	double th1 = y[0], th2 = y[1], w1 = y[2], om = y[2] + y[3];
-	double al = d->a1 + d->a2;
-	return p->m2 * p->l1 * w1 *
-	       (p->l1 * d->a1 + p->r2 * (al * cos(th2) - om * om * sin(th2)) + pd->gphi * cos(th1));
+	double al = d->a1 + d->a2, s1, c1, s2, c2;
+	fast_sincos(th1, &s1, &c1);
+	fast_sincos(th2, &s2, &c2);
+	return p->m2 * p->l1 * w1 * (p->l1 * d->a1 + p->r2 * (al * c2 - om * om * s2) + pd->gphi * c1);
 }
 
 static double head_vx(const swl_pend_params *p, const double *y)
@@ -311,9 +374,10 @@ static double head_vx(const swl_pend_params *p, const double *y)
 /* d v_x / dt (eq 3.29). */
 static double head_ax(const swl_pend_params *p, const double *y, const dyn_out *d)
 {
-	double th1 = y[0], th12 = y[0] + y[1], w1 = y[2], om = y[2] + y[3];
-	return -p->l1 * (sin(th1) * d->a1 + cos(th1) * w1 * w1) -
-	       p->l2 * (sin(th12) * (d->a1 + d->a2) + cos(th12) * om * om);
+	double th1 = y[0], th12 = y[0] + y[1], w1 = y[2], om = y[2] + y[3], s1, c1, s12, c12;
+	fast_sincos(th1, &s1, &c1);
+	fast_sincos(th12, &s12, &c12);
+	return -p->l1 * (s1 * d->a1 + c1 * w1 * w1) - p->l2 * (s12 * (d->a1 + d->a2) + c12 * om * om);
 }
 
 static int rhs(double t, const double *y, double *ydot, void *user)

@@ -208,6 +208,10 @@ const char *swl_pend_error(const swl_pend *pd);
  * error of a run made on another context. */
 void swl_pend_set_error(swl_pend *pd, const char *msg);
 
+/* sin x and cos x as the right-hand side computes them (within about one
+ * unit in the last place of libm's; pendulum.c says how). */
+void swl_pend_sincos(double x, double *s, double *c);
+
 /* ---- closed form (eqs 3.5-3.19) --------------------------------------- */
 
 typedef struct swl_pend_closed {

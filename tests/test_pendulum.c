@@ -239,7 +239,50 @@ static int track_vx(const swl_pend_sample *s, void *user)
  * solver works on the same vectors). SUNDIALS computes a x - a y as
  * a (x - y) (in CVODE's initial step estimate), ours as written: the
  * numbers may differ in the last bits (more after BDF's Newton
- * iterations), the steps and right-hand sides may not. */
+ * iterations, where one step decision may come out differently), Adams'
+ * steps and right-hand sides may not. */
+/* The right-hand side's sine and cosine against libm: within one unit in
+ * the last place (of libm's value) on a 1e-4 rad grid over +-20 rad (the
+ * model's angles stay within +-7), at multiples of pi/2 and across the
+ * hand-over to libm at 1e5; NaN stays NaN. */
+static double ulps(double got, double want)
+{
+	double u = nextafter(fabs(want), INFINITY) - fabs(want);
+	return fabs(got - want) / u;
+}
+
+START_TEST(sincos_within_one_ulp_of_libm)
+{
+	double worst = 0;
+	for (int i = -200000; i <= 200000; i++) {
+		double x = i * 1e-4 + 3.1e-6, s, c;
+		swl_pend_sincos(x, &s, &c);
+		worst = fmax(worst, fmax(ulps(s, sin(x)), ulps(c, cos(x))));
+	}
+	ck_assert_msg(worst <= 1.0, "worst error %.2f ulp", worst);
+	for (int k = -12; k <= 12; k++) {
+		const double xs[3] = {k * (M_PI / 2), nextafter(k * (M_PI / 2), INFINITY), k * (M_PI / 2) + 1e-9};
+		for (int j = 0; j < 3; j++) {
+			double s, c;
+			swl_pend_sincos(xs[j], &s, &c);
+			ck_assert_double_eq_tol(s, sin(xs[j]), 2.3e-16);
+			ck_assert_double_eq_tol(c, cos(xs[j]), 2.3e-16);
+		}
+	}
+	const double big[3] = {99999.9, 1e5, -3e7};
+	for (int j = 0; j < 3; j++) {
+		double s, c;
+		swl_pend_sincos(big[j], &s, &c);
+		ck_assert_msg(ulps(s, sin(big[j])) <= 1 && ulps(c, cos(big[j])) <= 1, "x = %g", big[j]);
+	}
+	double s, c;
+	swl_pend_sincos(NAN, &s, &c);
+	ck_assert(isnan(s) && isnan(c));
+	swl_pend_sincos(INFINITY, &s, &c);
+	ck_assert(isnan(s) && isnan(c));
+}
+END_TEST
+
 START_TEST(vector_kernels_match_sundials)
 {
 	swl_pend_config c;
@@ -259,14 +302,19 @@ START_TEST(vector_kernels_match_sundials)
 					ck_assert_ptr_nonnull(sun);
 					swl_pend_result rs;
 					run_ok(sun, &c, &rs);
-					ck_assert_int_eq(rs.steps, ro.steps);
-					ck_assert_int_eq(rs.rhs, ro.rhs);
-					/* measured: at most 1.1e-12 s, 5.5e-11 rad, 1.1e-9 m/s, 2.3e-8 J
-					 * apart (BDF, energies), 2.2e-13 m/s with Adams */
+					if (adams) {
+						ck_assert_int_eq(rs.steps, ro.steps);
+						ck_assert_int_eq(rs.rhs, ro.rhs);
+					} else { /* Newton: a last-bit change may move one step decision */
+						ck_assert_int_le(labs(rs.steps - ro.steps), 2);
+						ck_assert_int_le(labs(rs.rhs - ro.rhs), 4);
+					}
+					/* measured: at most 2.1e-11 s, 2.3e-10 rad, 2.4e-8 m/s, 3.4e-7 J
+					 * apart (BDF, energies, one step more), 9.2e-13 m/s with Adams */
 					ck_assert_double_eq_tol(rs.release_t, ro.release_t, 1e-10);
 					ck_assert_double_eq_tol(rs.impact.t, ro.impact.t, 1e-10);
 					ck_assert_double_eq_tol(rs.impact.th1, ro.impact.th1, 1e-9);
-					ck_assert_double_eq_tol(rs.impact.head_speed, ro.impact.head_speed, 1e-8);
+					ck_assert_double_eq_tol(rs.impact.head_speed, ro.impact.head_speed, adams ? 1e-10 : 1e-7);
 					if (energy)
 						ck_assert_double_eq_tol(rs.impact.w_wrist_joint_club,
 									ro.impact.w_wrist_joint_club, 1e-6);
@@ -659,6 +707,7 @@ static Suite *pendulum_suite(void)
 	tcase_add_test(tc, gravity_free_release_matches_closed_form);
 	tcase_add_test(tc, gravity_closed_form_is_a_few_percent_off);
 	tcase_add_test(tc, bdf_and_adams_agree);
+	tcase_add_test(tc, sincos_within_one_ulp_of_libm);
 	tcase_add_test(tc, vector_kernels_match_sundials);
 	tcase_add_test(tc, corrector_coefficient_keeps_the_accuracy);
 	tcase_add_test(tc, event_residuals_and_every_action);
