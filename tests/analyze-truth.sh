@@ -19,6 +19,10 @@ for f in $files; do
 	"$PYTHON3" "$top_srcdir/tests/analyze_truth.py" "$SWINGLAB" "$f" >> "$out"
 done
 n=$(grep -c '^\(ok\|not ok\)' "$out")
+# The long session is two blocks of the streamed reader: the analysis
+# keeps a sliding window (swl_analysis_flush between blocks) and must give
+# the whole-file path's JSON (the file through a pipe) byte for byte.
+[ -f "$long" ] && n=$((n + 1))
 plan "$n"
 i=0
 while IFS= read -r line; do
@@ -27,3 +31,13 @@ while IFS= read -r line; do
 	"not ok - "*) fail "${line#not ok - }" ;;
 	esac
 done < "$out"
+if [ -f "$long" ]; then
+	"$SWINGLAB" analyze --json "$long" | sed 1,2d > "$scratch/streamed.json"
+	cat "$long" | "$SWINGLAB" analyze --json /dev/stdin | sed 1,2d > "$scratch/piped.json"
+	swings=$(grep -c '"takeaway"' "$scratch/streamed.json")
+	if [ "$swings" -gt 10 ] && cmp -s "$scratch/streamed.json" "$scratch/piped.json"; then
+		ok "long session: streamed with a sliding window = whole file ($swings swings)"
+	else
+		fail "long session: streamed ($swings swings) differs from the whole file"
+	fi
+fi

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "core/analysis.h"
+#include "core/rng.h"
 #include "core/synth.h"
 #include "tests/testutil.h"
 
@@ -725,6 +726,103 @@ static size_t windowed_equals_run(const struct synth_run *r, size_t chunk, swl_a
 	return held;
 }
 
+START_TEST(horizon_bounds_every_later_swing)
+{
+	/* swl_phase_horizon after a sample is never later than the address
+	 * of a swing reported after it (and the takeaway lies at most half a
+	 * sample before that address): what the window keeps suffices. */
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.session_min = 2.0;
+	p.seed = 15;
+	struct synth_run r;
+	synth_run(&p, &r);
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &a), 0);
+	const swl_node_track *d = &a->nodes[a->driver];
+	swl_phase *ph = swl_phase_new(r.session.rate_hz, NULL);
+	ck_assert_ptr_nonnull(ph);
+	ck_assert(swl_phase_horizon(ph) == -INFINITY);
+	double hmax = -INFINITY, dt = 1.0 / r.session.rate_hz;
+	int swings = 0, rose = 0;
+	swl_phase_event ev[8];
+	for (size_t i = 0; i <= d->n; i++) {
+		int ne;
+		if (i < d->n) {
+			swl_sample s = {.t = d->t[i], .flags = d->flags[i], .node = d->info.id};
+			memcpy(s.acc, &d->acc[i], sizeof s.acc);
+			memcpy(s.gyro, &d->gyro[i], sizeof s.gyro);
+			ne = swl_phase_add(ph, &s, d->q[i], ev, 8);
+		} else {
+			ne = swl_phase_finish(ph, ev, 8);
+		}
+		for (int e = 0; e < ne; e++) {
+			if (ev[e].type != SWL_EVENT_SWING)
+				continue;
+			swings++;
+			ck_assert_msg(ev[e].swing.address >= hmax, "swing %d: address %.3f before the horizon %.3f",
+				      swings, ev[e].swing.address, hmax);
+			ck_assert_double_ge(ev[e].swing.takeaway, ev[e].swing.address - 0.5 * dt - 1e-9);
+		}
+		double h = swl_phase_horizon(ph);
+		if (h > hmax) {
+			hmax = h;
+			rose++;
+		}
+		if (i < d->n)
+			ck_assert_double_le(h, d->t[i]);
+	}
+	ck_assert_int_eq(swings, a->n_swings);
+	ck_assert_int_ge(swings, 3);
+	ck_assert_int_gt(rose, 100); /* it follows the session, not stuck at the start */
+	swl_phase_free(ph);
+	swl_analysis_free(a);
+	free(r.s);
+}
+END_TEST
+
+START_TEST(settle_limit_past_two_seconds_changes_nothing)
+{
+	/* The flush completes a swing before the next one is known when no
+	 * address can come within SETTLE_LIMIT_S (2 s) of its finish: then
+	 * the settling limit finish + 2 s and any later one must accept the
+	 * same settling (within 1.5 s of the finish) or none. Random
+	 * follow-throughs at 16 to 1000 Hz, with finish_time 0.3 s. */
+	swl_rng rng;
+	swl_rng_seed(&rng, 99);
+	const double rates[] = {16, 50, 100, 1000};
+	int accepted = 0;
+	for (int trial = 0; trial < 400; trial++) {
+		double rate = rates[trial % 4], dt = 1.0 / rate;
+		size_t n = (size_t)(6.0 * rate);
+		double *t = malloc(n * sizeof *t);
+		swl_vec3 *g = malloc(n * sizeof *g);
+		ck_assert(t && g);
+		/* Impact at 0, finish of the driver at 0.8 s; this node moves
+		 * in bursts until a random time, with noise at rest. */
+		double stop = 0.5 + 3.0 * swl_rng_uniform(&rng);
+		double burst = 0.1 + 0.6 * swl_rng_uniform(&rng);
+		for (size_t i = 0; i < n; i++) {
+			t[i] = -0.5 + (double)i * dt;
+			double u = t[i] < stop ? fabs(sin(M_PI * t[i] / burst)) * (0.4 + 3.0 * swl_rng_uniform(&rng)) : 0.0;
+			g[i] = swl_vec3_make(u + 0.05 * swl_rng_normal(&rng), 0.05 * swl_rng_normal(&rng), 0.02);
+		}
+		double fin = 0.8, zero = 0.0;
+		swl_vec3 bias = {0, 0, 0.02};
+		double e2 = swl_phase_settle_time(t, g, n, zero, fin + 2.0, bias, NULL);
+		double e_far = swl_phase_settle_time(t, g, n, zero, fin + 2.0 + 3.0 * swl_rng_uniform(&rng), bias, NULL);
+		int acc2 = isfinite(e2) && e2 < fin + 1.5, acc_far = isfinite(e_far) && e_far < fin + 1.5;
+		ck_assert_msg(acc2 == acc_far && (!acc2 || e2 == e_far),
+			      "trial %d at %g Hz: %.4f vs %.4f", trial, rate, e2, e_far);
+		accepted += acc2;
+		free(t);
+		free(g);
+	}
+	ck_assert_int_gt(accepted, 50);
+	ck_assert_int_lt(accepted, 350);
+}
+END_TEST
+
 START_TEST(window_long_session_same_as_whole)
 {
 	/* Two minutes of swings, waggles and walking, every node: the tracks
@@ -852,6 +950,8 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, synth_hinge_on_truth_orientations);
 	tcase_add_test(ts, synth_left_handed_mirrors_right);
 	tcase_add_test(ts, detector_decision_latency);
+	tcase_add_test(ts, horizon_bounds_every_later_swing);
+	tcase_add_test(ts, settle_limit_past_two_seconds_changes_nothing);
 	tcase_add_test(ts, window_long_session_same_as_whole);
 	tcase_add_test(ts, window_swings_same_as_whole);
 	tcase_add_test(ts, window_keeps_gait_tracks_whole);
