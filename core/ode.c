@@ -45,11 +45,14 @@ void swl_ode_opts_default(swl_ode_opts *o)
  * dense linear solver and N_VGetArrayPointer work as usual), but the
  * arithmetic operations CVODE calls on them are replaced by the loops
  * below: for the 4 to 10 states of our models the cost of a step is mostly
- * the per-call overhead of these operations, and the distributed SUNDIALS
- * library runs them slowly (it is built without optimisation). The clones
+ * the per-call overhead of these operations, and Debian's SUNDIALS library
+ * runs them slowly (it is built without optimisation); against the
+ * optimised build of ./bootstrap they still save 10-12 % of a downswing
+ * (bench_release measures both, and SUNDIALS' fused operations). The clones
  * CVODE makes of the template vector copy its operation table, so every
  * vector of the solver uses these kernels. Same arithmetic as the serial
- * kernels (a x + b y, sqrt(sum (x w)^2 / n), ...).
+ * kernels (a x + b y, sqrt(sum (x w)^2 / n), ...), except that SUNDIALS
+ * computes a x - a y as a (x - y).
  */
 #define VD(v) NV_DATA_S(v)
 #define VN(v) ((int)NV_LENGTH_S(v))
