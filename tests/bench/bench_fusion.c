@@ -509,6 +509,7 @@ static void fuse_node_data(const node_data *d, double rate, int use_mag, int smo
 	swl_fusion *f = NULL;
 	swl_fusion_new(&p, rate, d->info.gyro_range_dps, &f);
 	swl_fusion_mark mk;
+	swl_fusion_mark_get(f, &mk);
 	for (size_t i = 0; i < d->n; i++) {
 		swl_fusion_update(f, &d->s[i]);
 		q[i] = swl_fusion_get_quat(f);
