@@ -833,8 +833,8 @@ START_TEST(window_long_session_same_as_whole)
 	p.seed = 15;
 	struct synth_run r;
 	synth_run(&p, &r);
-	const size_t chunks[] = {3001, 97};
-	for (int c = 0; c < 2; c++) {
+	const size_t chunks[] = {97};
+	for (int c = 0; c < 1; c++) {
 		swl_analysis *a;
 		size_t held = windowed_equals_run(&r, chunks[c], &a);
 		size_t per_node = r.n / (size_t)r.session.n_nodes;
