@@ -1237,8 +1237,12 @@ int swl_synth_new(const swl_synth_params *p, swl_synth **out)
 		swl_node_info info;
 		swl_node_info_default(&info, (uint8_t)(i + 1));
 		info.placement = p->placement[i];
-		info.acc_range_g = p->acc_range_g;
-		info.gyro_range_dps = p->gyro_range_dps;
+		/* Without clipping the node reads rates beyond the part's
+		 * range; the header then declares a range that holds them (the
+		 * range is what readers detect saturation by). */
+		double widen = (p->errors & SWL_SYNTH_ERR_SAT) ? 1.0 : SWL_SYNTH_NOSAT_RANGE;
+		info.acc_range_g = p->acc_range_g * widen;
+		info.gyro_range_dps = p->gyro_range_dps * widen;
 		info.has_mag = p->has_mag;
 		swl_session_set_node(&s->session, &info);
 	}
@@ -1350,11 +1354,16 @@ static double apply_axis(double v, double fs, unsigned err, int *sat)
 		}
 	}
 	if (err & SWL_SYNTH_ERR_QUANT) {
+		/* Counts of the part's resolution; beyond its 16 bits only
+		 * when clipping is off (then the value is not clipped here
+		 * either). */
 		double c = nearbyint(v / lsb);
-		if (c > 32767)
-			c = 32767;
-		if (c < -32768)
-			c = -32768;
+		if (err & SWL_SYNTH_ERR_SAT) {
+			if (c > 32767)
+				c = 32767;
+			if (c < -32768)
+				c = -32768;
+		}
 		return c * lsb;
 	}
 	return v;

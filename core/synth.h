@@ -63,6 +63,10 @@ enum swl_synth_preset {
 #define SWL_SYNTH_ERR_NOISE    (1u << 2) /* white noise */
 #define SWL_SYNTH_ERR_SCALE    (1u << 3) /* scale factor and misalignment */
 #define SWL_SYNTH_ERR_SAT      (1u << 4) /* clip at full scale, flag */
+/* Without SWL_SYNTH_ERR_SAT the values are not clipped, and the session
+ * declares ranges this many times the part's, so that no reader flags them
+ * as saturated; the resolution stays the part's. */
+#define SWL_SYNTH_NOSAT_RANGE 8.0
 #define SWL_SYNTH_ERR_QUANT    (1u << 5) /* 16-bit counts of the range */
 #define SWL_SYNTH_ERR_SHOCK    (1u << 6) /* impact shock on arm/club nodes */
 #define SWL_SYNTH_ERR_JITTER   (1u << 7) /* sampling-instant jitter */

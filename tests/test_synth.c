@@ -335,6 +335,37 @@ START_TEST(saturation_where_rate_exceeds_range)
 }
 END_TEST
 
+/* Without clipping (SWL_SYNTH_ERR_SAT off) the hand's rate near impact
+ * goes beyond the part's range, unflagged and still in counts of the
+ * part's resolution, and the session declares ranges that hold it. */
+START_TEST(no_saturation_keeps_rates_beyond_range)
+{
+	swl_synth_params p;
+	params(&p, SWL_SYNTH_MID, 100, SWL_SYNTH_ANTIALIAS | SWL_SYNTH_ERR_QUANT);
+	swl_synth *s = make(&p);
+	swl_synth_params q;
+	params(&q, SWL_SYNTH_MID, 100, SWL_SYNTH_ANTIALIAS);
+	swl_synth *ref = make(&q);
+	double lsb = p.gyro_range_dps * DEG / 32768, fs = 32767 * lsb;
+	const swl_session *ss = swl_synth_session(s);
+	ck_assert_double_eq_tol(ss->nodes[4].gyro_range_dps, SWL_SYNTH_NOSAT_RANGE * p.gyro_range_dps, 1e-9);
+	ck_assert_double_eq_tol(ss->nodes[4].acc_range_g, SWL_SYNTH_NOSAT_RANGE * p.acc_range_g, 1e-9);
+	swl_sample a, b;
+	int beyond = 0;
+	while (swl_synth_next(s, &a, NULL) == 1 && swl_synth_next(ref, &b, NULL) == 1) {
+		ck_assert_uint_eq(a.flags & SWL_FLAG_SAT_ANY, 0);
+		for (int ax = 0; ax < 3; ax++) {
+			ck_assert_double_le(fabs(a.gyro[ax] - b.gyro[ax]), 0.5 * lsb + 1e-12);
+			ck_assert_double_eq_tol(a.gyro[ax] / lsb, nearbyint(a.gyro[ax] / lsb), 1e-6);
+			beyond += fabs(a.gyro[ax]) > fs;
+		}
+	}
+	ck_assert_int_gt(beyond, 0);
+	swl_synth_free(s);
+	swl_synth_free(ref);
+}
+END_TEST
+
 static int same_stream(uint64_t seed_a, uint64_t seed_b)
 {
 	swl_synth_params p, q;
@@ -532,6 +563,7 @@ static Suite *synth_suite(void)
 	tcase_add_test(tc, events_follow_spec);
 	tcase_add_test(tc, peaks_in_published_ranges);
 	tcase_add_test(tc, saturation_where_rate_exceeds_range);
+	tcase_add_test(tc, no_saturation_keeps_rates_beyond_range);
 	tcase_add_test(tc, deterministic_for_a_seed);
 	tcase_add_test(tc, noise_level_matches_density);
 	tcase_add_test(tc, left_handed_is_mirror);

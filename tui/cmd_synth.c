@@ -85,7 +85,7 @@ static const struct opt opts[] = {
 	{"--no-drift", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_DRIFT, "no bias random walk"},
 	{"--no-noise", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_NOISE, "no white noise"},
 	{"--no-scale", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_SCALE, "no scale or misalignment error"},
-	{"--no-saturation", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_SAT, "no clipping at full scale"},
+	{"--no-saturation", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_SAT, "no clipping at full scale (the header declares 8x the ranges)"},
 	{"--no-quantization", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_QUANT, "no 16-bit quantisation"},
 	{"--no-shock", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_SHOCK, "no impact shock"},
 	{"--no-jitter", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_JITTER, "no clock jitter"},
