@@ -54,6 +54,10 @@ struct live_joint {
 	int kind;              /* enum swl_joint_kind */
 	int prox, dist;        /* node indices */
 	swl_joint j;
+	/* What each node's filter knew of its magnetometer offset at the
+	 * calibration: the offset learnt since then corrects the address
+	 * headings (swl_joint_shift_address). */
+	swl_fusion_mark mark_prox, mark_dist;
 };
 
 struct live_node {
@@ -521,8 +525,11 @@ static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev,
 				/* Zero at address: calibrate the strap-on there. */
 				struct live_joint *lj = &s->joint[k];
 				const struct live_node *p = &s->node[lj->prox], *d = &s->node[lj->dist];
-				if (p->n && d->n)
+				if (p->n && d->n && p->fu && d->fu) {
 					swl_joint_calibrate(&lj->j, p->q[p->n - 1], d->q[d->n - 1], LIVE_FACING_RAD);
+					swl_fusion_mark_get(p->fu, &lj->mark_prox);
+					swl_fusion_mark_get(d->fu, &lj->mark_dist);
+				}
 			}
 		if (e->type == SWL_EVENT_SWING) {
 			s->n_swings++;
@@ -861,10 +868,13 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	/* Joint angles from pairs of nodes, zero at address. */
 	int jx = 1;
 	for (int k = 0; k < s->n_joints; k++) {
-		const struct live_joint *lj = &s->joint[k];
+		struct live_joint *lj = &s->joint[k];
 		const struct live_node *p = &s->node[lj->prox], *d = &s->node[lj->dist];
 		if (!p->n || !d->n)
 			continue;
+		if (lj->j.calibrated && p->fu && d->fu)
+			swl_joint_shift_address(&lj->j, swl_fusion_mark_heading(p->fu, &lj->mark_prox),
+						swl_fusion_mark_heading(d->fu, &lj->mark_dist));
 		double ang[3];
 		swl_joint_angles(&lj->j, p->q[p->n - 1], d->q[d->n - 1], ang);
 		/* The three ISB angles by their names (4 letters: room). */
