@@ -205,9 +205,9 @@ int main(int argc, char **argv)
 
 	variant var[] = {
 		{"one downswing, Adams + fixed point (default), rtol 1e-9", 1, 0, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
-		{"the same, corrector test coefficient 0.1 (CVODE's default)", 1, 1, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
-		{"the same, SUNDIALS' serial vector kernels", 1, 0, SWL_ODE_VEC_SERIAL, NULL, {0}, {0}, 0, 0, {0}},
-		{"the same, SUNDIALS' serial kernels + fused operations", 1, 0, SWL_ODE_VEC_SERIAL_FUSED, NULL, {0}, {0}, 0, 0, {0}},
+		{"one downswing, Adams, corrector test coefficient 0.1 (CVODE's default)", 1, 1, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
+		{"one downswing, Adams, SUNDIALS' serial vector kernels", 1, 0, SWL_ODE_VEC_SERIAL, NULL, {0}, {0}, 0, 0, {0}},
+		{"one downswing, Adams, SUNDIALS' serial kernels + fused operations", 1, 0, SWL_ODE_VEC_SERIAL_FUSED, NULL, {0}, {0}, 0, 0, {0}},
 		{"one downswing, BDF + Newton/dense, rtol 1e-9", 0, 0, SWL_ODE_VEC_OWN, NULL, {0}, {0}, 0, 0, {0}},
 	};
 	int nvar = (int)(sizeof var / sizeof var[0]);
