@@ -27,6 +27,14 @@ struct swl_analysis_feed {
 	int cap_swings;         /* of a->swings */
 	int whole[SWL_MAX_NODES]; /* 1: the gait needs the whole track */
 	int limit_free;         /* 1: a settling limit past finish + 2 s changes nothing */
+	double fold_s;          /* a stillness older than this is folded (s) */
+	struct rest_fold {      /* per node: the rest-bias sum of the samples
+				   dropped during a long stillness */
+		int on;
+		double from, upto;  /* samples with from <= t < upto are in sum */
+		swl_vec3 sum;
+		long c;
+	} fold[SWL_MAX_NODES];
 };
 
 /* Swings in order of detection. */
@@ -305,14 +313,24 @@ static int split_nodes(swl_analysis *a, const swl_sample *samples, size_t n)
 	return 0;
 }
 
-/* The mean rate of a node while still at address: its gyroscope bias. */
-static swl_vec3 node_rest_bias(const swl_node_track *nt, double t0, double t1)
+/* The mean rate of node k while still at address: its gyroscope bias.
+ * A windowed track may have dropped the start of a long address: its
+ * fold then holds their sum, added in the same order. */
+static swl_vec3 node_rest_bias(const swl_analysis *a, int k, double t0, double t1)
 {
+	const swl_node_track *nt = &a->nodes[k];
 	swl_vec3 sum = {0, 0, 0};
 	long c = 0;
 	if (isnan(t0))
 		t0 = t1 - 0.5;
-	for (size_t i = swl_series_index_at(nt->t, nt->n, t0); i < nt->n; i++) {
+	size_t i = swl_series_index_at(nt->t, nt->n, t0);
+	const struct rest_fold *f = a->feed ? &a->feed->fold[k] : NULL;
+	if (f && f->on && f->from == t0 && f->upto <= t1 - 0.05) {
+		sum = f->sum;
+		c = f->c;
+		i = swl_series_index_at(nt->t, nt->n, f->upto);
+	}
+	for (; i < nt->n; i++) {
 		if (nt->t[i] > t1 - 0.05)
 			break;
 		sum = swl_vec3_add(sum, nt->gyro[i]);
@@ -366,7 +384,7 @@ static double swing_finish(const swl_analysis *a, const swl_swing *sw, double li
 	double fin = sw->finish;
 	for (int k = 0; k < a->n_nodes; k++) {
 		const swl_node_track *nt = &a->nodes[k];
-		swl_vec3 bias = node_rest_bias(nt, sw->address, sw->takeaway);
+		swl_vec3 bias = node_rest_bias(a, k, sw->address, sw->takeaway);
 		/* From one sample before the impact on (settle_time scans for
 		 * t_from and looks one sample back): the same result without a
 		 * scan from the start of the hour. */
@@ -572,6 +590,8 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 		else
 			swl_phase_params_default(&pp);
 		a->feed->limit_free = pp.finish_time + 3.0 / s->rate_hz < SETTLE_LIMIT_S - SETTLE_ACCEPT_S;
+		/* The detector looks back at most max_backswing_s + 1 s. */
+		a->feed->fold_s = pp.max_backswing_s + 5.0;
 		if (rc == 0 && a->driver >= 0 && !(a->feed->ph = swl_phase_new(s->rate_hz, a->feed->opts.phase)))
 			rc = SWL_ERR_MEM;
 	}
@@ -757,6 +777,31 @@ static void track_drop_before(swl_node_track *nt, double t0)
 	nt->n = keep;
 }
 
+/* Add the samples of track k with t in [from, upto) to its fold (a new
+ * one when from changed): the start of the rest-bias sum of a swing whose
+ * address is from. Called only while the detector has no candidate, with
+ * upto fold_s before the newest samples: a swing from this address has its
+ * takeaway after upto + 4 s less 8 samples (the detector looks back at most
+ * max_backswing_s + 1 s and 8 samples), and its metrics look back at most
+ * 1 s from the takeaway. */
+static void fold_rest(swl_analysis *a, int k, double from, double upto)
+{
+	struct rest_fold *f = &a->feed->fold[k];
+	const swl_node_track *nt = &a->nodes[k];
+	if (!f->on || f->from != from) {
+		f->on = 1;
+		f->from = f->upto = from;
+		f->sum = (swl_vec3){0, 0, 0};
+		f->c = 0;
+	}
+	for (size_t i = swl_series_index_at(nt->t, nt->n, f->upto); i < nt->n && nt->t[i] < upto; i++) {
+		f->sum = swl_vec3_add(f->sum, nt->gyro[i]);
+		f->c++;
+	}
+	if (upto > f->upto)
+		f->upto = upto;
+}
+
 int swl_analysis_flush(swl_analysis *a)
 {
 	struct swl_analysis_feed *fd = a->feed;
@@ -777,6 +822,16 @@ int swl_analysis_flush(swl_analysis *a)
 	double keep = horizon;
 	if (fd->pend->n > 0)
 		keep = fmin(keep, fmin(fd->pend->v[0].address, fd->pend->v[0].takeaway));
+	else if (fd->ph && isfinite(horizon) && avail - fd->fold_s > horizon) {
+		/* A long stillness and no candidate: fold its older part. */
+		int st = swl_phase_get_state(fd->ph);
+		if (st == SWL_PHASE_IDLE || st == SWL_PHASE_ADDRESS || st == SWL_PHASE_FINISH) {
+			keep = avail - fd->fold_s;
+			for (int k = 0; k < a->n_nodes; k++)
+				if (!fd->whole[k])
+					fold_rest(a, k, horizon, keep);
+		}
+	}
 	keep -= SWL_ANALYSIS_BEFORE_S;
 	for (int k = 0; k < a->n_nodes; k++)
 		if (!fd->whole[k])

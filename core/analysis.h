@@ -117,8 +117,11 @@ int swl_analysis_end(swl_analysis *a, const swl_session *s, long samples);
  * track drops the samples that neither a pending swing nor one still to
  * come can need (older than SWL_ANALYSIS_BEFORE_S before the address of
  * the oldest pending swing or of the detector's candidate, see
- * swl_phase_horizon). Memory then stays bounded by the longest address
- * (stillness before a swing) plus swing, not the length of the file; a
+ * swl_phase_horizon). While the detector has no candidate and the node
+ * has been still for long (at address, or the sensors put down), the
+ * samples older than max_backswing_s + 5 s go as well, their sum kept for
+ * the rest bias of a swing from that address. Memory then stays bounded
+ * by the longest swing and a block, not the length of the file; a
  * swing followed within 2 s by the next address waits for that swing,
  * and a node that stops sending holds every later swing back until _end
  * (memory grows again from there, the result is still exact). The tracks

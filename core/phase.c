@@ -184,9 +184,10 @@ int swl_phase_get_state(const swl_phase *ph)
 double swl_phase_horizon(const swl_phase *ph)
 {
 	/* A swing's address is the address_t of the candidate it grew from,
-	 * which is the still_since of the stillness that made the address. */
+	 * which is the still_since of the stillness that made the address.
+	 * Holding the finish is no address (the golfer must move first). */
 	double h = ph->last_t;
-	if (!isnan(ph->still_since) && ph->still_since < h)
+	if (ph->state != SWL_PHASE_FINISH && !isnan(ph->still_since) && ph->still_since < h)
 		h = ph->still_since;
 	if (ph->state != SWL_PHASE_IDLE && ph->state != SWL_PHASE_FINISH && ph->address_t < h)
 		h = ph->address_t;

@@ -145,8 +145,9 @@ int swl_phase_get_state(const swl_phase *ph);
 /* The earliest time that a swing this detector reports from now on can
  * have as its address (its takeaway lies no more than half a sample
  * earlier): the address of the candidate in progress, else the start of
- * the stillness being timed, else the newest sample's time (-INFINITY
- * before the first). For a caller that keeps only the
+ * the stillness being timed (not while holding the finish, which must end
+ * before an address), else the newest sample's time (-INFINITY before the
+ * first). For a caller that keeps only the
  * samples a swing still to come can need (core/analysis.c). */
 double swl_phase_horizon(const swl_phase *ph);
 

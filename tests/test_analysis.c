@@ -879,6 +879,33 @@ START_TEST(window_swings_same_as_whole)
 }
 END_TEST
 
+START_TEST(window_folds_a_long_address)
+{
+	/* 40 s still at address and a 20 s finish hold: the window keeps
+	 * about max_backswing_s + 5 s of the stillness (its older samples
+	 * summed for the rest bias), not all of it, and every number is the
+	 * whole run's. */
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.swings = 2;
+	p.seed = 21;
+	p.address_s = 40.0;
+	p.finish_hold_s = 20.0;
+	struct synth_run r;
+	synth_run(&p, &r);
+	swl_analysis *a;
+	size_t held = windowed_equals_run(&r, 157, &a);
+	double rate = r.session.rate_hz;
+	printf("# window over a 40 s address: a track held at most %zu samples (%.1f s)\n", held, (double)held / rate);
+	ck_assert_int_eq(a->n_swings, 2);
+	ck_assert_msg((double)held < 20.0 * rate, "a track held %zu samples", held);
+	/* The first address is longer than what a track held. */
+	ck_assert_double_gt(a->swings[0].ev.takeaway - a->swings[0].ev.address, (double)held / rate + 5.0);
+	swl_analysis_free(a);
+	free(r.s);
+}
+END_TEST
+
 START_TEST(window_keeps_gait_tracks_whole)
 {
 	/* Walking with a wrist node: the leg's nodes stay whole (the gait is
@@ -954,6 +981,7 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, settle_limit_past_two_seconds_changes_nothing);
 	tcase_add_test(ts, window_long_session_same_as_whole);
 	tcase_add_test(ts, window_swings_same_as_whole);
+	tcase_add_test(ts, window_folds_a_long_address);
 	tcase_add_test(ts, window_keeps_gait_tracks_whole);
 	suite_add_tcase(s, ts);
 	return s;
