@@ -662,6 +662,33 @@ static void mark_whole(swl_analysis *a)
 	}
 }
 
+/* Nodes may be declared after the first samples (a live session file
+ * declares each node at its first sample), so the driver is the best node
+ * of the session so far. A better one declared later takes over before
+ * any swing has its metrics: the detector restarts on the new driver's
+ * track from its first sample (the track is whole then: its node has just
+ * begun), as the whole-file path, which knows the final session, would
+ * have it. */
+static int follow_driver(swl_analysis *a)
+{
+	struct swl_analysis_feed *fd = a->feed;
+	int d = swl_phase_driver_node(&a->session);
+	if (d < 0 || d == a->driver || a->n_swings > 0)
+		return 0;
+	swl_phase *ph = swl_phase_new(fd->rate, fd->opts.phase);
+	if (!ph)
+		return SWL_ERR_MEM;
+	swl_phase_free(fd->ph);
+	fd->ph = ph;
+	fd->pend->n = 0;
+	a->n_rejected = 0;
+	memset(a->rejected_by, 0, sizeof a->rejected_by);
+	for (int k = 0; k < SWL_MAX_NODES; k++)
+		fd->fold[k].on = 0;
+	a->driver = d;
+	return feed_detector(a, ph, fd->pend, 0, a->nodes[d].n);
+}
+
 int swl_analysis_add_session(swl_analysis *a, const swl_session *s)
 {
 	struct swl_analysis_feed *fd = a->feed;
@@ -676,6 +703,7 @@ int swl_analysis_add_session(swl_analysis *a, const swl_session *s)
 		a->session.n_nodes = s->n_nodes;
 		memcpy(a->session.nodes, s->nodes, sizeof s->nodes);
 		mark_whole(a);
+		return follow_driver(a);
 	}
 	return 0;
 }

@@ -402,6 +402,8 @@ START_TEST(synth_long_session_no_false_swings)
 	swl_synth_params_default(&p, SWL_SYNTH_MID);
 	p.session_min = 2.0;
 	p.seed = 15;
+	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
+	p.placement[1] = SWL_PLACE_LEAD_WRIST;
 	struct synth_run r;
 	synth_run(&p, &r);
 	swl_analysis *a;
@@ -735,6 +737,8 @@ START_TEST(horizon_bounds_every_later_swing)
 	swl_synth_params_default(&p, SWL_SYNTH_MID);
 	p.session_min = 2.0;
 	p.seed = 15;
+	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
+	p.placement[1] = SWL_PLACE_LEAD_WRIST;
 	struct synth_run r;
 	synth_run(&p, &r);
 	swl_analysis *a;
@@ -831,6 +835,8 @@ START_TEST(window_long_session_same_as_whole)
 	swl_synth_params_default(&p, SWL_SYNTH_MID);
 	p.session_min = 2.0;
 	p.seed = 15;
+	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
+	p.placement[1] = SWL_PLACE_LEAD_WRIST;
 	struct synth_run r;
 	synth_run(&p, &r);
 	const size_t chunks[] = {97};
@@ -876,6 +882,49 @@ START_TEST(window_swings_same_as_whole)
 		swl_analysis_free(a);
 		free(r.s);
 	}
+}
+END_TEST
+
+/* A live session file declares each node at its first sample: fed so,
+ * with the session growing node by node (the thumb first, then the
+ * wrist, which takes over as the driver), the windowed analysis finds what the whole run finds. */
+START_TEST(window_nodes_declared_at_first_sample)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.swings = 2;
+	p.seed = 15;
+	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
+	p.placement[1] = SWL_PLACE_LEAD_WRIST;
+	struct synth_run r;
+	synth_run(&p, &r);
+	swl_analysis *whole;
+	ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &whole), 0);
+	ck_assert_int_eq(whole->n_swings, truth_swings(&r));
+	ck_assert_int_ne(whole->driver, 0);
+	swl_session grown = r.session;
+	grown.n_nodes = 0;
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_begin(&grown, NULL, 0, &a), 0);
+	ck_assert_int_eq(a->driver, -1);
+	for (size_t i = 0; i < r.n; i++) {
+		int k = swl_session_node_index(&r.session, r.s[i].node);
+		ck_assert_int_ge(k, 0);
+		if (k >= grown.n_nodes) {
+			ck_assert_int_eq(k, grown.n_nodes);
+			grown.n_nodes = k + 1;
+			ck_assert_int_eq(swl_analysis_add_session(a, &grown), 0);
+		}
+		ck_assert_int_eq(swl_analysis_add(a, k, &r.s[i], 1), 0);
+		if (i % 500 == 499)
+			ck_assert_int_eq(swl_analysis_flush(a), 0);
+	}
+	ck_assert_int_eq(swl_analysis_end(a, &r.session, (long)r.n), 0);
+	ck_assert_int_eq(a->driver, whole->driver);
+	assert_same_analysis(a, whole);
+	swl_analysis_free(a);
+	swl_analysis_free(whole);
+	free(r.s);
 }
 END_TEST
 
@@ -981,6 +1030,7 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, settle_limit_past_two_seconds_changes_nothing);
 	tcase_add_test(ts, window_long_session_same_as_whole);
 	tcase_add_test(ts, window_swings_same_as_whole);
+	tcase_add_test(ts, window_nodes_declared_at_first_sample);
 	tcase_add_test(ts, window_folds_a_long_address);
 	tcase_add_test(ts, window_keeps_gait_tracks_whole);
 	suite_add_tcase(s, ts);
