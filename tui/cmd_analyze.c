@@ -206,7 +206,7 @@ static void print_json(const char *path, const recording *rec, const swl_analysi
 static void print_value(const char *label, double v, const char *unit, int dec)
 {
 	if (isfinite(v))
-		printf("    %-22s %.*f %s\n", label, dec, v, unit);
+		printf("    %-22s %.*f%s%s\n", label, dec, v, *unit ? " " : "", unit);
 	else
 		printf("    %-22s -\n", label);
 }
