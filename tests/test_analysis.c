@@ -402,8 +402,6 @@ START_TEST(synth_long_session_no_false_swings)
 	swl_synth_params_default(&p, SWL_SYNTH_MID);
 	p.session_min = 2.0;
 	p.seed = 15;
-	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
-	p.placement[1] = SWL_PLACE_LEAD_WRIST;
 	struct synth_run r;
 	synth_run(&p, &r);
 	swl_analysis *a;
@@ -737,8 +735,6 @@ START_TEST(horizon_bounds_every_later_swing)
 	swl_synth_params_default(&p, SWL_SYNTH_MID);
 	p.session_min = 2.0;
 	p.seed = 15;
-	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
-	p.placement[1] = SWL_PLACE_LEAD_WRIST;
 	struct synth_run r;
 	synth_run(&p, &r);
 	swl_analysis *a;
@@ -835,8 +831,6 @@ START_TEST(window_long_session_same_as_whole)
 	swl_synth_params_default(&p, SWL_SYNTH_MID);
 	p.session_min = 2.0;
 	p.seed = 15;
-	p.placement[0] = SWL_PLACE_LEAD_THUMB; /* drives until the wrist comes */
-	p.placement[1] = SWL_PLACE_LEAD_WRIST;
 	struct synth_run r;
 	synth_run(&p, &r);
 	const size_t chunks[] = {97};
@@ -887,7 +881,8 @@ END_TEST
 
 /* A live session file declares each node at its first sample: fed so,
  * with the session growing node by node (the thumb first, then the
- * wrist, which takes over as the driver), the windowed analysis finds what the whole run finds. */
+ * wrist, which takes over as the driver), the windowed analysis finds
+ * what the whole run finds. */
 START_TEST(window_nodes_declared_at_first_sample)
 {
 	swl_synth_params p;
