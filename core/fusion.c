@@ -161,14 +161,16 @@ struct swl_fusion {
 	/* hard-iron fit: normal equations of x = (b, c), |m|^2 = 2 m.b + c,
 	 * each row scaled by 1 / (2 H) (H: field norm) so that its residual
 	 * is in uT; upper triangle of the 4x4 matrix, row-major */
-	double hi_a[10], hi_g[4];
-	double hi_b[3], hi_h;   /* offset estimate (uT), fitted field norm */
+	struct hard_iron {
+		double a[10], g[4];
+		double b[3], h; /* offset estimate (uT), fitted field norm */
+		double mm;      /* forgotten mean of |m|^2 of the fed samples */
+		double wsum;    /* forgotten number of fed samples */
+	} hi;                   /* what the smoother's passes hand on */
 	swl_quat hi_q;          /* q_gyr when the last field sample was fed */
-	double hi_sens[3];      /* d delta / d hi_b (rad/uT): how the heading offset
+	double hi_sens[3];      /* d delta / d hi.b (rad/uT): how the heading offset
 				 * depends on the offset the field samples it averaged
 				 * were corrected with */
-	double hi_mm;           /* forgotten mean of |m|^2 of the fed samples */
-	double hi_wsum;         /* forgotten number of fed samples */
 	double k_hi;            /* forgetting factor per block */
 	swl_fusion_stats stats;
 };
@@ -280,13 +282,9 @@ void swl_fusion_reset(swl_fusion *f)
 	f->recovering = 0;
 	f->acc_hold = 0;
 	f->acc_hold_t = f->acc_quiet_t = 0.0;
-	memset(f->hi_a, 0, sizeof f->hi_a);
-	memset(f->hi_g, 0, sizeof f->hi_g);
-	memset(f->hi_b, 0, sizeof f->hi_b);
+	memset(&f->hi, 0, sizeof f->hi);
 	memset(f->hi_sens, 0, sizeof f->hi_sens);
-	f->hi_h = 0.0;
 	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
-	f->hi_mm = f->hi_wsum = 0.0;
 	memset(&f->stats, 0, sizeof f->stats);
 }
 
@@ -733,7 +731,7 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 {
 	const swl_fusion_params *p = &f->p;
 	double mm = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
-	double h = f->hi_h > 0.0 ? f->hi_h : sqrt(mm);
+	double h = f->hi.h > 0.0 ? f->hi.h : sqrt(mm);
 	if (!(h > 1e-3) || !(mm > 1e-6))
 		return;
 	/* Only samples after the sensor has turned by HI_STEP since the last
@@ -742,33 +740,33 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 	if (fabs(q.w * o.w + q.x * o.x + q.y * o.y + q.z * o.z) > HI_STEP_COS)
 		return;
 	f->hi_q = q;
-	double d0 = m[0] - f->hi_b[0], d1 = m[1] - f->hi_b[1], d2 = m[2] - f->hi_b[2];
+	double d0 = m[0] - f->hi.b[0], d1 = m[1] - f->hi.b[1], d2 = m[2] - f->hi.b[2];
 	double r = (sqrt(d0 * d0 + d1 * d1 + d2 * d2) - h) / p->mag_hi_robust;
 	double k2 = 1.0 / (2.0 * h);
 	double phi[4] = {m[0] * 2.0 * k2, m[1] * 2.0 * k2, m[2] * 2.0 * k2, k2};
 	double y = mm * k2;
 	double w = 1.0 / ((1.0 + r * r) * p->mag_hi_noise * p->mag_hi_noise);
 	double lam = f->k_hi;
-	f->hi_mm = lam * f->hi_mm + mm;
-	f->hi_wsum = lam * f->hi_wsum + 1.0;
+	f->hi.mm = lam * f->hi.mm + mm;
+	f->hi.wsum = lam * f->hi.wsum + 1.0;
 	for (int i = 0, t = 0; i < 4; i++) {
-		f->hi_g[i] = lam * f->hi_g[i] + w * phi[i] * y;
+		f->hi.g[i] = lam * f->hi.g[i] + w * phi[i] * y;
 		for (int j = i; j < 4; j++, t++)
-			f->hi_a[t] = lam * f->hi_a[t] + w * phi[i] * phi[j];
+			f->hi.a[t] = lam * f->hi.a[t] + w * phi[i] * phi[j];
 	}
 	/* Cholesky of A + diag(prior, prior, prior, 0) */
 	double pw = 1.0 / (p->mag_hi_sigma * p->mag_hi_sigma);
 	double a[4][4], l[4][4] = {{0}}, z[4], x[4];
 	for (int i = 0, t = 0; i < 4; i++)
 		for (int j = i; j < 4; j++, t++)
-			a[i][j] = a[j][i] = f->hi_a[t];
+			a[i][j] = a[j][i] = f->hi.a[t];
 	for (int i = 0; i < 3; i++)
 		a[i][i] += pw;
 	/* and c = H^2 - |b|^2 near the mean |m|^2 (same prior std, in the
 	 * row's units): without it a cluster of samples fits a tiny sphere */
 	double pc = pw * k2 * k2;
 	a[3][3] += pc;
-	double gc = f->hi_g[3] + pc * f->hi_mm / f->hi_wsum;
+	double gc = f->hi.g[3] + pc * f->hi.mm / f->hi.wsum;
 	for (int j = 0; j < 4; j++) {
 		double sdiag = a[j][j];
 		for (int k = 0; k < j; k++)
@@ -784,7 +782,7 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 		}
 	}
 	for (int i = 0; i < 4; i++) {
-		double v = i < 3 ? f->hi_g[i] : gc;
+		double v = i < 3 ? f->hi.g[i] : gc;
 		for (int k = 0; k < i; k++)
 			v -= l[i][k] * z[k];
 		z[i] = v / l[i][i];
@@ -798,8 +796,8 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 	double hh = x[3] + x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
 	if (!(hh > 0.0))
 		return;
-	memcpy(f->hi_b, x, sizeof f->hi_b);
-	f->hi_h = sqrt(hh);
+	memcpy(f->hi.b, x, sizeof f->hi.b);
+	f->hi.h = sqrt(hh);
 }
 
 static void mag_step(swl_fusion *f, const double mag_raw[3])
@@ -808,7 +806,7 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 	if (mag_raw[0] == 0.0 && mag_raw[1] == 0.0 && mag_raw[2] == 0.0)
 		return;
 	if (p->mag_hi_tau > 0.0) {
-		double b0[3] = {f->hi_b[0], f->hi_b[1], f->hi_b[2]};
+		double b0[3] = {f->hi.b[0], f->hi.b[1], f->hi.b[2]};
 		/* A field judged disturbed (against a learnt reference) is not
 		 * the sensor's offset: it does not enter the fit. */
 		if (!(p->mag_reject && f->mag_dist && f->mag_ref_norm > 0.0))
@@ -818,12 +816,12 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 			 * with the offset of its time: move it by what the change
 			 * of the offset makes to that mean (hi_sens, tracked with
 			 * the same weights), not to the current sample's heading. */
-			double dh = f->hi_sens[0] * (f->hi_b[0] - b0[0]) + f->hi_sens[1] * (f->hi_b[1] - b0[1]) +
-				    f->hi_sens[2] * (f->hi_b[2] - b0[2]);
+			double dh = f->hi_sens[0] * (f->hi.b[0] - b0[0]) + f->hi_sens[1] * (f->hi.b[1] - b0[1]) +
+				    f->hi_sens[2] * (f->hi.b[2] - b0[2]);
 			f->delta = wrap_pi(f->delta + p->mag_hi_follow * dh);
 		}
 	}
-	double mag[3] = {mag_raw[0] - f->hi_b[0], mag_raw[1] - f->hi_b[1], mag_raw[2] - f->hi_b[2]};
+	double mag[3] = {mag_raw[0] - f->hi.b[0], mag_raw[1] - f->hi.b[1], mag_raw[2] - f->hi.b[2]};
 	double me[3], mc[3] = {mag[0], mag[1], mag[2]};
 	if (p->mag_delay_s > 0.0) {
 		/* The field was sensed mag_delay_s ago: carry it into the current
@@ -1038,19 +1036,19 @@ swl_quat swl_fusion_get_quat(const swl_fusion *f)
 
 void swl_fusion_get_mag_bias(const swl_fusion *f, double b[3])
 {
-	memcpy(b, f->hi_b, sizeof f->hi_b);
+	memcpy(b, f->hi.b, sizeof f->hi.b);
 }
 
 void swl_fusion_mark_get(const swl_fusion *f, swl_fusion_mark *m)
 {
-	memcpy(m->b, f->hi_b, sizeof m->b);
+	memcpy(m->b, f->hi.b, sizeof m->b);
 	memcpy(m->sens, f->hi_sens, sizeof m->sens);
 }
 
 double swl_fusion_mark_heading(const swl_fusion *f, const swl_fusion_mark *m)
 {
-	return f->p.mag_hi_follow * (m->sens[0] * (f->hi_b[0] - m->b[0]) + m->sens[1] * (f->hi_b[1] - m->b[1]) +
-				     m->sens[2] * (f->hi_b[2] - m->b[2]));
+	return f->p.mag_hi_follow * (m->sens[0] * (f->hi.b[0] - m->b[0]) + m->sens[1] * (f->hi.b[1] - m->b[1]) +
+				     m->sens[2] * (f->hi.b[2] - m->b[2]));
 }
 
 void swl_fusion_get_bias(const swl_fusion *f, double bias[3])
@@ -1083,18 +1081,13 @@ const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f)
 /* What a pass has learnt about the sensor by its end. */
 typedef struct learnt {
 	double bias[3];
-	double hi_a[10], hi_g[4], hi_b[3], hi_h, hi_mm, hi_wsum;
+	struct hard_iron hi;
 } learnt;
 
 static void learnt_save(const swl_fusion *f, learnt *l)
 {
 	memcpy(l->bias, f->bias, sizeof l->bias);
-	memcpy(l->hi_a, f->hi_a, sizeof l->hi_a);
-	memcpy(l->hi_g, f->hi_g, sizeof l->hi_g);
-	memcpy(l->hi_b, f->hi_b, sizeof l->hi_b);
-	l->hi_h = f->hi_h;
-	l->hi_mm = f->hi_mm;
-	l->hi_wsum = f->hi_wsum;
+	l->hi = f->hi;
 }
 
 /* Start a reset filter from l; backward: the pass sees the rate negated. */
@@ -1102,12 +1095,7 @@ static void learnt_load(swl_fusion *f, const learnt *l, int backward)
 {
 	for (int i = 0; i < 3; i++)
 		f->bias[i] = backward ? -l->bias[i] : l->bias[i];
-	memcpy(f->hi_a, l->hi_a, sizeof l->hi_a);
-	memcpy(f->hi_g, l->hi_g, sizeof l->hi_g);
-	memcpy(f->hi_b, l->hi_b, sizeof l->hi_b);
-	f->hi_h = l->hi_h;
-	f->hi_mm = l->hi_mm;
-	f->hi_wsum = l->hi_wsum;
+	f->hi = l->hi;
 }
 
 /* Run one pass; w[i] gets the pass' confidence at sample i (0..1), from
