@@ -583,7 +583,6 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 		a->feed->window = 1;
 		if (!(a->feed->pend = calloc(1, sizeof *a->feed->pend)))
 			rc = SWL_ERR_MEM;
-		a->driver = swl_phase_driver_node(s);
 		swl_phase_params pp;
 		if (a->feed->opts.phase)
 			pp = *a->feed->opts.phase;
@@ -592,9 +591,8 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 		a->feed->limit_free = pp.finish_time + 3.0 / s->rate_hz < SETTLE_LIMIT_S - SETTLE_ACCEPT_S;
 		/* The detector looks back at most max_backswing_s + 1 s. */
 		a->feed->fold_s = pp.max_backswing_s + 5.0;
-		if (rc == 0 && a->driver >= 0 && !(a->feed->ph = swl_phase_new(s->rate_hz, a->feed->opts.phase)))
-			rc = SWL_ERR_MEM;
 	}
+	/* Picks the driver and makes its detector (follow_driver). */
 	if (rc == 0)
 		rc = swl_analysis_add_session(a, s);
 	if (rc < 0) {
@@ -664,7 +662,8 @@ static void mark_whole(swl_analysis *a)
 
 /* Nodes may be declared after the first samples (a live session file
  * declares each node at its first sample), so the driver is the best node
- * of the session so far. A better one declared later takes over before
+ * of the session so far: chosen, and its detector made, here (from
+ * swl_analysis_begin on). A better one declared later takes over before
  * any swing has its metrics: the detector restarts on the new driver's
  * track from its first sample (the track is whole then: its node has just
  * begun), as the whole-file path, which knows the final session, would
