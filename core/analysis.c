@@ -196,6 +196,7 @@ static int fuse_node(swl_node_track *nt, double rate, const swl_analysis_opts *o
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.use_mag = o->use_mag && nt->info.has_mag;
+	swl_fusion_params_node(&p, &nt->info);
 	if (o->smooth) {
 		swl_sample *s = malloc(nt->n * sizeof *s);
 		if (!s)
@@ -737,6 +738,7 @@ int swl_analysis_add(swl_analysis *a, int k, const swl_sample *s, size_t n)
 		swl_fusion_params p;
 		swl_fusion_params_default(&p);
 		p.use_mag = use_mag;
+		swl_fusion_params_node(&p, &nt->info);
 		int rc = swl_fusion_new(&p, fd->rate, nt->info.gyro_range_dps, &fd->f[k]);
 		if (rc < 0)
 			return rc;

@@ -132,6 +132,7 @@ struct swl_fusion {
 	double rest_gyr[3], rest_acc[3];
 	double rest_t;
 	int rest;
+	int moved;              /* a rest threshold was exceeded since the start */
 	double mag_norm_dip[2];
 	double mag_ref_norm, mag_ref_dip, mag_cand_norm, mag_cand_dip;
 	double mag_cand_t, mag_undist_t, mag_reject_t;
@@ -190,6 +191,7 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->bias_vertical_forget = 1e-4;
 	p->bias_sigma_rest = 0.03;
 	p->rest_min_s = 1.5;
+	p->rest_start_s = 0.5;
 	p->rest_tau = 0.5;
 	p->rest_th_gyr = 2.0;
 	p->rest_th_acc = 0.5;
@@ -220,6 +222,7 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->acc_quiet_s = 0.1;
 	p->acc_quiet_gyr = 10.0;
 	p->acc_quiet_acc = 1.0;
+	p->mag_offset[0] = p->mag_offset[1] = p->mag_offset[2] = 0.0;
 }
 
 static double gain_from_tau(double tau, double ts)
@@ -262,6 +265,7 @@ void swl_fusion_reset(swl_fusion *f)
 	memset(f->rest_acc, 0, sizeof f->rest_acc);
 	f->rest_t = 0.0;
 	f->rest = 0;
+	f->moved = 0;
 	f->mag_norm_dip[0] = f->mag_norm_dip[1] = 0.0;
 	f->mag_ref_norm = f->mag_ref_dip = 0.0;
 	f->mag_cand_norm = -1.0;
@@ -288,16 +292,23 @@ void swl_fusion_reset(swl_fusion *f)
 	memset(&f->stats, 0, sizeof f->stats);
 }
 
+void swl_fusion_params_node(swl_fusion_params *p, const swl_node_info *ni)
+{
+	for (int i = 0; i < 3; i++)
+		p->mag_offset[i] = ni && ni->has_mag_offset ? ni->mag_offset[i] : 0.0;
+}
+
 static int params_ok(const swl_fusion_params *p)
 {
-	return p->tau_acc > 0.0 && p->tau_mag >= 0.0 && p->rest_tau > 0.0 &&
+	return p->tau_acc > 0.0 && p->tau_mag >= 0.0 && p->rest_tau > 0.0 && p->rest_start_s >= 0.0 &&
 	       p->bias_forget_s > 0.0 && p->bias_sigma_init > 0.0 &&
 	       p->bias_sigma_motion > 0.0 && p->bias_sigma_rest > 0.0 &&
 	       p->mag_ref_tau > 0.0 && p->sat_fit_s >= 0.0 && p->sat_max_factor >= 1.0 &&
 	       p->tau_acc_recover > 0.0 && p->recover_s >= 0.0 && p->block_hz > 0.0 &&
 	       p->mag_hi_tau >= 0.0 && p->mag_hi_sigma > 0.0 && p->mag_hi_noise > 0.0 &&
 	       p->mag_hi_robust > 0.0 && p->acc_hold_max_s >= 0.0 && p->acc_quiet_s >= 0.0 &&
-	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0;
+	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0 && isfinite(p->mag_offset[0]) &&
+	       isfinite(p->mag_offset[1]) && isfinite(p->mag_offset[2]);
 }
 
 int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
@@ -603,9 +614,13 @@ static void block_step(swl_fusion *f, int bias_frozen)
 		    fabs(f->rest_gyr[2]) > clip) {
 			f->rest_t = 0.0;
 			f->rest = 0;
+			f->moved = 1;
 		} else if (p->rest_bias) {
+			/* The start is taken as still (the initial inclination
+			 * is its mean acceleration): until the first motion,
+			 * rest_start_s is enough. */
 			f->rest_t += f->ts_blk;
-			if (f->rest_t >= p->rest_min_s)
+			if (f->rest_t >= (f->moved ? p->rest_min_s : p->rest_start_s))
 				f->rest = 1;
 		}
 		f->blk_moved = 0;
@@ -985,7 +1000,8 @@ void swl_fusion_update_raw(swl_fusion *f, const double acc[3], const double gyro
 	int bias_frozen = f->since_sat < f->p.recover_s + f->p.tau_acc || f->acc_hold;
 	sample_step(f, g, acc);
 	if (mag && f->p.use_mag) {
-		memcpy(f->mag_buf, mag, sizeof f->mag_buf);
+		for (int i = 0; i < 3; i++)
+			f->mag_buf[i] = mag[i] - f->p.mag_offset[i];
 		f->mag_have = 1;
 	}
 	if (++f->blk_k >= f->blk_m) {

@@ -66,6 +66,7 @@ typedef struct swl_fusion_params {
 	double bias_vertical_forget; /* factor for the vertical axis (1e-4) */
 	double bias_sigma_rest;  /* deg/s, rest bias measurement std (0.03) */
 	double rest_min_s;       /* s, rest must last this long (1.5) */
+	double rest_start_s;     /* s, the same while still since the start (0.5) */
 	double rest_tau;         /* s, rest detection low-pass (0.5) */
 	double rest_th_gyr;      /* deg/s, rest threshold, gyroscope (2) */
 	double rest_th_acc;      /* m/s^2, rest threshold, accelerometer (0.5) */
@@ -110,6 +111,11 @@ typedef struct swl_fusion_params {
 	double acc_quiet_s;      /* s (0.1) */
 	double acc_quiet_gyr;    /* deg/s (10) */
 	double acc_quiet_acc;    /* m/s^2 (1) */
+	/* Not a tuning parameter: the node's hard-iron calibration
+	 * (swl_node_info.mag_offset, core/magcal.h), subtracted from every
+	 * magnetometer sample before anything else sees it (default 0). The
+	 * online fit above then estimates what is left. */
+	double mag_offset[3];    /* uT */
 } swl_fusion_params;
 
 typedef struct swl_fusion_stats {
@@ -126,6 +132,10 @@ typedef struct swl_fusion swl_fusion;
 
 /* Fill *p with the default (and only benchmarked) parameter set. */
 void swl_fusion_params_default(swl_fusion_params *p);
+
+/* Take node ni's hard-iron calibration into p->mag_offset (zero when the
+ * node has none). */
+void swl_fusion_params_node(swl_fusion_params *p, const swl_node_info *ni);
 
 /* Create a filter for one node sampled at rate_hz (> 0) whose gyroscope
  * full scale is gyro_range_dps (<= 0: SWL_DEFAULT_GYRO_RANGE_DPS). p may be

@@ -54,6 +54,8 @@ void swl_node_info_default(swl_node_info *info, uint8_t id)
 	info->acc_range_g = SWL_DEFAULT_ACC_RANGE_G;
 	info->gyro_range_dps = SWL_DEFAULT_GYRO_RANGE_DPS;
 	info->has_mag = 1;
+	info->has_mag_offset = 0;
+	info->mag_offset[0] = info->mag_offset[1] = info->mag_offset[2] = 0.0;
 }
 
 void swl_session_init(swl_session *s)

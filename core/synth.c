@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "core/magcal.h"
 #include "core/rng.h"
 #include "core/synth.h"
 
@@ -565,6 +566,7 @@ void swl_synth_params_default(swl_synth_params *p, int preset)
 	p->mag_decl_deg = 0;
 	p->mag_disturbance = 0;
 	p->mag_dipole_am2 = 150;
+	p->mag_cal_s = 0;
 
 	if (preset == SWL_SYNTH_WALK) {
 		p->n_nodes = 3;
@@ -689,6 +691,9 @@ static int node_setup(swl_synth *s, int i, int place)
 	}
 	return 0;
 }
+
+static int mag_calibration(swl_synth *s);
+static double apply_axis(double v, double fs, unsigned err, int *sat);
 
 /* ---- timeline ---------------------------------------------------------------- */
 
@@ -1283,9 +1288,71 @@ int swl_synth_new(const swl_synth_params *p, swl_synth **out)
 		swl_synth_free(s);
 		return rc;
 	}
+	if (p->mag_cal_s > 0 && p->has_mag && (rc = mag_calibration(s)) < 0) {
+		swl_synth_free(s);
+		return rc;
+	}
 	s->n_instants = (long)floor(s->duration * p->rate_hz + 1e-9) + 1;
 	*out = s;
 	return 0;
+}
+
+/* The calibration motion of swl_synth_params.mag_cal_s: each node turns
+ * about an axis that itself wanders over the sphere (body rate about
+ * 120 deg/s), in the earth's field only, and its magnetometer reads the
+ * field with the node's offset, noise and counts. The readings' noise
+ * comes from a generator of its own, so the session's samples are those
+ * of a run without calibration. */
+static int mag_calibration(swl_synth *s)
+{
+	const swl_synth_params *p = &s->p;
+	size_t n = (size_t)(p->mag_cal_s * p->rate_hz);
+	if (n < 20)
+		n = 20;
+	double (*m)[3] = malloc(n * sizeof *m);
+	if (!m)
+		return SWL_ERR_MEM;
+	unsigned err = p->errors;
+	int rc = 0;
+	for (int i = 0; i < p->n_nodes && rc == 0; i++) {
+		node_state *ns = &s->node[i];
+		swl_rng r;
+		swl_rng_seed(&r, p->seed * 2000003u + (uint64_t)(i + 1) * 104729u);
+		double dt = 1.0 / p->rate_hz;
+		swl_quat q = SWL_QUAT_IDENTITY;
+		for (size_t k = 0; k < n; k++) {
+			double t = (double)k * dt;
+			/* Body rate: 2 rad/s about an axis sweeping the sphere
+			 * (incommensurate periods, a phase per node). */
+			double a1 = 0.9 * t + 1.3 * i, a2 = 0.37 * t + 0.7 * i;
+			swl_vec3 w = swl_vec3_scale(swl_vec3_make(cos(a1) * sin(a2 + 0.4), sin(a1) * sin(a2 + 0.4), cos(a2 + 0.4)),
+						    2.0);
+			q = swl_quat_normalize(swl_quat_mul(q, swl_quat_from_rotvec(swl_vec3_scale(w, dt))));
+			swl_vec3 b = swl_quat_rotate(swl_quat_conj(q), s->field);
+			if (err & SWL_SYNTH_ERR_BIAS)
+				b = swl_vec3_add(b, ns->mb);
+			if (err & SWL_SYNTH_ERR_NOISE) {
+				double sm = p->mag_noise_ut;
+				b = swl_vec3_add(b, swl_vec3_make(sm * swl_rng_normal(&r), sm * swl_rng_normal(&r), sm * swl_rng_normal(&r)));
+			}
+			double bv[3] = {b.x, b.y, b.z};
+			for (int a = 0; a < 3; a++) {
+				int sat;
+				m[k][a] = apply_axis(bv[a], 0.15 * 32768.0, err, &sat);
+			}
+		}
+		swl_magcal cal;
+		rc = swl_magcal_fit((const double(*)[3])m, n, &cal);
+		if (rc < 0) {
+			swl_log(SWL_LOG_ERROR, "synth: the calibration motion of node %d does not determine its offset", i + 1);
+			break;
+		}
+		swl_node_info *info = &s->session.nodes[i];
+		info->has_mag_offset = 1;
+		memcpy(info->mag_offset, cal.offset, sizeof cal.offset);
+	}
+	free(m);
+	return rc;
 }
 
 void swl_synth_free(swl_synth *s)

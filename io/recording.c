@@ -262,6 +262,18 @@ static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, cha
 			ni.gyro_range_dps = v;
 		else if (tok_is(tb[i], te[i], "mag") && (v == 0 || v == 1))
 			ni.has_mag = (int)v;
+		else if (tok_is(tb[i], te[i], "mag_offset_x") || tok_is(tb[i], te[i], "mag_offset_y") ||
+			 tok_is(tb[i], te[i], "mag_offset_z")) {
+			/* A hard-iron calibration (swinglab magcal): all three or none. */
+			ni.mag_offset[te[i][-1] - 'x'] = v;
+			ni.has_mag_offset |= 1 << (te[i][-1] - 'x');
+		}
+	}
+	if (ni.has_mag_offset != 7) {
+		ni.has_mag_offset = 0;
+		ni.mag_offset[0] = ni.mag_offset[1] = ni.mag_offset[2] = 0.0;
+	} else {
+		ni.has_mag_offset = 1;
 	}
 	declare_node(c, &ni);
 	return 0;
@@ -272,12 +284,13 @@ static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, cha
  * line is bad (counted by the caller with why), or SWL_ERR_MEM. */
 static int comment_line(parse_ctx *c, const char *p, const char *e, int in_header, char *why, size_t wlen)
 {
-	const char *tb[16], *te[16];
+	enum { MAX_TOK = 32 }; /* a node line with every known key has 14 */
+	const char *tb[MAX_TOK], *te[MAX_TOK];
 	p++; /* '#' */
-	int nt = tokens(p, e, tb, te, 16);
+	int nt = tokens(p, e, tb, te, MAX_TOK);
 	if (nt == 0)
 		return 0;
-	int kept = nt < 16 ? nt : 16;
+	int kept = nt < MAX_TOK ? nt : MAX_TOK;
 	if (tok_is(tb[0], te[0], "event")) {
 		double t;
 		if (nt != 3 || swl_parse_double(tb[2], te[2], &t) < 0 || !isfinite(t)) {

@@ -120,6 +120,18 @@ int recording_metrics(const recording_reader *r, const recording_metric **m);
 /* Free the reader and close its file (not a stream given to _open_stream). */
 void recording_close(recording_reader *r);
 
+/* ---- calibrations ------------------------------------------------------ */
+
+/* Copy the recording in_path to out_path (written to out_path.tmp, then
+ * renamed: out_path may be in_path) with the hard-iron calibration of
+ * every node of nodes[0..n-1] that has one (has_mag_offset) in that
+ * node's "# node" lines, replacing any it had; every other byte is kept.
+ * *applied gets how many of the file's nodes got one. Returns 0, or
+ * SWL_ERR_IO / SWL_ERR_FORMAT (not a recording) with err naming the file
+ * (and line). Blocks on file I/O. */
+int recording_apply_mag_offsets(const char *in_path, const char *out_path, const swl_node_info *nodes, int n,
+				int *applied, char *err, size_t errlen);
+
 /* ---- whole file in memory ---------------------------------------------- */
 
 typedef struct recording {

@@ -13,6 +13,7 @@
 #include "testutil.h"
 #include "core/error.h"
 #include "core/fusion.h"
+#include "core/magcal.h"
 #include "core/quat.h"
 #include "core/rng.h"
 #include "core/sample.h"
@@ -570,6 +571,65 @@ START_TEST(test_hard_iron)
 }
 END_TEST
 
+/* A calibration motion (tumbling for 20 s) fitted by core/magcal gives
+ * the offset; a filter told it holds the heading of a node at rest from
+ * the start, where the online fit cannot see the offset. */
+START_TEST(test_calibrated_offset_at_rest)
+{
+	const swl_vec3 mb = {1.5, -2.0, 1.0};
+	enum { NC = (int)(20 * RATE) };
+	static double m[NC][3];
+	sim c;
+	sim_init(&c, SWL_QUAT_IDENTITY, 21);
+	c.mag_bias = mb;
+	for (int k = 0; k < NC; k++) {
+		swl_sample x;
+		sim_step(&c, rate_tumble, NULL, NULL, &x);
+		memcpy(m[k], x.mag, sizeof m[k]);
+	}
+	swl_magcal cal;
+	ck_assert_int_eq(swl_magcal_fit((const double(*)[3])m, NC, &cal), 0);
+	ck_assert_double_eq_tol(cal.offset[0], mb.x, 0.05);
+	ck_assert_double_eq_tol(cal.offset[1], mb.y, 0.05);
+	ck_assert_double_eq_tol(cal.offset[2], mb.z, 0.05);
+	double h[2];
+	for (int with = 0; with < 2; with++) {
+		swl_fusion_params p;
+		swl_fusion_params_default(&p);
+		swl_node_info ni;
+		swl_node_info_default(&ni, 1);
+		if (with) {
+			ni.has_mag_offset = 1;
+			memcpy(ni.mag_offset, cal.offset, sizeof ni.mag_offset);
+		}
+		swl_fusion_params_node(&p, &ni);
+		swl_fusion *f = NULL;
+		ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+		sim s;
+		sim_init(&s, swl_quat_from_axis_angle(swl_vec3_make(0, 0, 1), 40 * DEG), 22);
+		s.mag_bias = mb;
+		double se = 0.0;
+		int n = 0;
+		for (int k = 0; k < (int)(8 * RATE); k++) {
+			swl_sample x;
+			sim_step(&s, rate_zero, NULL, NULL, &x);
+			swl_fusion_update(f, &x);
+			if (s.t > 1.0) {
+				double e = head_err(swl_fusion_get_quat(f), s.q);
+				se += e * e;
+				n++;
+			}
+		}
+		h[with] = sqrt(se / n);
+		swl_fusion_free(f);
+	}
+	fprintf(stderr, "calibrated offset: fit error %.3f %.3f %.3f uT, heading at rest %.2f deg (%.2f without)\n",
+		cal.offset[0] - mb.x, cal.offset[1] - mb.y, cal.offset[2] - mb.z, h[1], h[0]);
+	ck_assert_double_lt(h[1], 0.3);
+	ck_assert_double_gt(h[0], 3.0);
+}
+END_TEST
+
 static swl_vec3 rate_rest_tumble(double t, void *ctx)
 {
 	return t < 5.0 ? swl_vec3_make(0, 0, 0) : rate_tumble(t, ctx);
@@ -768,6 +828,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_acc_clip_hold);
 	tcase_add_test(tc, test_smooth_hard_iron_start);
 	tcase_add_test(tc, test_hard_iron_follow);
+	tcase_add_test(tc, test_calibrated_offset_at_rest);
 	suite_add_tcase(s, tc);
 	return s;
 }

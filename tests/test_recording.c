@@ -308,9 +308,9 @@ START_TEST(header_keys_and_unknown_keys)
 		      "# rate_hz 285.714286\n"
 		      "# handedness left\n"
 		      "# club 7 iron 0.94\n"
-		      "# node 4 club acc_range_g 200 gyro_range_dps 4000 mag 0 colour red\n"
+		      "# node 4 club acc_range_g 200 gyro_range_dps 4000 mag 0 colour red mag_offset_x 1.25 mag_offset_y -0.5 mag_offset_z 3\n"
 		      "# node 5 elbow_pad\n"
-		      "# node 6 pelvis acc_range_g -3 mag 7\n"
+		      "# node 6 pelvis acc_range_g -3 mag 7 mag_offset_x 1 mag_offset_z 2\n"
 		      "# rate_hz fast\n"
 		      "t_s,node,ax,ay,az,gx,gy,gz,mx,my,mz\r\n"
 		      "0.5,5,1,2,3,4,5,6,,,\r\n");
@@ -331,6 +331,14 @@ START_TEST(header_keys_and_unknown_keys)
 	ck_assert_int_eq(s->nodes[1].placement, SWL_PLACE_UNKNOWN); /* unknown placement: kept */
 	ck_assert_double_eq(s->nodes[2].acc_range_g, SWL_DEFAULT_ACC_RANGE_G); /* bad values: defaults */
 	ck_assert_int_eq(s->nodes[2].has_mag, 1);
+	/* A hard-iron calibration: all three components, or none. */
+	ck_assert_int_eq(s->nodes[0].has_mag_offset, 1);
+	ck_assert_double_eq(s->nodes[0].mag_offset[0], 1.25);
+	ck_assert_double_eq(s->nodes[0].mag_offset[1], -0.5);
+	ck_assert_double_eq(s->nodes[0].mag_offset[2], 3.0);
+	ck_assert_int_eq(s->nodes[1].has_mag_offset, 0);
+	ck_assert_int_eq(s->nodes[2].has_mag_offset, 0);
+	ck_assert_double_eq(s->nodes[2].mag_offset[0], 0.0);
 	swl_sample smp;
 	ck_assert_int_eq(recording_next(r, &smp), 1);
 	ck_assert_int_eq(smp.node, 5);
@@ -941,6 +949,10 @@ static void test_session(swl_session *s)
 	swl_node_info ni;
 	swl_node_info_default(&ni, 1);
 	ni.placement = SWL_PLACE_LEAD_WRIST;
+	ni.has_mag_offset = 1;
+	ni.mag_offset[0] = -1.25;
+	ni.mag_offset[1] = 0.5;
+	ni.mag_offset[2] = 2.125;
 	swl_session_set_node(s, &ni);
 	swl_node_info_default(&ni, 3);
 	ni.placement = SWL_PLACE_TRAIL_THIGH;
@@ -1008,6 +1020,10 @@ START_TEST(writer_round_trip)
 	ck_assert_int_eq(rec->session.n_nodes, 3);
 	ck_assert_int_eq(rec->session.nodes[1].has_mag, 0);
 	ck_assert_double_eq(rec->session.nodes[1].gyro_range_dps, 500.0);
+	ck_assert_int_eq(rec->session.nodes[0].has_mag_offset, 1);
+	ck_assert_double_eq(rec->session.nodes[0].mag_offset[0], -1.25);
+	ck_assert_double_eq(rec->session.nodes[0].mag_offset[2], 2.125);
+	ck_assert_int_eq(rec->session.nodes[1].has_mag_offset, 0);
 	ck_assert_int_eq(rec->session.nodes[2].id, 9);
 	/* Largest errors over all samples (one assert each: Check's asserts
 	 * cost a syscall). Flags match except saturation, which the reader

@@ -149,6 +149,7 @@ static void *fuse_node(void *arg)
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.use_mag = j->use_mag;
+	swl_fusion_params_node(&p, j->info);
 	double range = j->info ? j->info->gyro_range_dps : SWL_DEFAULT_GYRO_RANGE_DPS;
 	const swl_sample *all = j->rec->samples;
 	if (j->smooth) {
@@ -387,6 +388,7 @@ static int stream_node(void *ctx, const recording_block *b, int slot)
 		swl_fusion_params p;
 		swl_fusion_params_default(&p);
 		p.use_mag = !fs->no_mag && ni->has_mag;
+		swl_fusion_params_node(&p, ni);
 		int rc = swl_fusion_new(&p, b->session->rate_hz, ni->gyro_range_dps, &fs->f[slot]);
 		if (rc < 0) {
 			snprintf(fs->msg, sizeof fs->msg, "%s: node %d: %s", fs->path, ni->id, swl_strerror(rc));

@@ -81,6 +81,8 @@ static const struct opt opts[] = {
 	{"--mag-dipole", "AM2", K_DOUBLE, F(mag_dipole_am2), 0, 1000, 0, "moment of the disturbance dipole"},
 	{"--mag-disturbance", NULL, K_FLAG, F(mag_disturbance), 0, 0, 0,
 	 "a magnetic dipole (steel on the ground 55 cm in front of the golfer, on the hands' path)"},
+	{"--mag-cal", "S", K_DOUBLE, F(mag_cal_s), 0, 600, 0,
+	 "turn each node through figure eights this long before the session and write the fitted magnetometer offset to its header line"},
 	{"--no-bias", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_BIAS, "no constant bias"},
 	{"--no-drift", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_DRIFT, "no bias random walk"},
 	{"--no-noise", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_NOISE, "no white noise"},

@@ -159,7 +159,7 @@ static int set_param(swl_fusion_params *p, const char *kv)
 	static const struct { const char *name; size_t off; } tab[] = {
 #define P(n) {#n, offsetof(swl_fusion_params, n)}
 		P(tau_acc), P(tau_mag), P(bias_sigma_init), P(bias_forget_s), P(bias_clip),
-		P(bias_sigma_motion), P(bias_vertical_forget), P(bias_sigma_rest), P(rest_min_s),
+		P(bias_sigma_motion), P(bias_vertical_forget), P(bias_sigma_rest), P(rest_min_s), P(rest_start_s),
 		P(rest_tau), P(rest_th_gyr), P(rest_th_acc), P(mag_current_tau), P(mag_ref_tau),
 		P(mag_norm_th), P(mag_dip_th), P(mag_new_s), P(mag_new_first_s), P(mag_new_min_gyr),
 		P(mag_min_undisturbed_s), P(mag_max_reject_s), P(mag_reject_factor), P(mag_gyr_ref), P(mag_delay_s), P(mag_init_s), P(block_hz), P(sat_fit_s),
@@ -502,6 +502,7 @@ static void fuse_node_data(const node_data *d, double rate, int use_mag, int smo
 {
 	swl_fusion_params p = golf_params;
 	p.use_mag = use_mag;
+	swl_fusion_params_node(&p, &d->info);
 	if (smooth) {
 		swl_fusion_smooth(&p, rate, d->info.gyro_range_dps, d->s, d->n, q, NULL);
 		return;

@@ -1,0 +1,140 @@
+/* Copy a recording with hard-iron calibrations written into its node
+ * lines (recording_apply_mag_offsets, io/recording.h). Text in, text out:
+ * every other byte of the file is kept as it was. */
+#include <config.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "io/recording.h"
+
+static const swl_node_info *find_node(const swl_node_info *nodes, int n, long id)
+{
+	for (int i = 0; i < n; i++)
+		if (nodes[i].id == id && nodes[i].has_mag_offset)
+			return &nodes[i];
+	return NULL;
+}
+
+static int is_offset_key(const char *p, size_t n)
+{
+	return n == 12 && strncmp(p, "mag_offset_", 11) == 0 && (p[11] == 'x' || p[11] == 'y' || p[11] == 'z');
+}
+
+/* Write one "# node ID ..." line for node ni: its tokens without any
+ * mag_offset_* pair, then ni's three. eol is the line's own ending. */
+static int put_node_line(FILE *out, const char *line, size_t len, const swl_node_info *ni, const char *eol)
+{
+	const char *p = line, *e = line + len;
+	int first = 1, skip = 0;
+	while (p < e) {
+		while (p < e && (*p == ' ' || *p == '\t'))
+			p++;
+		const char *s = p;
+		while (p < e && *p != ' ' && *p != '\t')
+			p++;
+		if (p == s)
+			break;
+		if (skip) {
+			skip = 0;
+			continue;
+		}
+		if (is_offset_key(s, (size_t)(p - s))) {
+			skip = 1;
+			continue;
+		}
+		if (fprintf(out, "%s%.*s", first ? "" : " ", (int)(p - s), s) < 0)
+			return -1;
+		first = 0;
+	}
+	return fprintf(out, " mag_offset_x %.3f mag_offset_y %.3f mag_offset_z %.3f%s", ni->mag_offset[0],
+		       ni->mag_offset[1], ni->mag_offset[2], eol) < 0 ? -1 : 0;
+}
+
+int recording_apply_mag_offsets(const char *in_path, const char *out_path, const swl_node_info *nodes, int n,
+				int *applied, char *err, size_t errlen)
+{
+	*applied = 0;
+	FILE *in = fopen(in_path, "rb");
+	if (!in) {
+		snprintf(err, errlen, "%s: %s", in_path, strerror(errno));
+		return SWL_ERR_IO;
+	}
+	char tmp[4096];
+	if (snprintf(tmp, sizeof tmp, "%s.tmp", out_path) >= (int)sizeof tmp) {
+		fclose(in);
+		snprintf(err, errlen, "%s: path too long", out_path);
+		return SWL_ERR_ARG;
+	}
+	FILE *out = fopen(tmp, "wb");
+	if (!out) {
+		snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+		fclose(in);
+		return SWL_ERR_IO;
+	}
+	char *line = NULL;
+	size_t cap = 0;
+	ssize_t got;
+	long lineno = 0;
+	int rc = 0;
+	unsigned char seen[256] = {0};
+	while ((got = getline(&line, &cap, in)) > 0) {
+		lineno++;
+		size_t len = (size_t)got;
+		const char *eol = "";
+		size_t body = len;
+		if (body > 0 && line[body - 1] == '\n') {
+			body--;
+			eol = "\n";
+			if (body > 0 && line[body - 1] == '\r') {
+				body--;
+				eol = "\r\n";
+			}
+		}
+		if (lineno == 1 && (body != strlen(RECORDING_MAGIC) || memcmp(line, RECORDING_MAGIC, body) != 0)) {
+			snprintf(err, errlen, "%s:1: not a swinglab recording (expected \"%s\")", in_path, RECORDING_MAGIC);
+			rc = SWL_ERR_FORMAT;
+			break;
+		}
+		const swl_node_info *ni = NULL;
+		if (body > 7 && strncmp(line, "# node ", 7) == 0) {
+			char *end;
+			long id = strtol(line + 7, &end, 10);
+			if (end > line + 7 && (*end == ' ' || *end == '\t' || end == line + body))
+				ni = find_node(nodes, n, id);
+			if (ni && !seen[ni->id]) {
+				seen[ni->id] = 1;
+				(*applied)++;
+			}
+		}
+		if (ni ? put_node_line(out, line, body, ni, eol) != 0 : fwrite(line, 1, len, out) != len) {
+			snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+			rc = SWL_ERR_IO;
+			break;
+		}
+	}
+	if (rc == 0 && ferror(in)) {
+		snprintf(err, errlen, "%s:%ld: read error: %s", in_path, lineno + 1, strerror(errno));
+		rc = SWL_ERR_IO;
+	}
+	if (rc == 0 && lineno == 0) {
+		snprintf(err, errlen, "%s: empty file, not a swinglab recording", in_path);
+		rc = SWL_ERR_FORMAT;
+	}
+	free(line);
+	fclose(in);
+	if (fclose(out) != 0 && rc == 0) {
+		snprintf(err, errlen, "%s: %s", tmp, strerror(errno));
+		rc = SWL_ERR_IO;
+	}
+	if (rc == 0 && rename(tmp, out_path) != 0) {
+		snprintf(err, errlen, "%s: %s", out_path, strerror(errno));
+		rc = SWL_ERR_IO;
+	}
+	if (rc != 0)
+		remove(tmp);
+	return rc;
+}
