@@ -39,6 +39,30 @@ enum {
 	N_ROOTS_MARKS = 4,/* roots of the snapshot-taking runs' solver */
 };
 
+/*
+ * Event residuals below which the root functions of the events that end a
+ * phase or a run (release, hold limit, release angle, torque onset and
+ * offset, vertical-shaft impact) report an exact zero. CVODE's root search
+ * otherwise keeps shrinking its bracket, by a tenth per evaluation once the
+ * secant step has landed on the root, until the bracket is below its time
+ * tolerance 100 eps (|t| + |h|), and then reports the bracket's far end:
+ * 9 and 6 of the 25 root-function evaluations of the default downswing
+ * were spent there, ending at residuals of 5e-13 N m and 1e-13 rad. An
+ * exact zero is a root for CVODE, so the search stops at the first iterate
+ * inside these bands (residuals <= 1e-12 N m and 1e-13 rad, about 100
+ * units in the last place of the quantities; the tests ask for 1e-6 N m
+ * and 1e-8 rad). Not used for the maximum-speed root, after which a run may
+ * go on: CVODE rejects a root function that is zero on both sides of its
+ * restart.
+ */
+#define DZ_TORQUE 1e-12 /* N m */
+#define DZ_ANGLE 1e-13  /* rad */
+
+static inline double dead_zone(double g, double band)
+{
+	return fabs(g) <= band ? 0.0 : g;
+}
+
 struct swl_pend {
 	swl_ode_opts opts;  /* as created (swl_pend_clone) */
 	swl_ode *ode;       /* the solver of the run in progress: one of */
@@ -409,17 +433,17 @@ static int roots(double t, const double *y, double *g, void *user)
 	double gs = 1.0;
 	if (p1) {
 		if (pd->hold_root)
-			gs = d.q2hold - pd->hold_target;
+			gs = dead_zone(d.q2hold - pd->hold_target, DZ_TORQUE);
 		if (pd->angle_root)
-			gs = fmin(gs, pd->th1r - y[0]);
+			gs = fmin(gs, dead_zone(pd->th1r - y[0], DZ_ANGLE));
 	} else if (pd->onset_pending) {
-		gs = pd->th_on - y[0];
+		gs = dead_zone(pd->th_on - y[0], DZ_ANGLE);
 	} else if (pd->torque_on && pd->offset_pending) {
-		gs = pd->th_off - y[0];
+		gs = dead_zone(pd->th_off - y[0], DZ_ANGLE);
 	}
 	g[ROOT_SWITCH] = gs;
 	if (!maxspeed)
-		g[ROOT_IMPACT] = y[0] + y[1] - 1.5 * M_PI;
+		g[ROOT_IMPACT] = dead_zone(y[0] + y[1] - 1.5 * M_PI, DZ_ANGLE);
 	else
 		g[ROOT_IMPACT] = head_ax(&pd->c->p, y, &d);
 	g[ROOT_REVERSE] = y[2];
@@ -692,15 +716,18 @@ static int run_core(swl_pend *pd, const swl_pend_config *c, const swl_pend_sampl
 	if (swl_ode_set_root_direction(pd->ode, dir) < 0)
 		return solver_fail(pd);
 
-	/* Release already due at the start (holding torque not above its target). */
+	/* Release already due at the start (holding torque not above its
+	 * target, or the release angle reached, within the root functions'
+	 * bands: CVODE would take a zero there for a root already passed). */
 	dyn_out d0;
 	dynamics(pd, t, y, &d0);
 	res->hold_min = pd->phase == 1 ? fmin(0.0, d0.q2hold) : 0.0;
 	int rc;
-	if (pd->phase == 1 && (d0.q2hold - pd->hold_target <= 0 || (pd->angle_root && y[0] >= pd->th1r))) {
+	int angle_due = pd->angle_root && pd->th1r - y[0] <= DZ_ANGLE;
+	if (pd->phase == 1 && (d0.q2hold - pd->hold_target <= DZ_TORQUE || angle_due)) {
 		if ((rc = emit(pd, fn, user, t, y)) != 0)
 			return rc;
-		res->release_cause = from ? (pd->angle_root && y[0] >= pd->th1r ? SWL_PEND_RELEASE_ANGLE
+		res->release_cause = from ? (angle_due ? SWL_PEND_RELEASE_ANGLE
 									: SWL_PEND_RELEASE_HOLD_LIMIT)
 					  : SWL_PEND_RELEASE_AT_START;
 		res->release_t = t;

@@ -696,6 +696,57 @@ START_TEST(snapshots_continue_the_same_run)
 }
 END_TEST
 
+/* The root functions of the events that end a phase or a run report a zero
+ * inside a band of 1e-12 N m / 1e-13 rad (CVODE's search stops there): the
+ * residuals stay inside it for every action, and a start inside a band is
+ * the event at the start (CVODE would take the zero there for a root
+ * already passed and never see the crossing). */
+START_TEST(root_bands)
+{
+	swl_pend *pd = new_ctx(0, 1);
+	swl_pend_config c;
+	swl_pend_config_default(&c);
+	swl_pend_result full, part;
+	const int wrist[4] = {SWL_PEND_WRIST_NATURAL, SWL_PEND_WRIST_DELAYED, SWL_PEND_WRIST_ACTIVE,
+			      SWL_PEND_WRIST_DELAYED_ACTIVE};
+	for (int w = 0; w < 4; w++) {
+		c.wrist = wrist[w];
+		c.onset_deg = c.wrist == SWL_PEND_WRIST_ACTIVE ? 200 : NAN;
+		run_ok(pd, &c, &full);
+		ck_assert_double_le(fabs(full.release_residual), 1e-12);
+		ck_assert_double_le(fabs(full.impact_residual), 1e-13);
+		if (c.wrist == SWL_PEND_WRIST_ACTIVE)
+			ck_assert_double_le(fabs(full.onset_th1 - 200 * DEG), 1e-13);
+	}
+	/* release angle 230 deg: restart 5e-14 rad short of it */
+	c.wrist = SWL_PEND_WRIST_DELAYED;
+	c.onset_deg = NAN;
+	c.release_deg = 230;
+	run_ok(pd, &c, &full);
+	ck_assert_int_eq(full.release_cause, SWL_PEND_RELEASE_ANGLE);
+	ck_assert_double_le(fabs(full.release_residual), 1e-13);
+	swl_pend_sample from = full.release;
+	ck_assert_int_eq(from.phase, 1);
+	from.th1 = 230 * DEG - 5e-14;
+	ck_assert_int_eq(swl_pend_run_from(pd, &c, &from, &part), 0);
+	ck_assert_int_eq(part.release_cause, SWL_PEND_RELEASE_ANGLE);
+	ck_assert_double_eq(part.release_t, from.t);
+	ck_assert_double_eq_tol(part.impact.t, full.impact.t, 1e-9);
+	ck_assert_double_eq_tol(part.impact.head_speed, full.impact.head_speed, 1e-7);
+	/* natural release: restart at the release state (holding torque within the band) */
+	swl_pend_config_default(&c);
+	run_ok(pd, &c, &full);
+	from = full.release;
+	ck_assert_int_eq(from.phase, 1);
+	ck_assert_double_le(fabs(from.q2hold), 1e-12);
+	ck_assert_int_eq(swl_pend_run_from(pd, &c, &from, &part), 0);
+	ck_assert_double_eq(part.release_t, from.t);
+	ck_assert_double_eq_tol(part.impact.t, full.impact.t, 1e-9);
+	ck_assert_double_eq_tol(part.impact.head_speed, full.impact.head_speed, 1e-7);
+	swl_pend_free(pd);
+}
+END_TEST
+
 static Suite *pendulum_suite(void)
 {
 	Suite *s = suite_create("pendulum");
@@ -715,6 +766,7 @@ static Suite *pendulum_suite(void)
 	tcase_add_test(tc, no_impact_is_reported);
 	tcase_add_test(tc, bad_configurations);
 	tcase_add_test(tc, snapshots_continue_the_same_run);
+	tcase_add_test(tc, root_bands);
 	tcase_add_test(tc, wrist_sweeps);
 	tcase_add_test(tc, club_model_standard_conditions);
 	suite_add_tcase(s, tc);
