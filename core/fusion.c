@@ -222,7 +222,8 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->acc_quiet_s = 0.1;
 	p->acc_quiet_gyr = 10.0;
 	p->acc_quiet_acc = 1.0;
-	p->mag_offset[0] = p->mag_offset[1] = p->mag_offset[2] = 0.0;
+	for (int i = 0; i < 3; i++)
+		p->mag_offset[i] = p->acc_offset[i] = 0.0;
 }
 
 static double gain_from_tau(double tau, double ts)
@@ -294,8 +295,10 @@ void swl_fusion_reset(swl_fusion *f)
 
 void swl_fusion_params_node(swl_fusion_params *p, const swl_node_info *ni)
 {
-	for (int i = 0; i < 3; i++)
+	for (int i = 0; i < 3; i++) {
 		p->mag_offset[i] = ni && ni->has_mag_offset ? ni->mag_offset[i] : 0.0;
+		p->acc_offset[i] = ni && ni->has_acc_offset ? ni->acc_offset[i] : 0.0;
+	}
 }
 
 static int params_ok(const swl_fusion_params *p)
@@ -308,7 +311,8 @@ static int params_ok(const swl_fusion_params *p)
 	       p->mag_hi_tau >= 0.0 && p->mag_hi_sigma > 0.0 && p->mag_hi_noise > 0.0 &&
 	       p->mag_hi_robust > 0.0 && p->acc_hold_max_s >= 0.0 && p->acc_quiet_s >= 0.0 &&
 	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0 && isfinite(p->mag_offset[0]) &&
-	       isfinite(p->mag_offset[1]) && isfinite(p->mag_offset[2]);
+	       isfinite(p->mag_offset[1]) && isfinite(p->mag_offset[2]) && isfinite(p->acc_offset[0]) &&
+	       isfinite(p->acc_offset[1]) && isfinite(p->acc_offset[2]);
 }
 
 int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
@@ -998,7 +1002,8 @@ void swl_fusion_update_raw(swl_fusion *f, const double acc[3], const double gyro
 		f->stats.acc_saturated++;
 	}
 	int bias_frozen = f->since_sat < f->p.recover_s + f->p.tau_acc || f->acc_hold;
-	sample_step(f, g, acc);
+	double a[3] = {acc[0] - f->p.acc_offset[0], acc[1] - f->p.acc_offset[1], acc[2] - f->p.acc_offset[2]};
+	sample_step(f, g, a);
 	if (mag && f->p.use_mag) {
 		for (int i = 0; i < 3; i++)
 			f->mag_buf[i] = mag[i] - f->p.mag_offset[i];

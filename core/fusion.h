@@ -111,11 +111,13 @@ typedef struct swl_fusion_params {
 	double acc_quiet_s;      /* s (0.1) */
 	double acc_quiet_gyr;    /* deg/s (10) */
 	double acc_quiet_acc;    /* m/s^2 (1) */
-	/* Not a tuning parameter: the node's hard-iron calibration
-	 * (swl_node_info.mag_offset, core/magcal.h), subtracted from every
-	 * magnetometer sample before anything else sees it (default 0). The
-	 * online fit above then estimates what is left. */
+	/* Not tuning parameters: the node's calibration (swl_node_info
+	 * mag_offset, acc_offset; core/calib.h), subtracted from every
+	 * magnetometer and accelerometer sample before anything else sees
+	 * them (default 0). The online hard-iron fit above then estimates
+	 * what is left of the magnetometer's. */
 	double mag_offset[3];    /* uT */
+	double acc_offset[3];    /* m/s^2 */
 } swl_fusion_params;
 
 typedef struct swl_fusion_stats {
@@ -133,8 +135,8 @@ typedef struct swl_fusion swl_fusion;
 /* Fill *p with the default (and only benchmarked) parameter set. */
 void swl_fusion_params_default(swl_fusion_params *p);
 
-/* Take node ni's hard-iron calibration into p->mag_offset (zero when the
- * node has none). */
+/* Take node ni's calibration into p->mag_offset and p->acc_offset (zero
+ * where the node has none). */
 void swl_fusion_params_node(swl_fusion_params *p, const swl_node_info *ni);
 
 /* Create a filter for one node sampled at rate_hz (> 0) whose gyroscope

@@ -54,8 +54,9 @@ void swl_node_info_default(swl_node_info *info, uint8_t id)
 	info->acc_range_g = SWL_DEFAULT_ACC_RANGE_G;
 	info->gyro_range_dps = SWL_DEFAULT_GYRO_RANGE_DPS;
 	info->has_mag = 1;
-	info->has_mag_offset = 0;
-	info->mag_offset[0] = info->mag_offset[1] = info->mag_offset[2] = 0.0;
+	info->has_mag_offset = info->has_acc_offset = 0;
+	for (int i = 0; i < 3; i++)
+		info->mag_offset[i] = info->acc_offset[i] = 0.0;
 }
 
 void swl_session_init(swl_session *s)

@@ -78,9 +78,12 @@ typedef struct swl_node_info {
 	double acc_range_g;     /* full scale, g (default 16) */
 	double gyro_range_dps;  /* full scale, deg/s (default 2000) */
 	int has_mag;            /* 1 if a magnetometer is present */
-	int has_mag_offset;     /* 1 if mag_offset comes from a calibration */
-	double mag_offset[3];   /* uT, hard-iron offset to subtract from mx my mz
-				 * (core/magcal.h; 0 unless has_mag_offset) */
+	/* Offsets from a calibration motion (core/calib.h, swinglab
+	 * calibrate), to subtract from the readings; 0 unless has_*. */
+	int has_mag_offset;
+	double mag_offset[3];   /* uT, from mx my mz (hard iron) */
+	int has_acc_offset;
+	double acc_offset[3];   /* m/s^2, from ax ay az */
 } swl_node_info;
 
 /* Defaults a host assumes until it knows better (node protocol, INFO). */

@@ -24,7 +24,7 @@
 #include "core/gait.h"
 #include "core/analysis.h"
 #include "core/fusion.h"
-#include "core/magcal.h"
+#include "core/calib.h"
 #include "core/joints.h"
 #include "core/chain.h"
 #include "core/smooth.h"

@@ -14,7 +14,7 @@
 #include <string.h>
 
 #include "core/error.h"
-#include "core/magcal.h"
+#include "core/calib.h"
 #include "core/rng.h"
 #include "core/synth.h"
 
@@ -566,7 +566,7 @@ void swl_synth_params_default(swl_synth_params *p, int preset)
 	p->mag_decl_deg = 0;
 	p->mag_disturbance = 0;
 	p->mag_dipole_am2 = 150;
-	p->mag_cal_s = 0;
+	p->calib_s = 0;
 
 	if (preset == SWL_SYNTH_WALK) {
 		p->n_nodes = 3;
@@ -692,7 +692,8 @@ static int node_setup(swl_synth *s, int i, int place)
 	return 0;
 }
 
-static int mag_calibration(swl_synth *s);
+static int calibration_motion(swl_synth *s);
+static swl_vec3 mat_vec(const double m[9], swl_vec3 v);
 static double apply_axis(double v, double fs, unsigned err, int *sat);
 
 /* ---- timeline ---------------------------------------------------------------- */
@@ -1288,7 +1289,7 @@ int swl_synth_new(const swl_synth_params *p, swl_synth **out)
 		swl_synth_free(s);
 		return rc;
 	}
-	if (p->mag_cal_s > 0 && p->has_mag && (rc = mag_calibration(s)) < 0) {
+	if (p->calib_s > 0 && (rc = calibration_motion(s)) < 0) {
 		swl_synth_free(s);
 		return rc;
 	}
@@ -1297,61 +1298,120 @@ int swl_synth_new(const swl_synth_params *p, swl_synth **out)
 	return 0;
 }
 
-/* The calibration motion of swl_synth_params.mag_cal_s: each node turns
- * about an axis that itself wanders over the sphere (body rate about
- * 120 deg/s), in the earth's field only, and its magnetometer reads the
- * field with the node's offset, noise and counts. The readings' noise
- * comes from a generator of its own, so the session's samples are those
- * of a run without calibration. */
-static int mag_calibration(swl_synth *s)
+/* The calibration motion of swl_synth_params.calib_s: each node, in the
+ * hand, first turns through figure eights for calib_s seconds (about an
+ * axis that wanders over the sphere, 2 rad/s), then is laid on each of
+ * its six faces in turn (1 s to turn there, 1.5 s held), as accelerometer
+ * calibrations ask: in the earth's field only, about its own origin. Its
+ * readings have the node's sensor errors (offsets, scale and
+ * misalignment, noise, counts; the magnetometer has no scale error in
+ * this model); the noise comes from a generator of its own, so the
+ * session's samples are those of a run without calibration. The offsets
+ * core/calib fits to them go into the header. */
+#define CAL_FACE_S 2.5
+#define CAL_TURN_S 1.0
+
+/* Orientation of the six faces (sensor +z, -z, +x, -x, +y, -y up), each
+ * turned about the vertical by a different heading. */
+static swl_quat calib_face(int k)
+{
+	static const double ax[6][4] = {
+		{1, 0, 0, 0}, {1, 0, 0, 180}, {0, 1, 0, -90}, {0, 1, 0, 90}, {1, 0, 0, 90}, {1, 0, 0, -90}};
+	swl_quat up = ax[k][3] == 0 ? SWL_QUAT_IDENTITY : qaxis(ax[k][0], ax[k][1], ax[k][2], ax[k][3] * DEG);
+	return swl_quat_mul(qaxis(0, 0, 1, 50.0 * k * DEG), up);
+}
+
+static int calibration_motion(swl_synth *s)
 {
 	const swl_synth_params *p = &s->p;
-	size_t n = (size_t)(p->mag_cal_s * p->rate_hz);
-	if (n < 20)
-		n = 20;
-	double (*m)[3] = malloc(n * sizeof *m);
-	if (!m)
-		return SWL_ERR_MEM;
+	size_t n8 = (size_t)(p->calib_s * p->rate_hz), nf = (size_t)(6 * CAL_FACE_S * p->rate_hz), n = n8 + nf;
+	double (*m)[3] = malloc(n * sizeof *m), (*a)[3] = malloc(n * sizeof *a), (*g)[3] = malloc(n * sizeof *g),
+	       (*work)[3] = malloc(n * sizeof *work);
+	int rc = m && a && g && work ? 0 : SWL_ERR_MEM;
 	unsigned err = p->errors;
-	int rc = 0;
+	double bw = sqrt(0.5 * p->rate_hz);
+	double sgn = p->gyro_noise_dps_rthz * DEG * bw, san = p->acc_noise_ug_rthz * 1e-6 * SWL_GRAVITY * bw;
+	double gfs = p->gyro_range_dps * DEG, afs = p->acc_range_g * SWL_GRAVITY;
+	double dt = 1.0 / p->rate_hz;
 	for (int i = 0; i < p->n_nodes && rc == 0; i++) {
 		node_state *ns = &s->node[i];
 		swl_rng r;
 		swl_rng_seed(&r, p->seed * 2000003u + (uint64_t)(i + 1) * 104729u);
-		double dt = 1.0 / p->rate_hz;
-		swl_quat q = SWL_QUAT_IDENTITY;
+		swl_quat q = SWL_QUAT_IDENTITY, from = q;
 		for (size_t k = 0; k < n; k++) {
-			double t = (double)k * dt;
-			/* Body rate: 2 rad/s about an axis sweeping the sphere
-			 * (incommensurate periods, a phase per node). */
-			double a1 = 0.9 * t + 1.3 * i, a2 = 0.37 * t + 0.7 * i;
-			swl_vec3 w = swl_vec3_scale(swl_vec3_make(cos(a1) * sin(a2 + 0.4), sin(a1) * sin(a2 + 0.4), cos(a2 + 0.4)),
-						    2.0);
-			q = swl_quat_normalize(swl_quat_mul(q, swl_quat_from_rotvec(swl_vec3_scale(w, dt))));
+			swl_vec3 w;
+			if (k < n8) {
+				/* Figure eights: incommensurate periods, a phase per node. */
+				double t = (double)k * dt, a1 = 0.9 * t + 1.3 * i, a2 = 0.37 * t + 0.7 * i;
+				w = swl_vec3_scale(swl_vec3_make(cos(a1) * sin(a2 + 0.4), sin(a1) * sin(a2 + 0.4), cos(a2 + 0.4)), 2.0);
+				q = swl_quat_normalize(swl_quat_mul(q, swl_quat_from_rotvec(swl_vec3_scale(w, dt))));
+			} else {
+				/* Six faces: a minimum-jerk-like turn, then the hold. */
+				double t = (double)(k - n8) * dt;
+				int face = (int)(t / CAL_FACE_S);
+				double ph = t - face * CAL_FACE_S;
+				if (face > 5)
+					face = 5;
+				if (k == n8 || (ph < dt * 0.5 && face > 0))
+					from = q;
+				double tau = fmin(1.0, ph / CAL_TURN_S), sm = tau - sin(2.0 * M_PI * tau) / (2.0 * M_PI);
+				swl_quat to = calib_face(face);
+				if (from.w * to.w + from.x * to.x + from.y * to.y + from.z * to.z < 0)
+					to = (swl_quat){-to.w, -to.x, -to.y, -to.z};
+				swl_quat qn = swl_quat_slerp(from, to, sm);
+				swl_vec3 rv = swl_quat_to_rotvec(swl_quat_mul(swl_quat_conj(q), qn));
+				w = swl_vec3_scale(rv, 1.0 / dt);
+				q = qn;
+			}
 			swl_vec3 b = swl_quat_rotate(swl_quat_conj(q), s->field);
-			if (err & SWL_SYNTH_ERR_BIAS)
+			swl_vec3 f = swl_quat_rotate(swl_quat_conj(q), swl_vec3_make(0, 0, SWL_GRAVITY));
+			swl_vec3 wm = w;
+			if (err & SWL_SYNTH_ERR_SCALE) {
+				wm = mat_vec(ns->sg, wm);
+				f = mat_vec(ns->sa, f);
+			}
+			if (err & SWL_SYNTH_ERR_BIAS) {
 				b = swl_vec3_add(b, ns->mb);
+				f = swl_vec3_add(f, ns->ab);
+				wm = swl_vec3_add(wm, ns->gb);
+			}
 			if (err & SWL_SYNTH_ERR_NOISE) {
 				double sm = p->mag_noise_ut;
 				b = swl_vec3_add(b, swl_vec3_make(sm * swl_rng_normal(&r), sm * swl_rng_normal(&r), sm * swl_rng_normal(&r)));
+				f = swl_vec3_add(f, swl_vec3_make(san * swl_rng_normal(&r), san * swl_rng_normal(&r), san * swl_rng_normal(&r)));
+				wm = swl_vec3_add(wm, swl_vec3_make(sgn * swl_rng_normal(&r), sgn * swl_rng_normal(&r), sgn * swl_rng_normal(&r)));
 			}
-			double bv[3] = {b.x, b.y, b.z};
-			for (int a = 0; a < 3; a++) {
+			double bv[3] = {b.x, b.y, b.z}, fv[3] = {f.x, f.y, f.z}, wv[3] = {wm.x, wm.y, wm.z};
+			for (int ax = 0; ax < 3; ax++) {
 				int sat;
-				m[k][a] = apply_axis(bv[a], 0.15 * 32768.0, err, &sat);
+				m[k][ax] = apply_axis(bv[ax], 0.15 * 32768.0, err, &sat);
+				a[k][ax] = apply_axis(fv[ax], afs, err, &sat);
+				g[k][ax] = apply_axis(wv[ax], gfs, err, &sat);
 			}
-		}
-		swl_magcal cal;
-		rc = swl_magcal_fit((const double(*)[3])m, n, &cal);
-		if (rc < 0) {
-			swl_log(SWL_LOG_ERROR, "synth: the calibration motion of node %d does not determine its offset", i + 1);
-			break;
 		}
 		swl_node_info *info = &s->session.nodes[i];
-		info->has_mag_offset = 1;
-		memcpy(info->mag_offset, cal.offset, sizeof cal.offset);
+		swl_calib cal;
+		if (p->has_mag) {
+			rc = swl_calib_fit((const double(*)[3])m, n, &cal);
+			if (rc < 0) {
+				swl_log(SWL_LOG_ERROR, "synth: the calibration motion of node %d does not determine its magnetometer offset (coverage %.2f)", i + 1, cal.coverage);
+				break;
+			}
+			info->has_mag_offset = 1;
+			memcpy(info->mag_offset, cal.offset, sizeof cal.offset);
+		}
+		rc = swl_calib_fit_acc((const double(*)[3])a, (const double(*)[3])g, n, work, &cal);
+		if (rc < 0) {
+			swl_log(SWL_LOG_ERROR, "synth: the calibration motion of node %d does not determine its accelerometer offset (%zu held samples, coverage %.2f, g %.3f)", i + 1, cal.n, cal.coverage, cal.radius);
+			break;
+		}
+		info->has_acc_offset = 1;
+		memcpy(info->acc_offset, cal.offset, sizeof cal.offset);
 	}
 	free(m);
+	free(a);
+	free(g);
+	free(work);
 	return rc;
 }
 

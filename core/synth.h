@@ -152,12 +152,12 @@ typedef struct swl_synth_params {
 	double mag_decl_deg;         /* magnetic north east of true north (Y) */
 	int mag_disturbance;         /* dipole on the ground in front of the golfer */
 	double mag_dipole_am2;       /* its moment */
-	/* > 0: before the session each node with a magnetometer is turned
-	 * through "figure eights" for this long, away from any disturbance;
-	 * its readings (same sensor errors, own noise) go through
-	 * swl_magcal_fit and the fitted offset into the node's header
-	 * (swl_node_info.mag_offset). The session's samples do not change. */
-	double mag_cal_s;
+	/* > 0: before the session each node is turned through figure
+	 * eights with pauses for this long, away from any disturbance; its
+	 * readings (same sensor errors, own noise) go through core/calib
+	 * and the fitted magnetometer and accelerometer offsets into the
+	 * node's header (swl_node_info). The session's samples do not change. */
+	double calib_s;
 } swl_synth_params;
 
 typedef struct swl_synth_event {

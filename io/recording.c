@@ -227,6 +227,30 @@ static int tok_is(const char *b, const char *e, const char *word)
 
 /* ---- comment and header lines ------------------------------------------- */
 
+/* prefix followed by x, y or z: a calibration key of a node line. */
+static int calib_key(const char *b, const char *e, const char *prefix)
+{
+	size_t n = strlen(prefix);
+	return (size_t)(e - b) == n + 1 && memcmp(b, prefix, n) == 0 && (b[n] == 'x' || b[n] == 'y' || b[n] == 'z');
+}
+
+/* While reading: bit a of *have says component a was given. */
+static void set_component(double v3[3], int *have, char axis, double v)
+{
+	v3[axis - 'x'] = v;
+	*have |= 1 << (axis - 'x');
+}
+
+static void all_or_none(double v3[3], int *have)
+{
+	if (*have == 7) {
+		*have = 1;
+	} else {
+		*have = 0;
+		v3[0] = v3[1] = v3[2] = 0.0;
+	}
+}
+
 /* A "# node ID PLACEMENT [key value]..." line. Returns 0, or 1 if bad
  * (cause in why). */
 static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, char *why, size_t wlen)
@@ -262,19 +286,14 @@ static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, cha
 			ni.gyro_range_dps = v;
 		else if (tok_is(tb[i], te[i], "mag") && (v == 0 || v == 1))
 			ni.has_mag = (int)v;
-		else if (tok_is(tb[i], te[i], "mag_offset_x") || tok_is(tb[i], te[i], "mag_offset_y") ||
-			 tok_is(tb[i], te[i], "mag_offset_z")) {
-			/* A hard-iron calibration (swinglab magcal): all three or none. */
-			ni.mag_offset[te[i][-1] - 'x'] = v;
-			ni.has_mag_offset |= 1 << (te[i][-1] - 'x');
-		}
+		else if (calib_key(tb[i], te[i], "mag_offset_"))
+			set_component(ni.mag_offset, &ni.has_mag_offset, te[i][-1], v);
+		else if (calib_key(tb[i], te[i], "acc_offset_"))
+			set_component(ni.acc_offset, &ni.has_acc_offset, te[i][-1], v);
 	}
-	if (ni.has_mag_offset != 7) {
-		ni.has_mag_offset = 0;
-		ni.mag_offset[0] = ni.mag_offset[1] = ni.mag_offset[2] = 0.0;
-	} else {
-		ni.has_mag_offset = 1;
-	}
+	/* A calibration (swinglab calibrate) counts with all three components. */
+	all_or_none(ni.mag_offset, &ni.has_mag_offset);
+	all_or_none(ni.acc_offset, &ni.has_acc_offset);
 	declare_node(c, &ni);
 	return 0;
 }

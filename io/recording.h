@@ -122,14 +122,19 @@ void recording_close(recording_reader *r);
 
 /* ---- calibrations ------------------------------------------------------ */
 
+/* The calibration keys of ni's node line, " mag_offset_x X ... acc_offset_z Z"
+ * (those ni has; "" for none), into buf (160 bytes hold both). */
+void recording_calibration_keys(const swl_node_info *ni, char *buf, size_t len);
+
 /* Copy the recording in_path to out_path (written to out_path.tmp, then
- * renamed: out_path may be in_path) with the hard-iron calibration of
- * every node of nodes[0..n-1] that has one (has_mag_offset) in that
- * node's "# node" lines, replacing any it had; every other byte is kept.
+ * renamed: out_path may be in_path) with the calibration of every node of
+ * nodes[0..n-1] that has one (has_mag_offset, has_acc_offset) in that
+ * node's "# node" lines, replacing what it had of the same sensor; every
+ * other byte is kept.
  * *applied gets how many of the file's nodes got one. Returns 0, or
  * SWL_ERR_IO / SWL_ERR_FORMAT (not a recording) with err naming the file
  * (and line). Blocks on file I/O. */
-int recording_apply_mag_offsets(const char *in_path, const char *out_path, const swl_node_info *nodes, int n,
+int recording_apply_calibration(const char *in_path, const char *out_path, const swl_node_info *nodes, int n,
 				int *applied, char *err, size_t errlen);
 
 /* ---- whole file in memory ---------------------------------------------- */

@@ -1,6 +1,7 @@
-/* Copy a recording with hard-iron calibrations written into its node
- * lines (recording_apply_mag_offsets, io/recording.h). Text in, text out:
- * every other byte of the file is kept as it was. */
+/* A node's calibration keys (recording_calibration_keys) and a copy of a
+ * recording with calibrations written into its node lines
+ * (recording_apply_calibration, io/recording.h). Text in, text out: every
+ * other byte of the file is kept as it was. */
 #include <config.h>
 
 #include <errno.h>
@@ -14,18 +15,35 @@
 static const swl_node_info *find_node(const swl_node_info *nodes, int n, long id)
 {
 	for (int i = 0; i < n; i++)
-		if (nodes[i].id == id && nodes[i].has_mag_offset)
+		if (nodes[i].id == id && (nodes[i].has_mag_offset || nodes[i].has_acc_offset))
 			return &nodes[i];
 	return NULL;
 }
 
-static int is_offset_key(const char *p, size_t n)
+/* A calibration key that ni's calibration replaces: the family
+ * (magnetometer, accelerometer) ni has; the other family's keys stay. */
+static int replaced_key(const char *p, size_t n, const swl_node_info *ni)
 {
-	return n == 12 && strncmp(p, "mag_offset_", 11) == 0 && (p[11] == 'x' || p[11] == 'y' || p[11] == 'z');
+	if (n != 12 || !(p[11] == 'x' || p[11] == 'y' || p[11] == 'z'))
+		return 0;
+	return (ni->has_mag_offset && strncmp(p, "mag_offset_", 11) == 0) ||
+	       (ni->has_acc_offset && strncmp(p, "acc_offset_", 11) == 0);
+}
+
+void recording_calibration_keys(const swl_node_info *ni, char *buf, size_t len)
+{
+	int n = 0;
+	buf[0] = '\0';
+	if (ni->has_mag_offset)
+		n = snprintf(buf, len, " mag_offset_x %.3f mag_offset_y %.3f mag_offset_z %.3f", ni->mag_offset[0],
+			     ni->mag_offset[1], ni->mag_offset[2]);
+	if (ni->has_acc_offset && n >= 0 && (size_t)n < len)
+		snprintf(buf + n, len - (size_t)n, " acc_offset_x %.4f acc_offset_y %.4f acc_offset_z %.4f",
+			 ni->acc_offset[0], ni->acc_offset[1], ni->acc_offset[2]);
 }
 
 /* Write one "# node ID ..." line for node ni: its tokens without any
- * mag_offset_* pair, then ni's three. eol is the line's own ending. */
+ * calibration pair ni replaces, then ni's. eol is the line's own ending. */
 static int put_node_line(FILE *out, const char *line, size_t len, const swl_node_info *ni, const char *eol)
 {
 	const char *p = line, *e = line + len;
@@ -42,7 +60,7 @@ static int put_node_line(FILE *out, const char *line, size_t len, const swl_node
 			skip = 0;
 			continue;
 		}
-		if (is_offset_key(s, (size_t)(p - s))) {
+		if (replaced_key(s, (size_t)(p - s), ni)) {
 			skip = 1;
 			continue;
 		}
@@ -50,11 +68,12 @@ static int put_node_line(FILE *out, const char *line, size_t len, const swl_node
 			return -1;
 		first = 0;
 	}
-	return fprintf(out, " mag_offset_x %.3f mag_offset_y %.3f mag_offset_z %.3f%s", ni->mag_offset[0],
-		       ni->mag_offset[1], ni->mag_offset[2], eol) < 0 ? -1 : 0;
+	char cal[160];
+	recording_calibration_keys(ni, cal, sizeof cal);
+	return fprintf(out, "%s%s", cal, eol) < 0 ? -1 : 0;
 }
 
-int recording_apply_mag_offsets(const char *in_path, const char *out_path, const swl_node_info *nodes, int n,
+int recording_apply_calibration(const char *in_path, const char *out_path, const swl_node_info *nodes, int n,
 				int *applied, char *err, size_t errlen)
 {
 	*applied = 0;

@@ -139,10 +139,9 @@ static void put_node(recording_writer *w, const swl_node_info *ni)
 {
 	put(w, "# node %u %s acc_range_g %.10g gyro_range_dps %.10g mag %d", (unsigned)ni->id,
 	    swl_placement_name(ni->placement), ni->acc_range_g, ni->gyro_range_dps, ni->has_mag ? 1 : 0);
-	if (ni->has_mag_offset)
-		put(w, " mag_offset_x %.3f mag_offset_y %.3f mag_offset_z %.3f", ni->mag_offset[0], ni->mag_offset[1],
-		    ni->mag_offset[2]);
-	put(w, "\n");
+	char cal[160];
+	recording_calibration_keys(ni, cal, sizeof cal);
+	put(w, "%s\n", cal);
 	w->declared[ni->id] = 1;
 }
 

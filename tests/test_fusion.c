@@ -13,7 +13,7 @@
 #include "testutil.h"
 #include "core/error.h"
 #include "core/fusion.h"
-#include "core/magcal.h"
+#include "core/calib.h"
 #include "core/quat.h"
 #include "core/rng.h"
 #include "core/sample.h"
@@ -571,7 +571,7 @@ START_TEST(test_hard_iron)
 }
 END_TEST
 
-/* A calibration motion (tumbling for 20 s) fitted by core/magcal gives
+/* A calibration motion (tumbling for 20 s) fitted by core/calib gives
  * the offset; a filter told it holds the heading of a node at rest from
  * the start, where the online fit cannot see the offset. */
 START_TEST(test_calibrated_offset_at_rest)
@@ -587,8 +587,8 @@ START_TEST(test_calibrated_offset_at_rest)
 		sim_step(&c, rate_tumble, NULL, NULL, &x);
 		memcpy(m[k], x.mag, sizeof m[k]);
 	}
-	swl_magcal cal;
-	ck_assert_int_eq(swl_magcal_fit((const double(*)[3])m, NC, &cal), 0);
+	swl_calib cal;
+	ck_assert_int_eq(swl_calib_fit((const double(*)[3])m, NC, &cal), 0);
 	ck_assert_double_eq_tol(cal.offset[0], mb.x, 0.05);
 	ck_assert_double_eq_tol(cal.offset[1], mb.y, 0.05);
 	ck_assert_double_eq_tol(cal.offset[2], mb.z, 0.05);

@@ -1,0 +1,168 @@
+/* swinglab calibrate CAL.swrec [--apply REC -o OUT]: each node's
+ * magnetometer offset (hard iron) and accelerometer offset fitted to a
+ * recording of a calibration motion (core/calib), and with --apply a copy
+ * of another recording with those offsets in its node lines, where fuse,
+ * analyze and replay take them from. */
+#include <config.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "core/calib.h"
+#include "io/recording.h"
+#include "tui/commands.h"
+
+static void calibrate_usage(FILE *fp)
+{
+	fprintf(fp, "usage: swinglab calibrate CAL.swrec [--apply REC.swrec -o OUT.swrec]\n\n"
+		    "Fit every node's magnetometer offset (hard iron) and accelerometer offset to\n"
+		    "CAL.swrec, a recording of the calibration motion: away from steel, turn each\n"
+		    "node slowly through figure eights for 20-30 s so that it points every way,\n"
+		    "holding it still for a moment every second or two (the accelerometer is\n"
+		    "fitted to the held samples). Prints CSV, one row per node: the offsets, the\n"
+		    "fitted field strength (uT) and gravity (m/s^2), the fits' RMS residuals, their\n"
+		    "coverage (0: turned about one axis only, 1: every direction alike; at least\n"
+		    "%.1f), the readings used and the result of each fit.\n\n"
+		    "  --apply REC   copy REC with the fitted offsets in its node lines (same node\n"
+		    "                ids; a failed fit keeps what the line had): fuse, analyze\n"
+		    "                and replay subtract them from the readings\n"
+		    "  -o OUT        where the copy goes (may be REC itself)\n"
+		    "  --help        this text\n",
+		SWL_CALIB_MIN_COVERAGE);
+}
+
+/* One fit's CSV fields: offset x y z, radius, rms, coverage, readings,
+ * result. */
+static void put_fit(int rc, const swl_calib *c, const char *none, const char *bad, int digits)
+{
+	if (rc == SWL_ERR_ARG && c->n == 0) {
+		printf(",,,,,,0,%s", none);
+		return;
+	}
+	printf("%.*f,%.*f,%.*f,%.*f,%.*f,%.3f", digits, c->offset[0], digits, c->offset[1], digits, c->offset[2], digits,
+	       c->radius, digits, c->rms, c->coverage);
+	printf(",%zu,%s", c->n, rc == 0 ? "ok" : rc == SWL_ERR_ARG ? "too few readings" : bad);
+}
+
+int cmd_calibrate(int argc, char **argv)
+{
+	const char *cal_path = NULL, *apply = NULL, *out = NULL;
+	for (int i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+			calibrate_usage(stdout);
+			return 0;
+		} else if (strcmp(argv[i], "--apply") == 0 || strcmp(argv[i], "-o") == 0) {
+			if (i + 1 >= argc) {
+				fprintf(stderr, "swinglab calibrate: %s needs a file\n", argv[i]);
+				return 2;
+			}
+			*(strcmp(argv[i], "-o") == 0 ? &out : &apply) = argv[i + 1];
+			i++;
+		} else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+			fprintf(stderr, "swinglab calibrate: unknown option %s\n", argv[i]);
+			calibrate_usage(stderr);
+			return 2;
+		} else if (!cal_path) {
+			cal_path = argv[i];
+		} else {
+			fprintf(stderr, "swinglab calibrate: one calibration recording only (%s)\n", argv[i]);
+			return 2;
+		}
+	}
+	if (!cal_path) {
+		calibrate_usage(stderr);
+		return 2;
+	}
+	if (!apply != !out) {
+		fprintf(stderr, "swinglab calibrate: --apply and -o go together\n");
+		return 2;
+	}
+	recording *rec;
+	char err[600];
+	if (recording_load(cal_path, &rec, err, sizeof err) != 0) {
+		fprintf(stderr, "swinglab calibrate: %s\n", err);
+		return 1;
+	}
+	swl_session *ses = &rec->session;
+	size_t cap = rec->n_samples ? rec->n_samples : 1;
+	double (*m)[3] = malloc(cap * sizeof *m), (*a)[3] = malloc(cap * sizeof *a), (*g)[3] = malloc(cap * sizeof *g),
+	       (*work)[3] = malloc(cap * sizeof *work);
+	if (!m || !a || !g || !work) {
+		free(m);
+		free(a);
+		free(g);
+		free(work);
+		recording_free(rec);
+		fprintf(stderr, "swinglab calibrate: out of memory\n");
+		return 1;
+	}
+	int fitted = 0;
+	printf("node,placement,mag_offset_x_ut,mag_offset_y_ut,mag_offset_z_ut,field_ut,mag_rms_ut,mag_coverage,"
+	       "mag_readings,mag_result,acc_offset_x_mps2,acc_offset_y_mps2,acc_offset_z_mps2,gravity_mps2,"
+	       "acc_rms_mps2,acc_coverage,acc_readings,acc_result\n");
+	for (int k = 0; k < ses->n_nodes; k++) {
+		swl_node_info *ni = &ses->nodes[k];
+		size_t nm = 0, na = 0;
+		for (size_t i = 0; i < rec->n_samples; i++) {
+			const swl_sample *s = &rec->samples[i];
+			if (s->node != ni->id)
+				continue;
+			if (ni->has_mag && !(s->flags & SWL_FLAG_MAG_MISSING))
+				memcpy(m[nm++], s->mag, sizeof m[0]);
+			if (!(s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))) {
+				memcpy(a[na], s->acc, sizeof a[0]);
+				memcpy(g[na++], s->gyro, sizeof g[0]);
+			}
+		}
+		swl_calib cm, ca;
+		memset(&cm, 0, sizeof cm);
+		memset(&ca, 0, sizeof ca);
+		int rm = nm ? swl_calib_fit((const double(*)[3])m, nm, &cm) : SWL_ERR_ARG;
+		int ra = na ? swl_calib_fit_acc((const double(*)[3])a, (const double(*)[3])g, na, work, &ca) : SWL_ERR_ARG;
+		ni->has_mag_offset = rm == 0;
+		ni->has_acc_offset = ra == 0;
+		if (rm == 0)
+			memcpy(ni->mag_offset, cm.offset, sizeof cm.offset);
+		if (ra == 0)
+			memcpy(ni->acc_offset, ca.offset, sizeof ca.offset);
+		fitted += (rm == 0) + (ra == 0);
+		printf("%d,%s,", ni->id, swl_placement_name(ni->placement));
+		put_fit(rm, &cm, "no magnetometer readings", "not turned through enough orientations: turn it about every axis",
+			3);
+		printf(",");
+		put_fit(ra, &ca, "no accelerometer readings",
+			ca.n < 20 || ca.coverage >= SWL_CALIB_MIN_COVERAGE ? "not held still: hold it still in more orientations"
+									 : "held in too few orientations: hold it pointing every way",
+			4);
+		printf("\n");
+	}
+	free(m);
+	free(a);
+	free(g);
+	free(work);
+	int status = 0;
+	if (fitted == 0) {
+		fprintf(stderr, "swinglab calibrate: %s: no offset of any node could be fitted\n", cal_path);
+		status = 1;
+	} else if (apply) {
+		int applied = 0;
+		if (recording_apply_calibration(apply, out, ses->nodes, ses->n_nodes, &applied, err, sizeof err) != 0) {
+			fprintf(stderr, "swinglab calibrate: %s\n", err);
+			status = 1;
+		} else {
+			fprintf(stderr, "swinglab calibrate: %s: %d node%s calibrated\n", out, applied, applied == 1 ? "" : "s");
+			if (applied == 0) {
+				fprintf(stderr, "swinglab calibrate: %s has none of the node ids of %s\n", apply, cal_path);
+				status = 1;
+			}
+		}
+	}
+	recording_free(rec);
+	if (fflush(stdout) != 0) {
+		fprintf(stderr, "swinglab calibrate: writing the output failed\n");
+		status = 1;
+	}
+	return status;
+}
