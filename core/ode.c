@@ -62,15 +62,6 @@ static void k_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector
 	const realtype *xd = VD(x), *yd = VD(y);
 	realtype *zd = VD(z);
 	int n = VN(x), i = 0;
-	if (n == 4) { /* the pendulum's state: no loop */
-		realtype x0 = xd[0], x1 = xd[1], x2 = xd[2], x3 = xd[3];
-		realtype y0 = yd[0], y1 = yd[1], y2 = yd[2], y3 = yd[3];
-		zd[0] = a * x0 + b * y0;
-		zd[1] = a * x1 + b * y1;
-		zd[2] = a * x2 + b * y2;
-		zd[3] = a * x3 + b * y3;
-		return;
-	}
 	for (; i + 4 <= n; i += 4) { /* z may be x or y: load, then store */
 		realtype x0 = xd[i], x1 = xd[i + 1], x2 = xd[i + 2], x3 = xd[i + 3];
 		realtype y0 = yd[i], y1 = yd[i + 1], y2 = yd[i + 2], y3 = yd[i + 3];
@@ -163,10 +154,10 @@ static realtype k_maxnorm(N_Vector x)
 	return m;
 }
 
-/* sqrt(sum (x w)^2 / n), summed in SUNDIALS' order. For 4 and 8 states the
- * division is a multiplication by 1/4 or 1/8: the same number (a power of
- * two), without the division's latency (CVODE waits for this norm several
- * times per step). */
+/* sqrt(sum (x w)^2 / n), summed in SUNDIALS' order. For 8 states (and 4,
+ * k4_wrmsnorm) the division is a multiplication by 1/8 (1/4): the same
+ * number (a power of two), without the division's latency (CVODE waits for
+ * this norm several times per step). */
 static realtype k_wrmsnorm(N_Vector x, N_Vector w)
 {
 	const realtype *xd = VD(x), *wd = VD(w);
@@ -185,8 +176,6 @@ static realtype k_wrmsnorm(N_Vector x, N_Vector w)
 		realtype p = xd[i] * wd[i];
 		s += p * p;
 	}
-	if (n == 4)
-		return sqrt(s * 0.25);
 	if (n == 8)
 		return sqrt(s * 0.125);
 	return sqrt(s / n);
@@ -222,19 +211,6 @@ static int k_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vecto
 {
 	const realtype *xd = VD(x);
 	int n = VN(x);
-	if (n == 4) {
-		for (int k = 0; k < nv; k++) { /* x is re-read: some Z[k] may be x */
-			const realtype *yd = VD(Y[k]);
-			realtype *zd = VD(Z[k]), ak = a[k];
-			realtype x0 = xd[0], x1 = xd[1], x2 = xd[2], x3 = xd[3];
-			realtype y0 = yd[0], y1 = yd[1], y2 = yd[2], y3 = yd[3];
-			zd[0] = ak * x0 + y0;
-			zd[1] = ak * x1 + y1;
-			zd[2] = ak * x2 + y2;
-			zd[3] = ak * x3 + y3;
-		}
-		return 0;
-	}
 	for (int k = 0; k < nv; k++) {
 		const realtype *yd = VD(Y[k]);
 		realtype *zd = VD(Z[k]);
@@ -272,6 +248,79 @@ static int k_wrmsnormvectorarray(int nv, N_Vector *X, N_Vector *W, realtype *nrm
 	return 0;
 }
 
+/*
+ * The same operations for vectors of 4 elements (the pendulum's state),
+ * installed in place of the loops above when the template vector has 4:
+ * no length test and no loop (CVODE's predictor alone makes q(q+1)/2 =
+ * 21-28 linear sums per step at orders 6-7). Same arithmetic, same order.
+ */
+static void k4_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+	const realtype *xd = VD(x), *yd = VD(y);
+	realtype *zd = VD(z);
+	realtype x0 = xd[0], x1 = xd[1], x2 = xd[2], x3 = xd[3]; /* z may be x or y */
+	realtype y0 = yd[0], y1 = yd[1], y2 = yd[2], y3 = yd[3];
+	zd[0] = a * x0 + b * y0;
+	zd[1] = a * x1 + b * y1;
+	zd[2] = a * x2 + b * y2;
+	zd[3] = a * x3 + b * y3;
+}
+
+static void k4_const(realtype c, N_Vector z)
+{
+	realtype *zd = VD(z);
+	zd[0] = zd[1] = zd[2] = zd[3] = c;
+}
+
+static void k4_scale(realtype c, N_Vector x, N_Vector z)
+{
+	const realtype *xd = VD(x);
+	realtype *zd = VD(z);
+	realtype x0 = xd[0], x1 = xd[1], x2 = xd[2], x3 = xd[3];
+	zd[0] = c * x0;
+	zd[1] = c * x1;
+	zd[2] = c * x2;
+	zd[3] = c * x3;
+}
+
+static realtype k4_wrmsnorm(N_Vector x, N_Vector w)
+{
+	const realtype *xd = VD(x), *wd = VD(w);
+	realtype p0 = xd[0] * wd[0], p1 = xd[1] * wd[1];
+	realtype p2 = xd[2] * wd[2], p3 = xd[3] * wd[3];
+	return sqrt((p0 * p0 + p1 * p1 + p2 * p2 + p3 * p3) * 0.25); /* summed left to right, as the loop */
+}
+
+static int k4_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
+{
+	const realtype *xd = VD(x);
+	for (int k = 0; k < nv; k++) { /* x is re-read: some Z[k] may be x */
+		const realtype *yd = VD(Y[k]);
+		realtype *zd = VD(Z[k]), ak = a[k];
+		realtype x0 = xd[0], x1 = xd[1], x2 = xd[2], x3 = xd[3];
+		realtype y0 = yd[0], y1 = yd[1], y2 = yd[2], y3 = yd[3];
+		zd[0] = ak * x0 + y0;
+		zd[1] = ak * x1 + y1;
+		zd[2] = ak * x2 + y2;
+		zd[3] = ak * x3 + y3;
+	}
+	return 0;
+}
+
+static int k4_scalevectorarray(int nv, realtype *c, N_Vector *X, N_Vector *Z)
+{
+	for (int k = 0; k < nv; k++)
+		k4_scale(c[k], X[k], Z[k]);
+	return 0;
+}
+
+static int k4_wrmsnormvectorarray(int nv, N_Vector *X, N_Vector *W, realtype *nrm)
+{
+	for (int k = 0; k < nv; k++)
+		nrm[k] = k4_wrmsnorm(X[k], W[k]);
+	return 0;
+}
+
 static void fast_ops(N_Vector v)
 {
 	N_Vector_Ops o = v->ops;
@@ -292,6 +341,15 @@ static void fast_ops(N_Vector v)
 	o->nvlinearsumvectorarray = k_linearsumvectorarray;
 	o->nvconstvectorarray = k_constvectorarray;
 	o->nvwrmsnormvectorarray = k_wrmsnormvectorarray;
+	if (VN(v) == 4) {
+		o->nvlinearsum = k4_linearsum;
+		o->nvconst = k4_const;
+		o->nvscale = k4_scale;
+		o->nvwrmsnorm = k4_wrmsnorm;
+		o->nvscaleaddmulti = k4_scaleaddmulti;
+		o->nvscalevectorarray = k4_scalevectorarray;
+		o->nvwrmsnormvectorarray = k4_wrmsnormvectorarray;
+	}
 }
 
 /* Error weights 1 / (rtol |y| + atol), as CVODE's scalar tolerances
@@ -360,9 +418,21 @@ static int fp_solve(SUNNonlinearSolver S, N_Vector y0, N_Vector ycor, N_Vector w
 				c->nconvfails++;
 			return rv; /* > 0: CVODE retries with a smaller step; < 0: fatal */
 		}
-		for (int i = 0; i < n; i++) {
-			dl[i] = gy[i] - yc[i];
-			yc[i] = gy[i];
+		if (n == 4) { /* gy, ycor and delta are distinct vectors */
+			realtype g0 = gy[0], g1 = gy[1], g2 = gy[2], g3 = gy[3];
+			dl[0] = g0 - yc[0];
+			dl[1] = g1 - yc[1];
+			dl[2] = g2 - yc[2];
+			dl[3] = g3 - yc[3];
+			yc[0] = g0;
+			yc[1] = g1;
+			yc[2] = g2;
+			yc[3] = g3;
+		} else {
+			for (int i = 0; i < n; i++) {
+				dl[i] = gy[i] - yc[i];
+				yc[i] = gy[i];
+			}
 		}
 		c->niters++;
 		rv = c->ctest(S, ycor, c->delta, tol, w, c->ctest_data);
