@@ -59,6 +59,18 @@ void swl_node_info_default(swl_node_info *info, uint8_t id)
 		info->mag_offset[i] = info->acc_offset[i] = 0.0;
 }
 
+void swl_node_info_take_calibration(swl_node_info *info, const swl_node_info *cal)
+{
+	if (cal && cal->has_mag_offset) {
+		info->has_mag_offset = 1;
+		memcpy(info->mag_offset, cal->mag_offset, sizeof info->mag_offset);
+	}
+	if (cal && cal->has_acc_offset) {
+		info->has_acc_offset = 1;
+		memcpy(info->acc_offset, cal->acc_offset, sizeof info->acc_offset);
+	}
+}
+
 void swl_session_init(swl_session *s)
 {
 	memset(s, 0, sizeof *s);

@@ -93,6 +93,10 @@ typedef struct swl_node_info {
 /* Fill *info with the protocol defaults for node id. */
 void swl_node_info_default(swl_node_info *info, uint8_t id);
 
+/* Copy into *info the calibration cal has (magnetometer and accelerometer
+ * offsets, each if present); cal may be NULL (nothing changes). */
+void swl_node_info_take_calibration(swl_node_info *info, const swl_node_info *cal);
+
 /* A session: the nodes and context that come with a stream of samples. */
 typedef struct swl_session {
 	double rate_hz;            /* nominal rate of every node; 0 if unknown */

@@ -27,7 +27,22 @@ struct liverec {
 	size_t n_pending, cap_pending;
 	swl_node_info declared[256];
 	int is_declared[256];
+	swl_node_info calib[256]; /* liverec_set_calibration, by node id */
 };
+
+/* What the file says of a node: its INFO with its calibration, if any. */
+static swl_node_info with_calib(const liverec *lr, const swl_node_info *info)
+{
+	swl_node_info ni = *info;
+	swl_node_info_take_calibration(&ni, &lr->calib[info->id]);
+	return ni;
+}
+
+void liverec_set_calibration(liverec *lr, const swl_node_info *nodes, int n)
+{
+	for (int i = 0; i < n; i++)
+		lr->calib[nodes[i].id] = nodes[i];
+}
 
 int liverec_open(const char *port, int baud, const char *path, liverec **out, char *err, size_t errlen)
 {
@@ -142,7 +157,8 @@ static int write_sample(liverec *lr, swl_sample s, char *err, size_t errlen)
 {
 	const protocol_node *nd = live_node(lr->l, s.node);
 	if (nd && (!lr->is_declared[s.node] || !same_info(&nd->info, &lr->declared[s.node]))) {
-		if (recording_writer_node(lr->w, &nd->info) < 0)
+		swl_node_info ni = with_calib(lr, &nd->info);
+		if (recording_writer_node(lr->w, &ni) < 0)
 			return fail(lr, err, errlen);
 		lr->declared[s.node] = nd->info;
 		lr->is_declared[s.node] = 1;
@@ -201,7 +217,8 @@ static int write_header(liverec *lr, double now, char *err, size_t errlen)
 		const protocol_node *nd = live_node(lr->l, ids[i]);
 		if (!nd)
 			continue;
-		swl_session_set_node(&ses, &nd->info);
+		swl_node_info ni = with_calib(lr, &nd->info);
+		swl_session_set_node(&ses, &ni);
 		lr->declared[ids[i]] = nd->info;
 		lr->is_declared[ids[i]] = 1;
 	}

@@ -44,6 +44,11 @@ int liverec_service(liverec *lr, double now, unsigned *events, char *err, size_t
  * fsync and close the file. Returns 0 or negative with err set. */
 int liverec_finish(liverec *lr, char *err, size_t errlen);
 
+/* Node lines of the file carry the calibration (has_mag_offset,
+ * has_acc_offset and the offsets) of nodes[0..n-1], matched by id; call
+ * before the header is written. */
+void liverec_set_calibration(liverec *lr, const swl_node_info *nodes, int n);
+
 const live *liverec_live(const liverec *lr);
 long liverec_samples(const liverec *lr);      /* lines written (and held) */
 int liverec_header_written(const liverec *lr);

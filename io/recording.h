@@ -40,6 +40,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "core/calib.h"
 #include "core/sample.h"
 
 #define RECORDING_MAGIC "# swinglab-recording 1"
@@ -121,6 +122,23 @@ int recording_metrics(const recording_reader *r, const recording_metric **m);
 void recording_close(recording_reader *r);
 
 /* ---- calibrations ------------------------------------------------------ */
+
+/* The fits of one node of a calibration recording: rc_mag / rc_acc are
+ * swl_calib_fit's and swl_calib_fit_acc's return codes (SWL_ERR_ARG with
+ * n == 0: no readings of that sensor). */
+typedef struct recording_node_calib {
+	swl_calib mag, acc;
+	int rc_mag, rc_acc;
+} recording_node_calib;
+
+/* Load the calibration recording path and fit every node's offsets:
+ * *ses gets its session with has_mag_offset / has_acc_offset and the
+ * offsets set where a fit succeeded, fits[k] the fits of ses->nodes[k]
+ * (SWL_MAX_NODES entries). Returns the number of fits that succeeded
+ * (0 when none did), or negative with err naming the file. Blocks on
+ * reading the file. */
+int recording_fit_calibration(const char *path, swl_session *ses, recording_node_calib *fits, char *err,
+			      size_t errlen);
 
 /* The calibration keys of ni's node line, " mag_offset_x X ... acc_offset_z Z"
  * (those ni has; "" for none), into buf (160 bytes hold both). */

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/calib.h"
 #include "core/error.h"
 #include "io/recording.h"
 
@@ -156,4 +157,55 @@ int recording_apply_calibration(const char *in_path, const char *out_path, const
 	if (rc != 0)
 		remove(tmp);
 	return rc;
+}
+
+int recording_fit_calibration(const char *path, swl_session *ses, recording_node_calib *fits, char *err,
+			      size_t errlen)
+{
+	recording *rec;
+	int rc = recording_load(path, &rec, err, errlen);
+	if (rc != 0)
+		return rc;
+	*ses = rec->session;
+	size_t cap = rec->n_samples ? rec->n_samples : 1;
+	double (*m)[3] = malloc(cap * sizeof *m), (*a)[3] = malloc(cap * sizeof *a), (*g)[3] = malloc(cap * sizeof *g),
+	       (*work)[3] = malloc(cap * sizeof *work);
+	int fitted = 0;
+	if (!m || !a || !g || !work) {
+		snprintf(err, errlen, "%s: out of memory", path);
+		fitted = SWL_ERR_MEM;
+	}
+	for (int k = 0; k < ses->n_nodes && fitted >= 0; k++) {
+		swl_node_info *ni = &ses->nodes[k];
+		recording_node_calib *fc = &fits[k];
+		size_t nm = 0, na = 0;
+		for (size_t i = 0; i < rec->n_samples; i++) {
+			const swl_sample *s = &rec->samples[i];
+			if (s->node != ni->id)
+				continue;
+			if (ni->has_mag && !(s->flags & SWL_FLAG_MAG_MISSING))
+				memcpy(m[nm++], s->mag, sizeof m[0]);
+			if (!(s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))) {
+				memcpy(a[na], s->acc, sizeof a[0]);
+				memcpy(g[na++], s->gyro, sizeof g[0]);
+			}
+		}
+		memset(fc, 0, sizeof *fc);
+		fc->rc_mag = nm ? swl_calib_fit((const double(*)[3])m, nm, &fc->mag) : SWL_ERR_ARG;
+		fc->rc_acc = na ? swl_calib_fit_acc((const double(*)[3])a, (const double(*)[3])g, na, work, &fc->acc)
+				: SWL_ERR_ARG;
+		ni->has_mag_offset = fc->rc_mag == 0;
+		ni->has_acc_offset = fc->rc_acc == 0;
+		if (ni->has_mag_offset)
+			memcpy(ni->mag_offset, fc->mag.offset, sizeof ni->mag_offset);
+		if (ni->has_acc_offset)
+			memcpy(ni->acc_offset, fc->acc.offset, sizeof ni->acc_offset);
+		fitted += ni->has_mag_offset + ni->has_acc_offset;
+	}
+	free(m);
+	free(a);
+	free(g);
+	free(work);
+	recording_free(rec);
+	return fitted;
 }

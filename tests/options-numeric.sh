@@ -24,7 +24,7 @@ tui|
 demo|
 replay|$demo"
 # Placeholders that are not numbers, and options whose placeholder is a file.
-not_numeric=" FILE PREFIX NAME LIST PATH TEXT OUT LEVEL DIR PORT MODEL CSV PARAM C A P "
+not_numeric=" FILE PREFIX NAME LIST PATH TEXT OUT LEVEL DIR PORT MODEL CSV PARAM CAL REC C A P "
 not_numeric_opts=" --shoulder-profile "
 
 # numeric_options CMD...: the numeric options of the command's --help.

@@ -3,7 +3,7 @@
 # missing ports, and a plain pty path falling back from libserialport to tty:.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 15
+plan 18
 
 "$SWINGLAB" ports > "$scratch/ports" 2> "$scratch/ports.err"
 check "ports exits 0" test $? -eq 0
@@ -62,3 +62,16 @@ check "record to /dev/full: exit 1, one message ($msgs), 'No space left on devic
 	sh -c "test $st -eq 1 && test $msgs -eq 1 && grep 'swinglab record:' '$scratch/err' | grep -q '/dev/full.*No space left'"
 "$SWINGLAB" node-sim "$scratch/missing.swrec" > "$scratch/out" 2> "$scratch/err"
 check "node-sim on a missing file: exit 1 naming it" sh -c "test $? -eq 1 && grep -q missing.swrec '$scratch/err'"
+# --calibration: the offsets fitted to a calibration recording of the same
+# node ids go into the recorded file's node lines (node 1 has both, node 3
+# neither: its calibration fits failed), and a bad one stops before recording.
+awk -f "$top_srcdir/tests/calib-motion.awk" > "$scratch/cal.swrec"
+"$SWINGLAB" record -p "file:$scratch/one.swrec" -o "$scratch/cal-rec.swrec" --seconds 1.6 --calibration "$scratch/cal.swrec" 2> "$scratch/err"
+st=$?
+n1=$(grep '^# node 1 ' "$scratch/cal-rec.swrec")
+check "record --calibration: node 1's line has the fitted offsets ($n1)" \
+	sh -c "test $st -eq 0 && echo '$n1' | grep -Eq 'mag_offset_x 2\.0[0-9]* mag_offset_y -1\.[45][0-9]* mag_offset_z 0\.7[0-9]* acc_offset_x 0\.1[0-9]* acc_offset_y -0\.0[45][0-9]* acc_offset_z 0\.[12][0-9]*$'"
+check "record --calibration: node 3's line has none" sh -c "! grep '^# node 3 ' '$scratch/cal-rec.swrec' | grep -q offset"
+"$SWINGLAB" record -p "file:$scratch/one.swrec" -o "$scratch/cal-bad.swrec" --seconds 1 --calibration "$scratch/nocal.swrec" 2> "$scratch/err"
+check "record --calibration of a missing file: exit 1 naming it, nothing recorded" \
+	sh -c "test $? -eq 1 && grep -q nocal.swrec '$scratch/err' && ! test -e '$scratch/cal-bad.swrec'"

@@ -6,7 +6,7 @@
 # shows so and comes back.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 10
+plan 12
 
 demo="$top_srcdir/recordings/demo.swrec"
 if [ ! -f "$demo" ]; then
@@ -47,6 +47,10 @@ if screen_is "Start" "Recordings in"; then
 		ok "the session file has the impact events and analyses to swings"
 	else fail "the session file has the impact events and analyses to swings"; cat "$scratch/an.txt" | sed 's/^/# /'; fi
 else fail "the session file has the impact events and analyses to swings"; fi
+# The demo takes its recording's calibration: the session's node lines keep it.
+want=$(sed -n 's/^# node 1 lead_wrist .*\( mag_offset_x .*\)$/\1/p' "$demo")
+if [ -n "$want" ] && grep -q "^# node 1 lead_wrist .*$want\$" "$f"; then ok "the demo's session file keeps the nodes' calibration"
+else fail "the demo's session file keeps the nodes' calibration: $(grep '^# node 1 ' "$f")"; fi
 keys q
 
 # A port that goes away: a node-sim behind a symlink, killed and replaced.
@@ -54,8 +58,14 @@ link="$scratch/node"
 "$SWINGLAB" node-sim "$demo" --loop --link "$link" > "$scratch/ns1.out" 2>/dev/null &
 ns=$!
 wait_for 10 test -e "$link"
-tui_start "$SWINGLAB --recordings $scratch --port tty:$link"
+awk -f "$top_srcdir/tests/calib-motion.awk" > "$scratch/cal.swrec"
+tui_start "$SWINGLAB --recordings $scratch --port tty:$link --calibration $scratch/cal.swrec"
 screen_is "connected" "nodes 5" >/dev/null
+# --calibration: the session file's node 1 line has the offsets fitted to it.
+f2=$(ls -t "$scratch"/xdg/swinglab/live-*.swrec | head -n 1)
+if wait_for 10 sh -c "grep -q '^# node 1 .* mag_offset_x 2\.0[0-9]* .* acc_offset_x 0\.1[0-9]* ' '$f2'"; then
+	ok "--calibration: the live session file carries the fitted offsets"
+else fail "--calibration: the live session file carries the fitted offsets: $(grep '^# node 1 ' "$f2")"; fi
 kill $ns; wait $ns 2>/dev/null
 if screen_is "GONE, reconnecting"; then ok "a port that goes away shows so"; else fail "a port that goes away shows so"; fi
 rm -f "$link"

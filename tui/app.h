@@ -22,6 +22,7 @@
 #include <poll.h>
 #include <stddef.h>
 
+#include "core/sample.h"
 #include "io/transport.h"
 #include "tui/plot.h"
 #include "tui/theme.h"
@@ -93,6 +94,11 @@ typedef struct app_opts {
 	 * those libserialport finds: --add-port (tty:PATH, ...). */
 	const char *extra_ports[APP_MAX_PORTS];
 	int n_extra_ports;
+	/* Live: the nodes' calibrations (swinglab calibrate), by node id:
+	 * their fusion subtracts the offsets and the session file carries
+	 * them. The demo takes its recording's own. */
+	const swl_node_info *calib;
+	int n_calib;
 } app_opts;
 
 /* Settings the user changes on the settings screen. */

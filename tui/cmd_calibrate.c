@@ -79,76 +79,37 @@ int cmd_calibrate(int argc, char **argv)
 		fprintf(stderr, "swinglab calibrate: --apply and -o go together\n");
 		return 2;
 	}
-	recording *rec;
+	static swl_session cal;
+	static recording_node_calib fits[SWL_MAX_NODES];
 	char err[600];
-	if (recording_load(cal_path, &rec, err, sizeof err) != 0) {
+	int fitted = recording_fit_calibration(cal_path, &cal, fits, err, sizeof err);
+	if (fitted < 0) {
 		fprintf(stderr, "swinglab calibrate: %s\n", err);
 		return 1;
 	}
-	swl_session *ses = &rec->session;
-	size_t cap = rec->n_samples ? rec->n_samples : 1;
-	double (*m)[3] = malloc(cap * sizeof *m), (*a)[3] = malloc(cap * sizeof *a), (*g)[3] = malloc(cap * sizeof *g),
-	       (*work)[3] = malloc(cap * sizeof *work);
-	if (!m || !a || !g || !work) {
-		free(m);
-		free(a);
-		free(g);
-		free(work);
-		recording_free(rec);
-		fprintf(stderr, "swinglab calibrate: out of memory\n");
-		return 1;
-	}
-	int fitted = 0;
 	printf("node,placement,mag_offset_x_ut,mag_offset_y_ut,mag_offset_z_ut,field_ut,mag_rms_ut,mag_coverage,"
 	       "mag_readings,mag_result,acc_offset_x_mps2,acc_offset_y_mps2,acc_offset_z_mps2,gravity_mps2,"
 	       "acc_rms_mps2,acc_coverage,acc_readings,acc_result\n");
-	for (int k = 0; k < ses->n_nodes; k++) {
-		swl_node_info *ni = &ses->nodes[k];
-		size_t nm = 0, na = 0;
-		for (size_t i = 0; i < rec->n_samples; i++) {
-			const swl_sample *s = &rec->samples[i];
-			if (s->node != ni->id)
-				continue;
-			if (ni->has_mag && !(s->flags & SWL_FLAG_MAG_MISSING))
-				memcpy(m[nm++], s->mag, sizeof m[0]);
-			if (!(s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))) {
-				memcpy(a[na], s->acc, sizeof a[0]);
-				memcpy(g[na++], s->gyro, sizeof g[0]);
-			}
-		}
-		swl_calib cm, ca;
-		memset(&cm, 0, sizeof cm);
-		memset(&ca, 0, sizeof ca);
-		int rm = nm ? swl_calib_fit((const double(*)[3])m, nm, &cm) : SWL_ERR_ARG;
-		int ra = na ? swl_calib_fit_acc((const double(*)[3])a, (const double(*)[3])g, na, work, &ca) : SWL_ERR_ARG;
-		ni->has_mag_offset = rm == 0;
-		ni->has_acc_offset = ra == 0;
-		if (rm == 0)
-			memcpy(ni->mag_offset, cm.offset, sizeof cm.offset);
-		if (ra == 0)
-			memcpy(ni->acc_offset, ca.offset, sizeof ca.offset);
-		fitted += (rm == 0) + (ra == 0);
-		printf("%d,%s,", ni->id, swl_placement_name(ni->placement));
-		put_fit(rm, &cm, "no magnetometer readings", "not turned through enough orientations: turn it about every axis",
-			3);
+	for (int k = 0; k < cal.n_nodes; k++) {
+		const recording_node_calib *fc = &fits[k];
+		printf("%d,%s,", cal.nodes[k].id, swl_placement_name(cal.nodes[k].placement));
+		put_fit(fc->rc_mag, &fc->mag, "no magnetometer readings",
+			"not turned through enough orientations: turn it about every axis", 3);
 		printf(",");
-		put_fit(ra, &ca, "no accelerometer readings",
-			ca.n < 20 || ca.coverage >= SWL_CALIB_MIN_COVERAGE ? "not held still: hold it still in more orientations"
-									 : "held in too few orientations: hold it pointing every way",
+		put_fit(fc->rc_acc, &fc->acc, "no accelerometer readings",
+			fc->acc.n < 20 || fc->acc.coverage >= SWL_CALIB_MIN_COVERAGE
+				? "not held still: hold it still in more orientations"
+				: "held in too few orientations: hold it pointing every way",
 			4);
 		printf("\n");
 	}
-	free(m);
-	free(a);
-	free(g);
-	free(work);
 	int status = 0;
 	if (fitted == 0) {
 		fprintf(stderr, "swinglab calibrate: %s: no offset of any node could be fitted\n", cal_path);
 		status = 1;
 	} else if (apply) {
 		int applied = 0;
-		if (recording_apply_calibration(apply, out, ses->nodes, ses->n_nodes, &applied, err, sizeof err) != 0) {
+		if (recording_apply_calibration(apply, out, cal.nodes, cal.n_nodes, &applied, err, sizeof err) != 0) {
 			fprintf(stderr, "swinglab calibrate: %s\n", err);
 			status = 1;
 		} else {
@@ -159,7 +120,6 @@ int cmd_calibrate(int argc, char **argv)
 			}
 		}
 	}
-	recording_free(rec);
 	if (fflush(stdout) != 0) {
 		fprintf(stderr, "swinglab calibrate: writing the output failed\n");
 		status = 1;

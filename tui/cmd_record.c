@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "io/liverec.h"
+#include "io/recording.h"
 #include "io/transport.h"
 #include "tui/commands.h"
 #include "tui/opts.h"
@@ -26,7 +27,7 @@ static void on_signal(int sig)
 static void usage(FILE *fp)
 {
 	fprintf(fp,
-		"usage: swinglab record -p PORT -o FILE [--baud N] [--seconds S]\n\n"
+		"usage: swinglab record -p PORT -o FILE [--baud N] [--seconds S] [--calibration CAL]\n\n"
 		"Record every node on PORT into the recording FILE (.swrec) until Ctrl-C,\n"
 		"SIGTERM or S seconds. Binary frames and ASCII lines (protocol v1) are\n"
 		"both accepted. The header is written once the nodes are known (up to\n"
@@ -42,7 +43,10 @@ static void usage(FILE *fp)
 		"                    in real time as if live, from the start again at its end)\n"
 		"  -o, --output FILE the recording to write (replaced if it exists)\n"
 		"  --baud N          line speed (default %d; USB CDC ignores it)\n"
-		"  --seconds S       stop after S seconds\n",
+		"  --seconds S       stop after S seconds\n"
+		"  --calibration CAL a recording of the calibration motion of the same nodes\n"
+		"                    (see swinglab calibrate): their fitted offsets go into\n"
+		"                    FILE's node lines\n",
 		TRANSPORT_DEFAULT_BAUD);
 }
 
@@ -77,7 +81,7 @@ static void summary(const liverec *lr)
 int cmd_record(int argc, char **argv)
 {
 	const char *cmd = "record";
-	const char *port = NULL, *out = NULL;
+	const char *port = NULL, *out = NULL, *cal_path = NULL;
 	long baud = TRANSPORT_DEFAULT_BAUD;
 	double seconds = 0;
 	for (int i = 1; i < argc; i++) {
@@ -88,7 +92,7 @@ int cmd_record(int argc, char **argv)
 		}
 		int known = strcmp(a, "-p") == 0 || strcmp(a, "--port") == 0 || strcmp(a, "-o") == 0 ||
 			    strcmp(a, "--output") == 0 || strcmp(a, "--baud") == 0 ||
-			    strcmp(a, "--seconds") == 0;
+			    strcmp(a, "--seconds") == 0 || strcmp(a, "--calibration") == 0;
 		if (!known) {
 			opts_usage_error(cmd, "unknown argument '%s'", a);
 			usage(stderr);
@@ -104,6 +108,8 @@ int cmd_record(int argc, char **argv)
 			port = v;
 		else if (a[1] == 'o' || strcmp(a, "--output") == 0)
 			out = v;
+		else if (strcmp(a, "--calibration") == 0)
+			cal_path = v;
 		else if (strcmp(a, "--baud") == 0) {
 			if (opts_long(cmd, a, v, 50, 20000000L, &baud) < 0)
 				return 2;
@@ -129,11 +135,27 @@ int cmd_record(int argc, char **argv)
 		fprintf(stderr, "swinglab record: %s: cannot write in %s: %s\n", out, dir, strerror(errno));
 		return 1;
 	}
+	/* The calibration first: a bad one is said before anything records. */
+	static swl_session cal;
+	static recording_node_calib fits[SWL_MAX_NODES];
+	if (cal_path) {
+		int fitted = recording_fit_calibration(cal_path, &cal, fits, err, sizeof err);
+		if (fitted <= 0) {
+			if (fitted == 0)
+				fprintf(stderr, "swinglab record: %s: no offset of any node could be fitted (swinglab calibrate says why)\n",
+					cal_path);
+			else
+				fprintf(stderr, "swinglab record: %s\n", err);
+			return 1;
+		}
+	}
 	liverec *lr = NULL;
 	if (liverec_open(port, (int)baud, out, &lr, err, sizeof err) < 0) {
 		fprintf(stderr, "swinglab record: %s\n", err);
 		return 1;
 	}
+	if (cal_path)
+		liverec_set_calibration(lr, cal.nodes, cal.n_nodes);
 	struct sigaction sa;
 	memset(&sa, 0, sizeof sa);
 	sa.sa_handler = on_signal;

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/recording.h"
 #include "io/transport.h"
 #include "tui/app.h"
 #include "tui/commands.h"
@@ -21,6 +22,8 @@ struct dirs {
 	int n;
 	char user[PATH_MAX];   /* the user's folder: exports go there */
 	char settings[PATH_MAX]; /* the settings file */
+	swl_session calib;     /* --calibration's fits (opt.calib points here) */
+	recording_node_calib fits[SWL_MAX_NODES];
 };
 
 enum mode { MODE_TUI, MODE_REPLAY, MODE_DEMO };
@@ -52,6 +55,9 @@ static void usage(FILE *fp, const char *cmd)
 		    "  --add-port PORT   list PORT on the start screen with the nodes it hears,\n"
 		    "                    as for the ports found (repeatable; for ports the\n"
 		    "                    system does not list: tty:PATH, an rfcomm link)\n"
+		    "  --calibration CAL live: the nodes' offsets fitted to CAL, a recording of\n"
+		    "                    their calibration motion (swinglab calibrate): the live\n"
+		    "                    orientations subtract them, the session file keeps them\n"
 		    "  --speed X         replay and demo speed at start, 0.01..1000 (default 1)\n"
 		    "  --frames N        exit after N redraws (for tests and timing)\n"
 		    "  --ascii           ASCII plots and boxes (no braille, no box characters)\n"
@@ -154,7 +160,7 @@ static int run(int argc, char **argv, int mode)
 			opt.color = 0;
 		} else if (strcmp(a, "--speed") == 0 || strcmp(a, "--frames") == 0 ||
 			   strcmp(a, "--recordings") == 0 || strcmp(a, "--port") == 0 || strcmp(a, "--stats") == 0 ||
-			   strcmp(a, "--add-port") == 0) {
+			   strcmp(a, "--add-port") == 0 || strcmp(a, "--calibration") == 0) {
 			if (!val) {
 				opts_usage_error(cmd, "%s needs a value", a);
 				usage(stderr, cmd);
@@ -174,6 +180,20 @@ static int run(int argc, char **argv, int mode)
 				opt.extra_ports[opt.n_extra_ports++] = val;
 			} else if (strcmp(a, "--stats") == 0) {
 				opt.stats_path = val;
+			} else if (strcmp(a, "--calibration") == 0) {
+				char cerr[600];
+				int fitted = recording_fit_calibration(val, &d->calib, d->fits, cerr, sizeof cerr);
+				if (fitted <= 0) {
+					if (fitted == 0)
+						fprintf(stderr, "swinglab %s: %s: no offset of any node could be fitted (swinglab calibrate says why)\n",
+							cmd, val);
+					else
+						fprintf(stderr, "swinglab %s: %s\n", cmd, cerr);
+					status = 1;
+					goto out;
+				}
+				opt.calib = d->calib.nodes;
+				opt.n_calib = d->calib.n_nodes;
 			} else if (strcmp(a, "--frames") == 0) {
 				if (opts_long(cmd, a, val, 1, 1000000000L, &opt.frames) != 0)
 					goto out;

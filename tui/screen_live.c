@@ -541,6 +541,18 @@ static void phase_events(app *a, struct live_view *s, const swl_phase_event *ev,
 }
 
 /* One sample: history, fusion, detector, file. */
+/* The calibration of node id: the demo recording's header, else
+ * --calibration's; NULL when there is none. */
+static const swl_node_info *calib_of(const app *a, const struct live_view *s, uint8_t id)
+{
+	const swl_node_info *list = s->demo_rec ? s->demo_rec->session.nodes : a->opt.calib;
+	int n = s->demo_rec ? s->demo_rec->session.n_nodes : a->opt.n_calib;
+	for (int i = 0; i < n && list; i++)
+		if (list[i].id == id && (list[i].has_mag_offset || list[i].has_acc_offset))
+			return &list[i];
+	return NULL;
+}
+
 static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 {
 	if (s->t0 == 0) {
@@ -567,7 +579,10 @@ static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 		if (nd->rate <= 0 && nd->count >= LIVE_RATE_PROBE && node_us > nd->us_first)
 			nd->rate = (double)(nd->count - 1) * 1e6 / (double)(node_us - nd->us_first);
 		const protocol_node *pn = live_node(s->src, nd->id);
-		if (nd->rate > 0 && swl_fusion_new(NULL, nd->rate, pn ? pn->info.gyro_range_dps : 0, &nd->fu) != 0)
+		swl_fusion_params fp;
+		swl_fusion_params_default(&fp);
+		swl_fusion_params_node(&fp, calib_of(a, s, nd->id));
+		if (nd->rate > 0 && swl_fusion_new(&fp, nd->rate, pn ? pn->info.gyro_range_dps : 0, &nd->fu) != 0)
 			nd->fu = NULL;
 	}
 	swl_quat q = {1, 0, 0, 0};
@@ -608,8 +623,12 @@ static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 		/* Placement and ranges come with INFO, which may follow the
 		 * first samples: declare (again) as soon as it is known. */
 		const protocol_node *pn = live_node(s->src, nd->id);
-		if (pn && pn->info_seen && recording_writer_node(s->w, &pn->info) == 0)
-			nd->declared = 1;
+		if (pn && pn->info_seen) {
+			swl_node_info ni = pn->info;
+			swl_node_info_take_calibration(&ni, calib_of(a, s, nd->id));
+			if (recording_writer_node(s->w, &ni) == 0)
+				nd->declared = 1;
+		}
 	}
 	if (s->w) {
 		if (recording_writer_add(s->w, smp) == 0) {
