@@ -361,6 +361,18 @@ static int ewt_fn(N_Vector y, N_Vector ewt, void *data)
 	const realtype *yd = VD(y);
 	realtype *wd = VD(ewt);
 	int n = VN(y);
+	if (n == 4) { /* once per step: no loop */
+		realtype rt = ode->rtol, at = ode->atol;
+		realtype d0 = rt * fabs(yd[0]) + at, d1 = rt * fabs(yd[1]) + at;
+		realtype d2 = rt * fabs(yd[2]) + at, d3 = rt * fabs(yd[3]) + at;
+		if (!(d0 > 0) || !(d1 > 0) || !(d2 > 0) || !(d3 > 0))
+			return -1;
+		wd[0] = 1.0 / d0;
+		wd[1] = 1.0 / d1;
+		wd[2] = 1.0 / d2;
+		wd[3] = 1.0 / d3;
+		return 0;
+	}
 	for (int i = 0; i < n; i++) {
 		realtype d = ode->rtol * fabs(yd[i]) + ode->atol;
 		if (!(d > 0))
