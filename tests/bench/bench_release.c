@@ -9,7 +9,9 @@
  *      core/ode.c's, and BDF + Newton/dense, taking turns batch by batch;
  *   2. the full wrist-action sweep of eqs 3.32-3.34 (1 deg steps);
  *   3. side by side, in the same run: tests/bench/release_scipy.py, the
- *      same model in SciPy solve_ivp with terminal events (rtol 1e-9).
+ *      same model in SciPy solve_ivp with terminal events (rtol 1e-9), in
+ *      3 runs per method with our default downswing timed just before and
+ *      after each: the ratio is the median of the 3 paired ratios.
  * Prints a markdown table of medians (wall clock, and CPU time of this
  * thread for one downswing or of the process for the sweeps: the machine
  * may be shared, so CPU time is the fairer figure) and the machine.
@@ -68,6 +70,8 @@ static double median(double *v, int n)
 
 #define BATCHES 15
 #define PER_BATCH 200
+#define PAIRS 3        /* SciPy runs per method, each between two timings of ours */
+#define PAIR_BATCHES 5 /* batches of ours before and after each SciPy run */
 
 /* The downswing variants timed side by side. */
 typedef struct variant {
@@ -118,6 +122,23 @@ static int time_downswings(variant *v, int nv)
 		v[k].pd = NULL;
 	}
 	return 0;
+}
+
+/* Our default downswing timed right before and right after each SciPy
+ * run, for the ratios: the median per downswing over `batches` batches,
+ * appended to w[] and u[] (wall, CPU). */
+static void time_default(swl_pend *pd, const swl_pend_config *c, int batches, double *w, double *u, int *n)
+{
+	swl_pend_result r;
+	for (int b = 0; b < batches; b++) {
+		clockpair t0 = now();
+		for (int i = 0; i < PER_BATCH; i++)
+			swl_pend_run(pd, c, &r, NULL, 0, NULL);
+		clockpair t1 = now();
+		w[*n] = (t1.wall - t0.wall) / PER_BATCH;
+		u[*n] = (t1.cpu - t0.cpu) / PER_BATCH;
+		(*n)++;
+	}
 }
 
 #define SWEEPS 5
@@ -244,27 +265,65 @@ int main(int argc, char **argv)
 	}
 	long sweep_runs = 2 + sw.delayed.runs + sw.active.runs + sw.delayed_active.runs;
 
-	/* SciPy, same run: the default method of solve_ivp (RK45) and the high-order DOP853 */
+	/* SciPy, same run: the default method of solve_ivp (RK45) and the
+	 * high-order DOP853, each in PAIRS runs of repeat/PAIRS downswings, our
+	 * default downswing timed right before and after each (PAIR_BATCHES
+	 * batches each side): a ratio per run from the SciPy run's medians and
+	 * ours around it, and the median of those ratios, so that both sides of
+	 * a ratio are measured in the same seconds (the machine is shared and
+	 * its speed moves by 10-30 % from one second to the next). */
 	const char *methods[2] = {"RK45", "DOP853"};
 	if (method)
 		methods[0] = method, methods[1] = NULL;
-	double sp[2] = {NAN, NAN}, spc[2] = {NAN, NAN}, sp_head = NAN, sp_rel = NAN, sp_imp = NAN;
+	double sp[2] = {NAN, NAN}, spc[2] = {NAN, NAN}, rw[2] = {NAN, NAN}, rc[2] = {NAN, NAN};
+	double sp_head = NAN, sp_rel = NAN, sp_imp = NAN;
+	int chunk = (repeat + PAIRS - 1) / PAIRS;
 	char out[4096] = "";
-	for (int m = 0; m < 2 && methods[m]; m++) {
-		char cmd[2048];
-		snprintf(cmd, sizeof cmd, "'%s' '%s' --repeat %d --method '%s' 2>&1", python, script, repeat, methods[m]);
-		FILE *pp = popen(cmd, "r");
-		size_t got = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
-		out[got] = '\0';
-		int prc = pp ? pclose(pp) : -1;
-		if (prc != 0)
-			break;
-		sp[m] = json_field(out, "median_s");
-		spc[m] = json_field(out, "median_cpu_s");
-		sp_head = json_field(out, "head_speed_mps");
-		sp_rel = json_field(out, "release_time_s");
-		sp_imp = json_field(out, "impact_time_s");
+	swl_pend *pdp = NULL;
+	swl_pend_config cp;
+	swl_pend_config_default(&cp);
+	{
+		swl_ode_opts o;
+		swl_ode_opts_default(&o);
+		o.adams = o.fixed_point = 1;
+		pdp = swl_pend_new(0, &o);
+		if (!pdp)
+			return 1;
 	}
+	for (int m = 0; m < 2 && methods[m]; m++) {
+		double pw[PAIRS], pu[PAIRS], spw[PAIRS], spu[PAIRS];
+		int np = 0;
+		for (int k = 0; k < PAIRS; k++) {
+			double w[2 * PAIR_BATCHES], u[2 * PAIR_BATCHES];
+			int nb = 0;
+			time_default(pdp, &cp, PAIR_BATCHES, w, u, &nb);
+			char cmd[2048];
+			snprintf(cmd, sizeof cmd, "'%s' '%s' --repeat %d --method '%s' 2>&1", python, script, chunk,
+				 methods[m]);
+			FILE *pp = popen(cmd, "r");
+			size_t got = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
+			out[got] = '\0';
+			int prc = pp ? pclose(pp) : -1;
+			time_default(pdp, &cp, PAIR_BATCHES, w, u, &nb);
+			if (prc != 0)
+				break;
+			spw[np] = json_field(out, "median_s");
+			spu[np] = json_field(out, "median_cpu_s");
+			pw[np] = spw[np] / median(w, nb);
+			pu[np] = spu[np] / median(u, nb);
+			np++;
+			sp_head = json_field(out, "head_speed_mps");
+			sp_rel = json_field(out, "release_time_s");
+			sp_imp = json_field(out, "impact_time_s");
+		}
+		if (np < PAIRS)
+			break;
+		sp[m] = median(spw, np);
+		spc[m] = median(spu, np);
+		rw[m] = median(pw, np);
+		rc[m] = median(pu, np);
+	}
+	swl_pend_free(pdp);
 
 	struct utsname un;
 	uname(&un);
@@ -293,12 +352,19 @@ int main(int argc, char **argv)
 		for (int m = 0; m < 2 && methods[m]; m++) {
 			if (!isfinite(sp[m]))
 				continue;
-			printf("| SciPy solve_ivp %s, terminal events, rtol 1e-9 (same run) | %.2f ms | %.2f ms | %d repeats | |\n",
-			       methods[m], sp[m] * 1e3, spc[m] * 1e3, repeat);
-			printf("| **ratio SciPy %s / swinglab (Adams)** | **%.1fx** | **%.1fx** | | >= 100x |\n", methods[m],
-			       sp[m] / wa, spc[m] / ca);
+			printf("| SciPy solve_ivp %s, terminal events, rtol 1e-9 (same run) | %.2f ms | %.2f ms | %d x %d repeats | |\n",
+			       methods[m], sp[m] * 1e3, spc[m] * 1e3, PAIRS, chunk);
+			printf("| **ratio SciPy %s / swinglab (Adams), paired** | **%.1fx** | **%.1fx** | median of %d | >= 100x |\n",
+			       methods[m], rw[m], rc[m], PAIRS);
 		}
-		printf("\nResults agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
+		printf("\nRatios paired: each SciPy run's medians against our default downswing timed just before and "
+		       "after it (%d x %d batches of %d), median of the %d runs; against the first row's median instead: "
+		       "%s %.1fx / %.1fx%s",
+		       PAIRS, 2 * PAIR_BATCHES, PER_BATCH, PAIRS, methods[0], sp[0] / wa, spc[0] / ca,
+		       methods[1] && isfinite(sp[1]) ? "" : " (wall / CPU).\n");
+		if (methods[1] && isfinite(sp[1]))
+			printf(", %s %.1fx / %.1fx (wall / CPU).\n", methods[1], sp[1] / wa, spc[1] / ca);
+		printf("Results agree: release %.10f s vs %.10f s, impact %.10f s vs %.10f s, head speed %.8f vs %.8f m/s.\n",
 		       ra.release_t, sp_rel, ra.impact.t, sp_imp, ra.impact.head_speed, sp_head);
 		printf("Against a reference run at rtol 1e-13: swinglab Adams %.1e s / %.1e s / %.1e m/s (coefficient 0.1: "
 		       "%.1e / %.1e / %.1e), BDF %.1e s / %.1e s / %.1e m/s, "
