@@ -47,7 +47,7 @@ void swl_ode_opts_default(swl_ode_opts *o)
  * below: for the 4 to 10 states of our models the cost of a step is mostly
  * the per-call overhead of these operations, and Debian's SUNDIALS library
  * runs them slowly (it is built without optimisation); against the
- * optimised build of ./bootstrap they still save 10-12 % of a downswing
+ * optimised build of ./bootstrap they save 18-22 % of a downswing
  * (bench_release measures both, and SUNDIALS' fused operations). The clones
  * CVODE makes of the template vector copy its operation table, so every
  * vector of the solver uses these kernels. Same arithmetic as the serial
