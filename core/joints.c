@@ -120,7 +120,22 @@ void swl_joint_angles(const swl_joint *j, swl_quat q_prox, swl_quat q_dist, doub
 	swl_quat wd = swl_quat_mul(q_dist, j->seg_dist);
 	swl_quat qj = swl_quat_normalize(swl_quat_mul(swl_quat_conj(wp), wd));
 	double a[3];
-	swl_quat_to_euler(qj, zxy, a);
+	if (j->kind == SWL_JOINT_WRIST) {
+		/* Deviation first (X, Z', Y''): the golf cock takes the lead
+		 * wrist to 75-80 deg of radial deviation, which as the middle
+		 * angle of Z-X'-Y'' sits next to its singularity at 90 deg
+		 * (flexion and pronation become one rotation, and their
+		 * errors grow by 1/cos). Flexion, the middle angle here, stays
+		 * within +-45 deg in a swing. Same axes, same signs. */
+		static const int xzy[3] = {0, 2, 1};
+		double b[3];
+		swl_quat_to_euler(qj, xzy, b);
+		a[0] = b[1];
+		a[1] = b[0];
+		a[2] = b[2];
+	} else {
+		swl_quat_to_euler(qj, zxy, a);
+	}
 	if (j->kind == SWL_JOINT_KNEE)
 		a[0] = -a[0]; /* knee flexion turns the shank backwards */
 	if (j->left) {

@@ -20,8 +20,11 @@
  * nodes have unrelated headings and give mixed-up angles.
  *
  * Joint rotation: distal segment relative to proximal, q_j = conj(q_p) q_d,
- * decomposed as intrinsic Z-X'-Y'' (Grood & Suntay; ISB for hip, knee,
- * ankle and wrist):
+ * decomposed as intrinsic Z-X'-Y'' (Grood & Suntay; ISB for hip, knee and
+ * ankle); the lead wrist, whose golf cock reaches 75-80 deg of deviation
+ * (next to the singularity of Z-X'-Y'' at a 90 deg middle angle), as
+ * X-Z'-Y'' (deviation, then flexion, then pronation: the ISB's axes in the
+ * order that keeps the middle angle small in a swing). The angles:
  *   angle[0] about the proximal Z: flexion (+) / extension
  *            (knee: flexion +; ankle: dorsiflexion +; wrist: flexion +)
  *   angle[1] about the floating X': adduction (+) / abduction

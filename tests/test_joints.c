@@ -14,6 +14,19 @@
 #define DEG (M_PI / 180.0)
 static const int ZXY[3] = {2, 0, 1};
 
+/* The distal segment relative to the proximal one for angles e (rad:
+ * flexion, adduction/deviation, rotation), in the joint's sequence:
+ * Z-X'-Y'', the lead wrist X-Z'-Y'' (core/joints.h). */
+static swl_quat relative(int kind, const double e[3])
+{
+	static const int XZY[3] = {0, 2, 1};
+	if (kind == SWL_JOINT_WRIST) {
+		double w[3] = {e[1], e[0], e[2]};
+		return swl_quat_from_euler(XZY, w);
+	}
+	return swl_quat_from_euler(ZXY, e);
+}
+
 /* Strap-on offsets: segment -> sensor. */
 static swl_quat strap(double a, double b, double c)
 {
@@ -54,11 +67,11 @@ static void check_joint(int kind, int lead, int handedness, const double want[3]
 	for (int i = 0; i < 3; i++)
 		ck_assert_double_eq_tol(a[i], 0.0, 1e-9);
 	/* Move: the proximal segment turns and tilts, the distal one moves
-	 * relative to it by the given intrinsic Z-X-Y rotation. */
+	 * relative to it by the given angles, in the joint's sequence. */
 	swl_quat qp = swl_quat_mul(swl_quat_mul(swl_quat_from_yaw(40 * DEG),
 				   swl_quat_from_axis_angle(swl_vec3_make(1, 0, 0), 15 * DEG)), b);
 	double e[3] = {rel_euler[0] * DEG, rel_euler[1] * DEG, rel_euler[2] * DEG};
-	swl_quat qd = swl_quat_mul(qp, swl_quat_from_euler(ZXY, e));
+	swl_quat qd = swl_quat_mul(qp, relative(kind, e));
 	swl_joint_angles(&j, sensor_of(qp, op), sensor_of(qd, od), a);
 	for (int i = 0; i < 3; i++)
 		ck_assert_double_eq_tol(a[i] / DEG, want[i], 1e-6);
@@ -102,6 +115,32 @@ START_TEST(test_ankle_and_wrist)
 	check_joint(SWL_JOINT_WRIST, 1, SWL_RIGHT_HANDED, wantw, relw);
 	swl_joint j;
 	ck_assert_int_eq(swl_joint_init(&j, SWL_JOINT_WRIST, 0, SWL_RIGHT_HANDED), SWL_ERR_ARG);
+}
+END_TEST
+
+/* At the top of a backswing the lead wrist is cocked 80 deg (radial
+ * deviation). An error of 1 deg in the relative rotation, about any axis,
+ * moves no wrist angle by much more than 1 deg: deviation is the first
+ * rotation, not the middle one (as the middle angle of Z-X'-Y'' it would
+ * multiply the error by up to 1/cos 80 deg = 5.8 in flexion and pronation). */
+START_TEST(test_wrist_cocked_well_conditioned)
+{
+	swl_joint j;
+	swl_joint_init(&j, SWL_JOINT_WRIST, 1, SWL_RIGHT_HANDED);
+	swl_quat op = strap(10, 20, 30), od = strap(-50, 5, 70);
+	swl_joint_calibrate(&j, sensor_of(SWL_QUAT_IDENTITY, op), sensor_of(SWL_QUAT_IDENTITY, od), 90 * DEG);
+	double e[3] = {15 * DEG, 80 * DEG, -10 * DEG}, a0[3], a[3], worst = 0.0;
+	swl_quat qd = relative(SWL_JOINT_WRIST, e);
+	swl_joint_angles(&j, sensor_of(SWL_QUAT_IDENTITY, op), sensor_of(qd, od), a0);
+	for (int k = 0; k < 26; k++) {
+		/* 1 deg about 26 axes spread over the sphere. */
+		double z = 1.0 - 2.0 * (k + 0.5) / 26.0, r = sqrt(1.0 - z * z), ph = 2.3999632 * k;
+		swl_quat err = swl_quat_from_axis_angle(swl_vec3_make(r * cos(ph), r * sin(ph), z), 1.0 * DEG);
+		swl_joint_angles(&j, sensor_of(SWL_QUAT_IDENTITY, op), sensor_of(swl_quat_mul(qd, err), od), a);
+		for (int i = 0; i < 3; i++)
+			worst = fmax(worst, fabs(a[i] - a0[i]) / DEG);
+	}
+	ck_assert_double_lt(worst, 1.1);
 }
 END_TEST
 
@@ -167,7 +206,7 @@ START_TEST(test_shift_address)
 	swl_quat qp = swl_quat_mul(swl_quat_mul(swl_quat_from_yaw(60 * DEG),
 				   swl_quat_from_axis_angle(swl_vec3_make(1, 0, 0), 70 * DEG)), b);
 	double e[3] = {10 * DEG, 50 * DEG, -20 * DEG}, want[3] = {10, -50, 20}, a[3], a0[3];
-	swl_quat qd = swl_quat_mul(qp, swl_quat_from_euler(ZXY, e));
+	swl_quat qd = swl_quat_mul(qp, relative(SWL_JOINT_WRIST, e));
 	swl_joint_angles(&j, sensor_of(qp, op), sensor_of(qd, od), a0);
 	double err0 = 0.0;
 	for (int i = 0; i < 3; i++)
@@ -219,6 +258,7 @@ static Suite *joints_suite(void)
 	tcase_add_test(tc, test_left_side_mirrored);
 	tcase_add_test(tc, test_ankle_and_wrist);
 	tcase_add_test(tc, test_wrist_cock_axis);
+	tcase_add_test(tc, test_wrist_cocked_well_conditioned);
 	tcase_add_test(tc, test_calibration_removes_strap);
 	tcase_add_test(tc, test_quat_mean_and_names);
 	tcase_add_test(tc, test_shift_address);
