@@ -303,7 +303,7 @@ static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, cha
  * line is bad (counted by the caller with why), or SWL_ERR_MEM. */
 static int comment_line(parse_ctx *c, const char *p, const char *e, int in_header, char *why, size_t wlen)
 {
-	enum { MAX_TOK = 32 }; /* a node line with every known key has 14 */
+	enum { MAX_TOK = 32 }; /* a node line with every known key has 20 */
 	const char *tb[MAX_TOK], *te[MAX_TOK];
 	p++; /* '#' */
 	int nt = tokens(p, e, tb, te, MAX_TOK);
