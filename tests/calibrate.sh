@@ -5,7 +5,7 @@
 # other bytes stay, fuse reading them back, and the usage and file errors of
 # cli.md.
 . "$top_srcdir/tests/lib.sh"
-plan 14
+plan 15
 cal="$scratch/cal.swrec"
 
 awk -f "$top_srcdir/tests/calib-motion.awk" >"$cal"
@@ -54,3 +54,7 @@ printf 't_s,node\n' >"$scratch/plain.csv"
 "$SWINGLAB" calibrate "$cal" --apply "$scratch/plain.csv" -o "$scratch/x.swrec" >/dev/null 2>"$scratch/err"
 if [ $? -eq 1 ] && grep -q "plain.csv:1: not a swinglab recording" "$scratch/err" && [ ! -e "$scratch/x.swrec" ]
 then ok "--apply to a non-recording: exit 1, file and line named, no output"; else fail "non-recording: $(cat "$scratch/err")"; fi
+printf '# swinglab-recording 1\n# node 9 pelvis\nt_s,node,ax,ay,az,gx,gy,gz,mx,my,mz\n0,9,0,0,9.8,0,0,0,1,2,3\n' >"$scratch/other.swrec"
+"$SWINGLAB" calibrate "$cal" --apply "$scratch/other.swrec" -o "$scratch/other-cal.swrec" >/dev/null 2>"$scratch/err"
+if [ $? -eq 1 ] && grep -q "other.swrec has none of the calibrated node ids" "$scratch/err" && [ ! -e "$scratch/other-cal.swrec" ]
+then ok "--apply to a recording of other nodes: exit 1, no output"; else fail "other nodes: $(cat "$scratch/err")"; fi

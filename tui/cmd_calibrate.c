@@ -20,8 +20,9 @@ static void calibrate_usage(FILE *fp)
 		    "Fit every node's magnetometer offset (hard iron) and accelerometer offset to\n"
 		    "CAL.swrec, a recording of the calibration motion: away from steel, turn each\n"
 		    "node slowly through figure eights for 20-30 s so that it points every way,\n"
-		    "holding it still for a moment every second or two (the accelerometer is\n"
-		    "fitted to the held samples). Prints CSV, one row per node: the offsets, the\n"
+		    "then hold it still for a second or two in several orientations, best on each\n"
+		    "of its six faces (the accelerometer is fitted to the held samples: the\n"
+		    "gyroscope below 0.1 rad/s). Prints CSV, one row per node: the offsets, the\n"
 		    "fitted field strength (uT) and gravity (m/s^2), the fits' RMS residuals, their\n"
 		    "coverage (0: turned about one axis only, 1: every direction alike; at least\n"
 		    "%.1f), the readings used and the result of each fit.\n\n"
@@ -113,10 +114,16 @@ int cmd_calibrate(int argc, char **argv)
 			fprintf(stderr, "swinglab calibrate: %s\n", err);
 			status = 1;
 		} else {
-			fprintf(stderr, "swinglab calibrate: %s: %d node%s calibrated\n", out, applied, applied == 1 ? "" : "s");
 			if (applied == 0) {
-				fprintf(stderr, "swinglab calibrate: %s has none of the node ids of %s\n", apply, cal_path);
+				/* An unchanged copy would pass for a calibrated file. */
+				if (strcmp(out, apply) != 0)
+					remove(out);
+				fprintf(stderr, "swinglab calibrate: %s has none of the calibrated node ids of %s\n", apply,
+					cal_path);
 				status = 1;
+			} else {
+				fprintf(stderr, "swinglab calibrate: %s: %d node%s calibrated\n", out, applied,
+					applied == 1 ? "" : "s");
 			}
 		}
 	}
