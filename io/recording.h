@@ -135,8 +135,8 @@ typedef struct recording_node_calib {
  * *ses gets its session with has_mag_offset / has_acc_offset and the
  * offsets set where a fit succeeded, fits[k] the fits of ses->nodes[k]
  * (SWL_MAX_NODES entries). Returns the number of fits that succeeded
- * (0 when none did), or negative with err naming the file. Blocks on
- * reading the file. */
+ * (0 when none did, with err saying so), or negative with err naming the
+ * file. Blocks on reading the file. */
 int recording_fit_calibration(const char *path, swl_session *ses, recording_node_calib *fits, char *err,
 			      size_t errlen);
 

@@ -207,5 +207,7 @@ int recording_fit_calibration(const char *path, swl_session *ses, recording_node
 	free(g);
 	free(work);
 	recording_free(rec);
+	if (fitted == 0)
+		snprintf(err, errlen, "%s: no offset of any node could be fitted (swinglab calibrate says why)", path);
 	return fitted;
 }

@@ -141,11 +141,7 @@ int cmd_record(int argc, char **argv)
 	if (cal_path) {
 		int fitted = recording_fit_calibration(cal_path, &cal, fits, err, sizeof err);
 		if (fitted <= 0) {
-			if (fitted == 0)
-				fprintf(stderr, "swinglab record: %s: no offset of any node could be fitted (swinglab calibrate says why)\n",
-					cal_path);
-			else
-				fprintf(stderr, "swinglab record: %s\n", err);
+			fprintf(stderr, "swinglab record: %s\n", err);
 			return 1;
 		}
 	}

@@ -184,11 +184,7 @@ static int run(int argc, char **argv, int mode)
 				char cerr[600];
 				int fitted = recording_fit_calibration(val, &d->calib, d->fits, cerr, sizeof cerr);
 				if (fitted <= 0) {
-					if (fitted == 0)
-						fprintf(stderr, "swinglab %s: %s: no offset of any node could be fitted (swinglab calibrate says why)\n",
-							cmd, val);
-					else
-						fprintf(stderr, "swinglab %s: %s\n", cmd, cerr);
+					fprintf(stderr, "swinglab %s: %s\n", cmd, cerr);
 					status = 1;
 					goto out;
 				}
