@@ -693,8 +693,8 @@ static int node_setup(swl_synth *s, int i, int place)
 }
 
 static int calibration_motion(swl_synth *s);
-static swl_vec3 mat_vec(const double m[9], swl_vec3 v);
-static double apply_axis(double v, double fs, unsigned err, int *sat);
+static void sensor_read(const swl_synth *s, const node_state *n, swl_rng *r, swl_vec3 w, swl_vec3 f, swl_vec3 b,
+			swl_sample *out);
 
 /* ---- timeline ---------------------------------------------------------------- */
 
@@ -1328,10 +1328,6 @@ static int calibration_motion(swl_synth *s)
 	double (*m)[3] = malloc(n * sizeof *m), (*a)[3] = malloc(n * sizeof *a), (*g)[3] = malloc(n * sizeof *g),
 	       (*work)[3] = malloc(n * sizeof *work);
 	int rc = m && a && g && work ? 0 : SWL_ERR_MEM;
-	unsigned err = p->errors;
-	double bw = sqrt(0.5 * p->rate_hz);
-	double sgn = p->gyro_noise_dps_rthz * DEG * bw, san = p->acc_noise_ug_rthz * 1e-6 * SWL_GRAVITY * bw;
-	double gfs = p->gyro_range_dps * DEG, afs = p->acc_range_g * SWL_GRAVITY;
 	double dt = 1.0 / p->rate_hz;
 	for (int i = 0; i < p->n_nodes && rc == 0; i++) {
 		node_state *ns = &s->node[i];
@@ -1363,31 +1359,13 @@ static int calibration_motion(swl_synth *s)
 				w = swl_vec3_scale(rv, 1.0 / dt);
 				q = qn;
 			}
-			swl_vec3 b = swl_quat_rotate(swl_quat_conj(q), s->field);
-			swl_vec3 f = swl_quat_rotate(swl_quat_conj(q), swl_vec3_make(0, 0, SWL_GRAVITY));
-			swl_vec3 wm = w;
-			if (err & SWL_SYNTH_ERR_SCALE) {
-				wm = mat_vec(ns->sg, wm);
-				f = mat_vec(ns->sa, f);
-			}
-			if (err & SWL_SYNTH_ERR_BIAS) {
-				b = swl_vec3_add(b, ns->mb);
-				f = swl_vec3_add(f, ns->ab);
-				wm = swl_vec3_add(wm, ns->gb);
-			}
-			if (err & SWL_SYNTH_ERR_NOISE) {
-				double sm = p->mag_noise_ut;
-				b = swl_vec3_add(b, swl_vec3_make(sm * swl_rng_normal(&r), sm * swl_rng_normal(&r), sm * swl_rng_normal(&r)));
-				f = swl_vec3_add(f, swl_vec3_make(san * swl_rng_normal(&r), san * swl_rng_normal(&r), san * swl_rng_normal(&r)));
-				wm = swl_vec3_add(wm, swl_vec3_make(sgn * swl_rng_normal(&r), sgn * swl_rng_normal(&r), sgn * swl_rng_normal(&r)));
-			}
-			double bv[3] = {b.x, b.y, b.z}, fv[3] = {f.x, f.y, f.z}, wv[3] = {wm.x, wm.y, wm.z};
-			for (int ax = 0; ax < 3; ax++) {
-				int sat;
-				m[k][ax] = apply_axis(bv[ax], 0.15 * 32768.0, err, &sat);
-				a[k][ax] = apply_axis(fv[ax], afs, err, &sat);
-				g[k][ax] = apply_axis(wv[ax], gfs, err, &sat);
-			}
+			swl_sample x;
+			memset(&x, 0, sizeof x);
+			sensor_read(s, ns, &r, w, swl_quat_rotate(swl_quat_conj(q), swl_vec3_make(0, 0, SWL_GRAVITY)),
+				    swl_quat_rotate(swl_quat_conj(q), s->field), &x);
+			memcpy(m[k], x.mag, sizeof m[k]);
+			memcpy(a[k], x.acc, sizeof a[k]);
+			memcpy(g[k], x.gyro, sizeof g[k]);
 		}
 		swl_node_info *info = &s->session.nodes[i];
 		swl_calib cal;
@@ -1502,6 +1480,54 @@ static swl_vec3 mat_vec(const double m[9], swl_vec3 v)
 			     m[6] * v.x + m[7] * v.y + m[8] * v.z);
 }
 
+/* What node n reads for the true body rate w, specific force f and field
+ * b (sensor frame), through its errors as p->errors selects: scale and
+ * misalignment, offsets, white noise (drawn from r: gyroscope, then
+ * accelerometer, then magnetometer), clipping and counts. Fills the
+ * readings and the saturation and missing-magnetometer flags of *out
+ * (which the caller zeroed); the bias random walk is the caller's. */
+static void sensor_read(const swl_synth *s, const node_state *n, swl_rng *r, swl_vec3 w, swl_vec3 f, swl_vec3 b,
+			swl_sample *out)
+{
+	const swl_synth_params *p = &s->p;
+	unsigned err = p->errors;
+	if (err & SWL_SYNTH_ERR_SCALE) {
+		w = mat_vec(n->sg, w);
+		f = mat_vec(n->sa, f);
+	}
+	if (err & SWL_SYNTH_ERR_BIAS) {
+		w = swl_vec3_add(w, n->gb);
+		f = swl_vec3_add(f, n->ab);
+		b = swl_vec3_add(b, n->mb);
+	}
+	if (err & SWL_SYNTH_ERR_NOISE) {
+		/* Noise density over the output bandwidth (rate / 2). */
+		double bw = sqrt(0.5 * p->rate_hz);
+		double sg = p->gyro_noise_dps_rthz * DEG * bw, sa = p->acc_noise_ug_rthz * 1e-6 * SWL_GRAVITY * bw;
+		double sm = p->mag_noise_ut;
+		w = swl_vec3_add(w, swl_vec3_make(sg * swl_rng_normal(r), sg * swl_rng_normal(r), sg * swl_rng_normal(r)));
+		f = swl_vec3_add(f, swl_vec3_make(sa * swl_rng_normal(r), sa * swl_rng_normal(r), sa * swl_rng_normal(r)));
+		b = swl_vec3_add(b, swl_vec3_make(sm * swl_rng_normal(r), sm * swl_rng_normal(r), sm * swl_rng_normal(r)));
+	}
+	double gfs = p->gyro_range_dps * DEG, afs = p->acc_range_g * SWL_GRAVITY;
+	double gv[3] = {w.x, w.y, w.z}, av[3] = {f.x, f.y, f.z}, mv[3] = {b.x, b.y, b.z};
+	for (int a = 0; a < 3; a++) {
+		int sat;
+		out->gyro[a] = apply_axis(gv[a], gfs, err, &sat);
+		if (sat)
+			out->flags |= SWL_FLAG_GYRO_SAT(a);
+		out->acc[a] = apply_axis(av[a], afs, err, &sat);
+		if (sat)
+			out->flags |= SWL_FLAG_ACC_SAT(a);
+		/* Magnetometer: +-4915 uT in 0.15 uT counts (AK8963-like). */
+		out->mag[a] = apply_axis(mv[a], 0.15 * 32768.0, err, &sat);
+	}
+	if (!p->has_mag) {
+		out->flags |= SWL_FLAG_MAG_MISSING;
+		out->mag[0] = out->mag[1] = out->mag[2] = NAN;
+	}
+}
+
 static void make_sample(swl_synth *s, int i, long k, swl_sample *out, swl_quat *truth)
 {
 	node_state *n = &s->node[i];
@@ -1538,49 +1564,15 @@ static void make_sample(swl_synth *s, int i, long k, swl_sample *out, swl_quat *
 	f = swl_vec3_scale(f, 1.0 / K);
 	b = swl_vec3_scale(b, 1.0 / K);
 
-	if (err & SWL_SYNTH_ERR_SCALE) {
-		w = mat_vec(n->sg, w);
-		f = mat_vec(n->sa, f);
-	}
 	if (err & SWL_SYNTH_ERR_DRIFT) {
 		double sg = p->gyro_drift_dps_rts * DEG * sqrt(T), sa = p->acc_drift_mps2_rts * sqrt(T);
 		n->gb = swl_vec3_add(n->gb, swl_vec3_make(sg * swl_rng_normal(r), sg * swl_rng_normal(r), sg * swl_rng_normal(r)));
 		n->ab = swl_vec3_add(n->ab, swl_vec3_make(sa * swl_rng_normal(r), sa * swl_rng_normal(r), sa * swl_rng_normal(r)));
 	}
-	if (err & SWL_SYNTH_ERR_BIAS) {
-		w = swl_vec3_add(w, n->gb);
-		f = swl_vec3_add(f, n->ab);
-		b = swl_vec3_add(b, n->mb);
-	}
-	if (err & SWL_SYNTH_ERR_NOISE) {
-		/* Noise density over the output bandwidth (rate / 2). */
-		double bw = sqrt(0.5 * p->rate_hz);
-		double sg = p->gyro_noise_dps_rthz * DEG * bw, sa = p->acc_noise_ug_rthz * 1e-6 * SWL_GRAVITY * bw;
-		double sm = p->mag_noise_ut;
-		w = swl_vec3_add(w, swl_vec3_make(sg * swl_rng_normal(r), sg * swl_rng_normal(r), sg * swl_rng_normal(r)));
-		f = swl_vec3_add(f, swl_vec3_make(sa * swl_rng_normal(r), sa * swl_rng_normal(r), sa * swl_rng_normal(r)));
-		b = swl_vec3_add(b, swl_vec3_make(sm * swl_rng_normal(r), sm * swl_rng_normal(r), sm * swl_rng_normal(r)));
-	}
-	double gfs = p->gyro_range_dps * DEG, afs = p->acc_range_g * SWL_GRAVITY;
-	double gv[3] = {w.x, w.y, w.z}, av[3] = {f.x, f.y, f.z}, mv[3] = {b.x, b.y, b.z};
 	memset(out, 0, sizeof *out);
 	out->t = tk;
 	out->node = (uint8_t)(i + 1);
-	for (int a = 0; a < 3; a++) {
-		int sat;
-		out->gyro[a] = apply_axis(gv[a], gfs, err, &sat);
-		if (sat)
-			out->flags |= SWL_FLAG_GYRO_SAT(a);
-		out->acc[a] = apply_axis(av[a], afs, err, &sat);
-		if (sat)
-			out->flags |= SWL_FLAG_ACC_SAT(a);
-		/* Magnetometer: +-4915 uT in 0.15 uT counts (AK8963-like). */
-		out->mag[a] = apply_axis(mv[a], 0.15 * 32768.0, err, &sat);
-	}
-	if (!p->has_mag) {
-		out->flags |= SWL_FLAG_MAG_MISSING;
-		out->mag[0] = out->mag[1] = out->mag[2] = NAN;
-	}
+	sensor_read(s, n, r, w, f, b, out);
 	swl_vec3 pos;
 	node_pose(s, n, tk, truth, &pos);
 }
