@@ -6,44 +6,54 @@
 plan 21
 
 C3D="$SHARED_DATA/c3d"
-for v in pi pr si sr vi vr; do
-	"$SWINGLAB" markers "$C3D/Eb015$v.c3d" >"$scratch/$v.txt" 2>"$scratch/$v.err"
-	"$SWINGLAB" markers --csv "$C3D/Eb015$v.c3d" >"$scratch/$v.csv" 2>>"$scratch/$v.err"
-done
-if grep -qx 'points: 26' "$scratch/pi.txt" && grep -qx 'frames: 450' "$scratch/pi.txt" &&
-   grep -qx 'rate_hz: 50' "$scratch/pi.txt" && grep -qx 'units: mm' "$scratch/pi.txt" &&
-   grep -q '^labels: RFT1 RFT2 ' "$scratch/pi.txt"; then ok "summary of Eb015pi"; else fail "summary of Eb015pi"; fi
-same=1
-for v in pr si sr vi vr; do
-	sed 1,2d "$scratch/$v.txt" | grep -v '^format' >"$scratch/$v.body"
-	sed 1,2d "$scratch/pi.txt" | grep -v '^format' >"$scratch/pi.body"
-	cmp -s "$scratch/$v.body" "$scratch/pi.body" || same=0
-done
-[ $same = 1 ] && ok "all six variants: same summary" || fail "summaries differ"
-check "integer variants (Intel, MIPS, DEC): identical CSV" sh -c "cmp '$scratch/pi.csv' '$scratch/si.csv' && cmp '$scratch/pi.csv' '$scratch/vi.csv'"
-check "float variants (Intel, MIPS, DEC): identical CSV" sh -c "cmp '$scratch/pr.csv' '$scratch/sr.csv' && cmp '$scratch/pr.csv' '$scratch/vr.csv'"
-# integer and float within the scale's resolution (1/12 mm), same validity
-if paste -d, "$scratch/pi.csv" "$scratch/pr.csv" | awk -F, 'NR > 1 {
-	if ($7 != $14) bad++
-	else if ($7 == 1) for (k = 4; k <= 6; k++) { d = $k - $(k + 7); if (d < 0) d = -d; if (d > 0.0417 + 1e-3) bad++ }
-	n++ } END { exit !(n == 11700 && bad == 0) }'; then ok "integer vs float within scale/2"; else fail "integer vs float"; fi
-check "CSV header" sh -c "head -1 '$scratch/pi.csv' | grep -qx 'frame,t_s,label,x,y,z,valid'"
-inv=$(sed -n 's/^invalid_samples: //p' "$scratch/pi.txt")
-empty=$(grep -c ',,,0$' "$scratch/pi.csv")
-[ "$inv" -gt 0 ] && [ "$inv" = "$empty" ] && ok "invalid samples have empty coordinates ($inv)" || fail "invalid $inv vs empty $empty"
-check "no warnings on the real files" sh -c "! test -s '$scratch/pi.err'"
+# The C3D sample files are shared data beside the checkout; without them
+# their cases are skipped (configure says so).
+have_c3d=0
+[ -n "$SHARED_DATA" ] && [ -d "$C3D" ] && have_c3d=1
+if [ $have_c3d = 1 ]; then
+	for v in pi pr si sr vi vr; do
+		"$SWINGLAB" markers "$C3D/Eb015$v.c3d" >"$scratch/$v.txt" 2>"$scratch/$v.err"
+		"$SWINGLAB" markers --csv "$C3D/Eb015$v.c3d" >"$scratch/$v.csv" 2>>"$scratch/$v.err"
+	done
+	if grep -qx 'points: 26' "$scratch/pi.txt" && grep -qx 'frames: 450' "$scratch/pi.txt" &&
+	   grep -qx 'rate_hz: 50' "$scratch/pi.txt" && grep -qx 'units: mm' "$scratch/pi.txt" &&
+	   grep -q '^labels: RFT1 RFT2 ' "$scratch/pi.txt"; then ok "summary of Eb015pi"; else fail "summary of Eb015pi"; fi
+	same=1
+	for v in pr si sr vi vr; do
+		sed 1,2d "$scratch/$v.txt" | grep -v '^format' >"$scratch/$v.body"
+		sed 1,2d "$scratch/pi.txt" | grep -v '^format' >"$scratch/pi.body"
+		cmp -s "$scratch/$v.body" "$scratch/pi.body" || same=0
+	done
+	[ $same = 1 ] && ok "all six variants: same summary" || fail "summaries differ"
+	check "integer variants (Intel, MIPS, DEC): identical CSV" sh -c "cmp '$scratch/pi.csv' '$scratch/si.csv' && cmp '$scratch/pi.csv' '$scratch/vi.csv'"
+	check "float variants (Intel, MIPS, DEC): identical CSV" sh -c "cmp '$scratch/pr.csv' '$scratch/sr.csv' && cmp '$scratch/pr.csv' '$scratch/vr.csv'"
+	# integer and float within the scale's resolution (1/12 mm), same validity
+	if paste -d, "$scratch/pi.csv" "$scratch/pr.csv" | awk -F, 'NR > 1 {
+		if ($7 != $14) bad++
+		else if ($7 == 1) for (k = 4; k <= 6; k++) { d = $k - $(k + 7); if (d < 0) d = -d; if (d > 0.0417 + 1e-3) bad++ }
+		n++ } END { exit !(n == 11700 && bad == 0) }'; then ok "integer vs float within scale/2"; else fail "integer vs float"; fi
+	check "CSV header" sh -c "head -1 '$scratch/pi.csv' | grep -qx 'frame,t_s,label,x,y,z,valid'"
+	inv=$(sed -n 's/^invalid_samples: //p' "$scratch/pi.txt")
+	empty=$(grep -c ',,,0$' "$scratch/pi.csv")
+	[ "$inv" -gt 0 ] && [ "$inv" = "$empty" ] && ok "invalid samples have empty coordinates ($inv)" || fail "invalid $inv vs empty $empty"
+	check "no warnings on the real files" sh -c "! test -s '$scratch/pi.err'"
 
-# truncated and corrupt copies
-head -c 20000 "$C3D/Eb015pi.c3d" >"$scratch/cut.c3d"
-"$SWINGLAB" markers "$scratch/cut.c3d" >"$scratch/cut.txt" 2>"$scratch/cut.err"
-rc=$?
-[ $rc = 0 ] && grep -q 'truncated' "$scratch/cut.err" && grep -qx 'truncated_frames: 406' "$scratch/cut.txt" &&
-	ok "truncated data section: complete frames, flagged" || fail "truncated data (rc $rc)"
-head -c 300 "$C3D/Eb015pi.c3d" >"$scratch/tiny.c3d"
-"$SWINGLAB" markers "$scratch/tiny.c3d" >/dev/null 2>"$scratch/tiny.err"
-rc=$?
-[ $rc = 1 ] && grep -q 'tiny.c3d: byte 300: file ends inside the 512-byte header' "$scratch/tiny.err" &&
-	ok "file shorter than its header: exit 1, message" || fail "tiny file (rc $rc): $(cat "$scratch/tiny.err")"
+	# truncated and corrupt copies
+	head -c 20000 "$C3D/Eb015pi.c3d" >"$scratch/cut.c3d"
+	"$SWINGLAB" markers "$scratch/cut.c3d" >"$scratch/cut.txt" 2>"$scratch/cut.err"
+	rc=$?
+	[ $rc = 0 ] && grep -q 'truncated' "$scratch/cut.err" && grep -qx 'truncated_frames: 406' "$scratch/cut.txt" &&
+		ok "truncated data section: complete frames, flagged" || fail "truncated data (rc $rc)"
+	head -c 300 "$C3D/Eb015pi.c3d" >"$scratch/tiny.c3d"
+	"$SWINGLAB" markers "$scratch/tiny.c3d" >/dev/null 2>"$scratch/tiny.err"
+	rc=$?
+	[ $rc = 1 ] && grep -q 'tiny.c3d: byte 300: file ends inside the 512-byte header' "$scratch/tiny.err" &&
+		ok "file shorter than its header: exit 1, message" || fail "tiny file (rc $rc): $(cat "$scratch/tiny.err")"
+else
+	for c in "summary of Eb015pi" "all six variants: same summary" "integer variants: identical CSV" "float variants: identical CSV" "integer vs float within scale/2" "CSV header" "invalid samples have empty coordinates" "no warnings on the real files" "truncated data section" "file shorter than its header"; do
+		skip "no shared data: $c"
+	done
+fi
 "$SWINGLAB" markers "$scratch/none.c3d" >/dev/null 2>&1
 [ $? = 1 ] && ok "missing file: exit 1" || fail "missing file"
 "$SWINGLAB" markers >/dev/null 2>&1
@@ -91,8 +101,12 @@ if awk -F, 'NR > 1 { t = $2; pi = 3.141592653589793; d = pi / 180
 	if (NR > 20 && NR < 180) { e = $4 - va; if (e < 0) e = -e; if (e > ev) ev = e } }
 	END { printf "# max angle error %g rad, velocity %g rad/s\n", ea, ev; exit !(ea < 0.005 && ev < 0.3) }' "$scratch/golf.csv"; then
 	ok "smoothed theta1 and its rate match the motion"; else fail "smoothed theta1 off"; fi
-"$SWINGLAB" smooth --model gait21 "$C3D/Eb015pi.c3d" >/dev/null 2>"$scratch/nomatch.err"
-[ $? = 1 ] && grep -q 'only 0 of the model' "$scratch/nomatch.err" && ok "model without matching markers: exit 1" || fail "no matching markers"
+if [ $have_c3d = 1 ]; then
+	"$SWINGLAB" smooth --model gait21 "$C3D/Eb015pi.c3d" >/dev/null 2>"$scratch/nomatch.err"
+	[ $? = 1 ] && grep -q 'only 0 of the model' "$scratch/nomatch.err" && ok "model without matching markers: exit 1" || fail "no matching markers"
+else
+	skip "no shared data: model without matching markers"
+fi
 
 # CSV columns (fuse-like output): two nodes interleaved, one with a gap
 awk 'BEGIN { print "t_s,node,roll_deg"; srand(3)

@@ -310,11 +310,13 @@ Suite *c3d_suite(void)
 	Suite *s = suite_create("c3d");
 	TCase *tc = tcase_create("c3d");
 	tcase_set_timeout(tc, 60);
-	tcase_add_loop_test(tc, variant_decodes, 0, 6);
-	tcase_add_test(tc, variants_identical);
-	tcase_add_loop_test(tc, truncated_files, 0, 6);
-	tcase_add_test(tc, corrupt_files);
-	tcase_add_test(tc, trc_round_trip);
+	if (swl_test_have_shared("c3d", "the tests on the C3D sample files")) {
+		tcase_add_loop_test(tc, variant_decodes, 0, 6);
+		tcase_add_test(tc, variants_identical);
+		tcase_add_loop_test(tc, truncated_files, 0, 6);
+		tcase_add_test(tc, corrupt_files);
+		tcase_add_test(tc, trc_round_trip);
+	}
 	tcase_add_test(tc, trc_hand_written);
 	suite_add_tcase(s, tc);
 	return s;

@@ -823,7 +823,8 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_saturation_bridge);
 	tcase_add_test(tc, test_missing_and_args);
 	tcase_add_test(tc, test_smooth_forward_backward);
-	tcase_add_test(tc, test_broad_trial01);
+	if (swl_test_have_shared("broad", "BROAD trial 01"))
+		tcase_add_test(tc, test_broad_trial01);
 	tcase_add_test(tc, test_hard_iron);
 	tcase_add_test(tc, test_acc_clip_hold);
 	tcase_add_test(tc, test_smooth_hard_iron_start);

@@ -1579,15 +1579,10 @@ static Suite *recording_suite(void)
 	tcase_add_test(tc, truth_movement_column);
 	suite_add_tcase(s, tc);
 
-	struct stat sb;
-	char dir[1024];
-	snprintf(dir, sizeof dir, "%s/broad", SHARED_DATA);
-	if (SHARED_DATA[0] && stat(dir, &sb) == 0) {
+	if (swl_test_have_shared("broad", "BROAD tests")) {
 		tc = tcase_create("broad");
 		tcase_add_loop_test(tc, broad_recordings_read_clean, 0, (int)(sizeof broad / sizeof broad[0]));
 		suite_add_tcase(s, tc);
-	} else {
-		printf("# skipped: no shared data (BROAD tests not run)\n");
 	}
 	return s;
 }

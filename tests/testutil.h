@@ -6,7 +6,9 @@
 #define SWL_TESTUTIL_H
 
 #include <check.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 #ifndef SRCDIR
 #define SRCDIR "."
@@ -27,6 +29,21 @@
 		srunner_free(sr);                                 \
 		return nf == 0 ? EXIT_SUCCESS : EXIT_FAILURE;     \
 	}
+
+/* 1 if the shared data (configure's --with-shared-data, else
+ * ../shared/data beside the checkout) has the folder sub ("broad",
+ * "c3d"); else 0, after a TAP comment naming the tests (what) that are
+ * not run: a checkout without the data skips them, as configure says. */
+static inline int swl_test_have_shared(const char *sub, const char *what)
+{
+	char dir[1024];
+	struct stat sb;
+	snprintf(dir, sizeof dir, "%s/%s", SHARED_DATA, sub);
+	if (SHARED_DATA[0] && stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode))
+		return 1;
+	printf("# skipped: no shared data (%s not run)\n", what);
+	return 0;
+}
 
 /* Path of a file in the source tree, in a static buffer per call site. */
 #define SRC_PATH(rel) (SRCDIR "/" rel)
