@@ -57,6 +57,7 @@ void swl_node_info_default(swl_node_info *info, uint8_t id)
 	info->has_mag_offset = info->has_acc_offset = 0;
 	for (int i = 0; i < 3; i++)
 		info->mag_offset[i] = info->acc_offset[i] = 0.0;
+	info->mag_field_ut = 0.0;
 }
 
 void swl_node_info_take_calibration(swl_node_info *info, const swl_node_info *cal)
@@ -64,6 +65,7 @@ void swl_node_info_take_calibration(swl_node_info *info, const swl_node_info *ca
 	if (cal && cal->has_mag_offset) {
 		info->has_mag_offset = 1;
 		memcpy(info->mag_offset, cal->mag_offset, sizeof info->mag_offset);
+		info->mag_field_ut = cal->mag_field_ut;
 	}
 	if (cal && cal->has_acc_offset) {
 		info->has_acc_offset = 1;

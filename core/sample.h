@@ -82,6 +82,10 @@ typedef struct swl_node_info {
 	 * calibrate), to subtract from the readings; 0 unless has_*. */
 	int has_mag_offset;
 	double mag_offset[3];   /* uT, from mx my mz (hard iron) */
+	double mag_field_ut;    /* uT, the field's strength where the magnetometer
+				 * was calibrated (the fitted sphere's radius);
+				 * 0: unknown. A filter can tell a disturbed field
+				 * from the first sample with it. */
 	int has_acc_offset;
 	double acc_offset[3];   /* m/s^2, from ax ay az */
 } swl_node_info;

@@ -389,11 +389,24 @@ static swl_vec3 node_rate(const swl_synth *s, const node_state *n, double t)
 	return swl_vec3_scale(swl_quat_to_rotvec(swl_quat_mul(swl_quat_conj(q0), q1)), 0.5 / H_RATE);
 }
 
-swl_vec3 swl_synth_field(const swl_synth *s, swl_vec3 pos)
+/* Where the disturbing dipole is at t: set down at dipole_pos from
+ * mag_dist_in_s to mag_dist_out_s, before and after on the target line
+ * through it, walking pace away (a steel basket carried in and away). */
+static swl_vec3 dipole_at(const swl_synth *s, double t)
+{
+	double away = 0;
+	if (s->p.mag_dist_in_s > 0 && t < s->p.mag_dist_in_s)
+		away = s->p.mag_dist_in_s - t;
+	else if (s->p.mag_dist_out_s > 0 && t > s->p.mag_dist_out_s)
+		away = t - s->p.mag_dist_out_s;
+	return swl_vec3_add(s->dipole_pos, swl_vec3_make(-s->mirror * SWL_SYNTH_DIPOLE_SPEED * away, 0, 0));
+}
+
+swl_vec3 swl_synth_field(const swl_synth *s, swl_vec3 pos, double t)
 {
 	swl_vec3 b = s->field;
 	if (s->p.mag_disturbance) {
-		swl_vec3 r = swl_vec3_sub(pos, s->dipole_pos);
+		swl_vec3 r = swl_vec3_sub(pos, dipole_at(s, t));
 		double d = swl_vec3_norm(r);
 		if (d < 0.05)
 			d = 0.05;
@@ -429,7 +442,7 @@ static void node_truth(const swl_synth *s, const node_state *n, double t, swl_qu
 		*force = swl_quat_rotate_inv(qq, acc);
 	}
 	if (field)
-		*field = swl_quat_rotate_inv(qq, swl_synth_field(s, p));
+		*field = swl_quat_rotate_inv(qq, swl_synth_field(s, p, t));
 }
 
 int swl_synth_truth(const swl_synth *s, int i, double t, swl_quat *q, swl_vec3 *pos,
@@ -566,6 +579,8 @@ void swl_synth_params_default(swl_synth_params *p, int preset)
 	p->mag_decl_deg = 0;
 	p->mag_disturbance = 0;
 	p->mag_dipole_am2 = 150;
+	p->mag_dist_in_s = 0;
+	p->mag_dist_out_s = 0;
 	p->calib_s = 0;
 
 	if (preset == SWL_SYNTH_WALK) {
@@ -1200,6 +1215,15 @@ static int check_params(const swl_synth_params *p)
 		swl_log(SWL_LOG_ERROR, "synth: at least one swing");
 		return SWL_ERR_ARG;
 	}
+	if (p->mag_dist_out_s > 0 && p->mag_dist_out_s <= p->mag_dist_in_s) {
+		swl_log(SWL_LOG_ERROR, "synth: the disturbance leaves at %g s, not after it comes at %g s",
+			p->mag_dist_out_s, p->mag_dist_in_s);
+		return SWL_ERR_ARG;
+	}
+	if ((p->mag_dist_in_s > 0 || p->mag_dist_out_s > 0) && !p->mag_disturbance) {
+		swl_log(SWL_LOG_ERROR, "synth: mag_dist_in_s / mag_dist_out_s without mag_disturbance");
+		return SWL_ERR_ARG;
+	}
 	if (p->oversample_hz < p->rate_hz) {
 		swl_log(SWL_LOG_ERROR, "synth: oversampling rate below the output rate");
 		return SWL_ERR_ARG;
@@ -1377,6 +1401,7 @@ static int calibration_motion(swl_synth *s)
 			}
 			info->has_mag_offset = 1;
 			memcpy(info->mag_offset, cal.offset, sizeof cal.offset);
+			info->mag_field_ut = cal.radius;
 		}
 		rc = swl_calib_fit_acc((const double(*)[3])a, (const double(*)[3])g, n, work, &cal);
 		if (rc < 0) {

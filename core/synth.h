@@ -67,6 +67,9 @@ enum swl_synth_preset {
  * declares ranges this many times the part's, so that no reader flags them
  * as saturated; the resolution stays the part's. */
 #define SWL_SYNTH_NOSAT_RANGE 8.0
+/* m/s: how fast the disturbing steel is carried in and away (walking
+ * pace; from 4 m away its field is below 0.3 % of what it is set down). */
+#define SWL_SYNTH_DIPOLE_SPEED 1.0
 #define SWL_SYNTH_ERR_QUANT    (1u << 5) /* 16-bit counts of the range */
 #define SWL_SYNTH_ERR_SHOCK    (1u << 6) /* impact shock on arm/club nodes */
 #define SWL_SYNTH_ERR_JITTER   (1u << 7) /* sampling-instant jitter */
@@ -152,6 +155,12 @@ typedef struct swl_synth_params {
 	double mag_decl_deg;         /* magnetic north east of true north (Y) */
 	int mag_disturbance;         /* dipole on the ground in front of the golfer */
 	double mag_dipole_am2;       /* its moment */
+	/* When the dipole is there: carried in along the target line at
+	 * SWL_SYNTH_DIPOLE_SPEED and set down at mag_dist_in_s, picked up and
+	 * carried away at mag_dist_out_s (0: there from the first sample /
+	 * until the last). */
+	double mag_dist_in_s;
+	double mag_dist_out_s;
 	/* > 0: before the session each node is turned through figure
 	 * eights with pauses for this long, away from any disturbance; its
 	 * readings (same sensor errors, own noise) go through core/calib
@@ -215,7 +224,8 @@ int swl_synth_next(swl_synth *s, swl_sample *out, swl_quat *truth);
 int swl_synth_truth(const swl_synth *s, int i, double t, swl_quat *q, swl_vec3 *pos,
 		    swl_vec3 *rate, swl_vec3 *force, swl_vec3 *field);
 
-/* The world magnetic field (uT) at a point, disturbance included. */
-swl_vec3 swl_synth_field(const swl_synth *s, swl_vec3 pos);
+/* The world magnetic field (uT) at a point at time t, disturbance
+ * included. */
+swl_vec3 swl_synth_field(const swl_synth *s, swl_vec3 pos, double t);
 
 #endif

@@ -25,6 +25,8 @@ static const swl_node_info *find_node(const swl_node_info *nodes, int n, long id
  * (magnetometer, accelerometer) ni has; the other family's keys stay. */
 static int replaced_key(const char *p, size_t n, const swl_node_info *ni)
 {
+	if (n == 12 && ni->has_mag_offset && strncmp(p, "mag_field_ut", 12) == 0)
+		return 1;
 	if (n != 12 || !(p[11] == 'x' || p[11] == 'y' || p[11] == 'z'))
 		return 0;
 	return (ni->has_mag_offset && strncmp(p, "mag_offset_", 11) == 0) ||
@@ -38,6 +40,8 @@ void recording_calibration_keys(const swl_node_info *ni, char *buf, size_t len)
 	if (ni->has_mag_offset)
 		n = snprintf(buf, len, " mag_offset_x %.3f mag_offset_y %.3f mag_offset_z %.3f", ni->mag_offset[0],
 			     ni->mag_offset[1], ni->mag_offset[2]);
+	if (ni->has_mag_offset && ni->mag_field_ut > 0 && n >= 0 && (size_t)n < len)
+		n += snprintf(buf + n, len - (size_t)n, " mag_field_ut %.2f", ni->mag_field_ut);
 	if (ni->has_acc_offset && n >= 0 && (size_t)n < len)
 		snprintf(buf + n, len - (size_t)n, " acc_offset_x %.4f acc_offset_y %.4f acc_offset_z %.4f",
 			 ni->acc_offset[0], ni->acc_offset[1], ni->acc_offset[2]);
@@ -196,8 +200,10 @@ int recording_fit_calibration(const char *path, swl_session *ses, recording_node
 				: SWL_ERR_ARG;
 		ni->has_mag_offset = fc->rc_mag == 0;
 		ni->has_acc_offset = fc->rc_acc == 0;
-		if (ni->has_mag_offset)
+		if (ni->has_mag_offset) {
 			memcpy(ni->mag_offset, fc->mag.offset, sizeof ni->mag_offset);
+			ni->mag_field_ut = fc->mag.radius;
+		}
 		if (ni->has_acc_offset)
 			memcpy(ni->acc_offset, fc->acc.offset, sizeof ni->acc_offset);
 		fitted += ni->has_mag_offset + ni->has_acc_offset;

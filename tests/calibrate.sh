@@ -29,8 +29,8 @@ out="$scratch/demo-cal.swrec"
 "$SWINGLAB" calibrate "$cal" --apply "$demo" -o "$out" >/dev/null 2>"$scratch/err"
 if [ $? -eq 0 ] && grep -q "1 node calibrated" "$scratch/err"; then ok "--apply"; else fail "--apply: $(cat "$scratch/err")"; fi
 line=$(grep '^# node 1 ' "$out")
-if printf '%s\n' "$line" | grep -Eq '^# node 1 lead_wrist acc_range_g 16 gyro_range_dps 2000 mag 1 mag_offset_x (1\.99[5-9]|2\.00[0-5]) mag_offset_y -1\.(49[5-9]|50[0-5]) mag_offset_z 0\.7[45][0-9] acc_offset_x 0\.(099|100|101)[0-9] acc_offset_y -0\.0(49|50|51)[0-9] acc_offset_z 0\.(199|200|201)[0-9]$'
-then ok "node 1's line carries both offsets (once)"; else fail "node line: $line"; fi
+if printf '%s\n' "$line" | grep -Eq '^# node 1 lead_wrist acc_range_g 16 gyro_range_dps 2000 mag 1 mag_offset_x (1\.99[5-9]|2\.00[0-5]) mag_offset_y -1\.(49[5-9]|50[0-5]) mag_offset_z 0\.7[45][0-9] mag_field_ut 49\.0[0-9] acc_offset_x 0\.(099|100|101)[0-9] acc_offset_y -0\.0(49|50|51)[0-9] acc_offset_z 0\.(199|200|201)[0-9]$'
+then ok "node 1's line carries both offsets and the field (once)"; else fail "node line: $line"; fi
 grep -v '^# node 1 ' "$demo" >"$scratch/a"
 grep -v '^# node 1 ' "$out" >"$scratch/b"
 if cmp -s "$scratch/a" "$scratch/b"; then ok "every other line unchanged"; else fail "other lines changed"; fi

@@ -70,7 +70,7 @@ awk -f "$top_srcdir/tests/calib-motion.awk" > "$scratch/cal.swrec"
 st=$?
 n1=$(grep '^# node 1 ' "$scratch/cal-rec.swrec")
 check "record --calibration: node 1's line has the fitted offsets ($n1)" \
-	sh -c "test $st -eq 0 && echo '$n1' | grep -Eq 'mag_offset_x 2\.0[0-9]* mag_offset_y -1\.[45][0-9]* mag_offset_z 0\.7[0-9]* acc_offset_x 0\.1[0-9]* acc_offset_y -0\.0[45][0-9]* acc_offset_z 0\.[12][0-9]*$'"
+	sh -c "test $st -eq 0 && echo '$n1' | grep -Eq 'mag_offset_x 2\.0[0-9]* mag_offset_y -1\.[45][0-9]* mag_offset_z 0\.7[0-9]* mag_field_ut 49\.[0-9]* acc_offset_x 0\.1[0-9]* acc_offset_y -0\.0[45][0-9]* acc_offset_z 0\.[12][0-9]*$'"
 check "record --calibration: node 3's line has none" sh -c "! grep '^# node 3 ' '$scratch/cal-rec.swrec' | grep -q offset"
 "$SWINGLAB" record -p "file:$scratch/one.swrec" -o "$scratch/cal-bad.swrec" --seconds 1 --calibration "$scratch/nocal.swrec" 2> "$scratch/err"
 check "record --calibration of a missing file: exit 1 naming it, nothing recorded" \

@@ -8,7 +8,7 @@ readme="$top_srcdir/recordings/README.md"
 # The third column of the first table: `SOURCE_DATE_EPOCH=... swinglab synth ...`.
 cmds=$(awk -F'|' '{ c = $4; gsub(/^ +| +$/, "", c); if (c ~ /^`SOURCE_DATE_EPOCH=[0-9]+ swinglab synth /) { gsub(/`/, "", c); print c } }' "$readme")
 n=$(printf '%s\n' "$cmds" | grep -c 'swinglab synth')
-plan $((2 * n + 13))
+plan $((2 * n + 15))
 
 mkdir -p "$scratch/recordings"
 while IFS= read -r c; do
@@ -83,6 +83,10 @@ if [ $rc -eq 0 ] && [ "$nopts" -gt 40 ]; then ok "every documented option is acc
 if [ $rc -eq 2 ] && grep -q -- '--rate' "$scratch/err"; then ok "out-of-range --rate: exit 2 naming the option"; else fail "--rate 50: rc $rc"; fi
 "$SWINGLAB" synth --shoulder-turn nan -o "$scratch/x" >/dev/null 2>"$scratch/err"; rc=$?
 if [ $rc -eq 2 ] && grep -q -- '--shoulder-turn' "$scratch/err"; then ok "non-finite value: exit 2"; else fail "--shoulder-turn nan: rc $rc"; fi
+"$SWINGLAB" synth --mag-disturbance-in 8 -o "$scratch/x" >/dev/null 2>"$scratch/err"; rc=$?
+if [ $rc -eq 2 ] && grep -q -- '--mag-disturbance-in.*need --mag-disturbance' "$scratch/err"; then ok "a time for a disturbance without one: exit 2 naming both options"; else fail "--mag-disturbance-in alone: rc $rc $(cat "$scratch/err")"; fi
+"$SWINGLAB" synth --mag-disturbance --mag-disturbance-in 8 --mag-disturbance-out 8 -o "$scratch/x" >/dev/null 2>"$scratch/err"; rc=$?
+if [ $rc -eq 2 ] && grep -q -- '--mag-disturbance-out 8: not after --mag-disturbance-in 8' "$scratch/err"; then ok "carried away before it came: exit 2"; else fail "out <= in: rc $rc $(cat "$scratch/err")"; fi
 "$SWINGLAB" synth --swings 1 >/dev/null 2>&1; rc=$?
 if [ $rc -eq 2 ]; then ok "missing -o: exit 2"; else fail "missing -o: rc $rc"; fi
 "$SWINGLAB" synth --preset walk --nodes lead_thumb -o "$scratch/x" >/dev/null 2>"$scratch/err"; rc=$?

@@ -308,9 +308,9 @@ START_TEST(header_keys_and_unknown_keys)
 		      "# rate_hz 285.714286\n"
 		      "# handedness left\n"
 		      "# club 7 iron 0.94\n"
-		      "# node 4 club acc_range_g 200 gyro_range_dps 4000 mag 0 colour red mag_offset_x 1.25 mag_offset_y -0.5 mag_offset_z 3\n"
+		      "# node 4 club acc_range_g 200 gyro_range_dps 4000 mag 0 colour red mag_offset_x 1.25 mag_offset_y -0.5 mag_offset_z 3 mag_field_ut 48.5\n"
 		      "# node 5 elbow_pad\n"
-		      "# node 6 pelvis acc_range_g -3 mag 7 mag_offset_x 1 mag_offset_z 2\n"
+		      "# node 6 pelvis acc_range_g -3 mag 7 mag_offset_x 1 mag_offset_z 2 mag_field_ut -4\n"
 		      "# rate_hz fast\n"
 		      "t_s,node,ax,ay,az,gx,gy,gz,mx,my,mz\r\n"
 		      "0.5,5,1,2,3,4,5,6,,,\r\n");
@@ -339,6 +339,9 @@ START_TEST(header_keys_and_unknown_keys)
 	ck_assert_int_eq(s->nodes[1].has_mag_offset, 0);
 	ck_assert_int_eq(s->nodes[2].has_mag_offset, 0);
 	ck_assert_double_eq(s->nodes[2].mag_offset[0], 0.0);
+	ck_assert_double_eq(s->nodes[0].mag_field_ut, 48.5); /* the calibrated field's strength */
+	ck_assert_double_eq(s->nodes[1].mag_field_ut, 0.0);  /* none: unknown */
+	ck_assert_double_eq(s->nodes[2].mag_field_ut, 0.0);  /* not positive: unknown */
 	swl_sample smp;
 	ck_assert_int_eq(recording_next(r, &smp), 1);
 	ck_assert_int_eq(smp.node, 5);
@@ -953,6 +956,7 @@ static void test_session(swl_session *s)
 	ni.mag_offset[0] = -1.25;
 	ni.mag_offset[1] = 0.5;
 	ni.mag_offset[2] = 2.125;
+	ni.mag_field_ut = 48.25;
 	swl_session_set_node(s, &ni);
 	swl_node_info_default(&ni, 3);
 	ni.placement = SWL_PLACE_TRAIL_THIGH;
@@ -1023,6 +1027,7 @@ START_TEST(writer_round_trip)
 	ck_assert_int_eq(rec->session.nodes[0].has_mag_offset, 1);
 	ck_assert_double_eq(rec->session.nodes[0].mag_offset[0], -1.25);
 	ck_assert_double_eq(rec->session.nodes[0].mag_offset[2], 2.125);
+	ck_assert_double_eq(rec->session.nodes[0].mag_field_ut, 48.25); /* written back */
 	ck_assert_int_eq(rec->session.nodes[1].has_mag_offset, 0);
 	ck_assert_int_eq(rec->session.nodes[2].id, 9);
 	/* Largest errors over all samples (one assert each: Check's asserts

@@ -551,6 +551,58 @@ START_TEST(refuses_bad_parameters)
 }
 END_TEST
 
+/* The disturbance that comes and goes: before it is set down and after it
+ * is carried away the hands read the earth's field (to within what a
+ * dipole 4 m off adds), in between the disturbance of a dipole there
+ * all the time; carried at 1 m/s, half way in it is between the two. */
+START_TEST(disturbance_comes_and_goes)
+{
+	swl_synth_params p;
+	params(&p, SWL_SYNTH_MID, 100, SWL_SYNTH_IDEAL);
+	p.mag_disturbance = 1;
+	swl_synth *always = make(&p);
+	p.mag_dist_in_s = 5.0;
+	p.mag_dist_out_s = 6.0;
+	swl_synth *window = make(&p);
+	p.mag_disturbance = 0;
+	p.mag_dist_in_s = p.mag_dist_out_s = 0;
+	swl_synth *none = make(&p);
+	int wrist = 3;
+	double t_s[] = {0.5, 1.0, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 10.0};
+	for (size_t k = 0; k < sizeof t_s / sizeof t_s[0]; k++) {
+		double t = t_s[k];
+		swl_vec3 pos, b_none, b_win, b_all;
+		ck_assert_int_eq(swl_synth_truth(window, wrist, t, NULL, &pos, NULL, NULL, NULL), 0);
+		b_none = swl_synth_field(none, pos, t);
+		b_win = swl_synth_field(window, pos, t);
+		b_all = swl_synth_field(always, pos, t);
+		double d_win = swl_vec3_norm(swl_vec3_sub(b_win, b_none));
+		double d_all = swl_vec3_norm(swl_vec3_sub(b_all, b_none));
+		ck_assert_double_gt(d_all, 2.0); /* uT: the hands are near it */
+		if (t >= 5.0 && t <= 6.0)
+			ck_assert_double_eq_tol(d_win, d_all, 1e-12);
+		else if (t <= 1.0 || t >= 10.0)
+			ck_assert_double_lt(d_win, 0.05 * d_all);
+		else
+			ck_assert_double_lt(d_win, d_all);
+	}
+	/* Set down and picked up: in must come before out. */
+	swl_synth *s = NULL;
+	p.mag_disturbance = 1;
+	p.mag_dist_in_s = 6.0;
+	p.mag_dist_out_s = 5.0;
+	ck_assert_int_eq(swl_synth_new(&p, &s), SWL_ERR_ARG);
+	p.mag_disturbance = 0;
+	p.mag_dist_in_s = 1.0;
+	p.mag_dist_out_s = 0;
+	ck_assert_int_eq(swl_synth_new(&p, &s), SWL_ERR_ARG);
+	ck_assert_ptr_null(s);
+	swl_synth_free(always);
+	swl_synth_free(window);
+	swl_synth_free(none);
+}
+END_TEST
+
 static Suite *synth_suite(void)
 {
 	Suite *s = suite_create("synth");
@@ -570,6 +622,7 @@ static Suite *synth_suite(void)
 	tcase_add_test(tc, walking_speed_and_phases);
 	tcase_add_test(tc, walks_back_to_address);
 	tcase_add_test(tc, refuses_bad_parameters);
+	tcase_add_test(tc, disturbance_comes_and_goes);
 	suite_add_tcase(s, tc);
 	return s;
 }

@@ -81,6 +81,10 @@ static const struct opt opts[] = {
 	{"--mag-dipole", "AM2", K_DOUBLE, F(mag_dipole_am2), 0, 1000, 0, "moment of the disturbance dipole"},
 	{"--mag-disturbance", NULL, K_FLAG, F(mag_disturbance), 0, 0, 0,
 	 "a magnetic dipole (steel on the ground 55 cm in front of the golfer, on the hands' path)"},
+	{"--mag-disturbance-in", "S", K_DOUBLE, F(mag_dist_in_s), 0, 7200, 0,
+	 "the steel is carried in along the target line (1 m/s) and set down at S s (0: there from the start)"},
+	{"--mag-disturbance-out", "S", K_DOUBLE, F(mag_dist_out_s), 0, 7200, 0,
+	 "it is picked up and carried away at S s (0: stays to the end)"},
 	{"--calibrate", "S", K_DOUBLE, F(calib_s), 0, 600, 0,
 	 "turn each node through figure eights with pauses this long before the session; its fitted magnetometer and accelerometer offsets go into its header line"},
 	{"--no-bias", NULL, K_ERR_OFF, 0, 0, 0, SWL_SYNTH_ERR_BIAS, "no constant bias"},
@@ -334,6 +338,11 @@ int cmd_synth(int argc, char **argv)
 		p.club_length_m = club_len;
 	if (nodes && parse_nodes(nodes, &p) != 0)
 		return 2;
+	if ((p.mag_dist_in_s > 0 || p.mag_dist_out_s > 0) && !p.mag_disturbance)
+		return opts_usage_error(CMD_NAME, "--mag-disturbance-in/--mag-disturbance-out need --mag-disturbance");
+	if (p.mag_dist_out_s > 0 && p.mag_dist_out_s <= p.mag_dist_in_s)
+		return opts_usage_error(CMD_NAME, "--mag-disturbance-out %g: not after --mag-disturbance-in %g",
+					p.mag_dist_out_s, p.mag_dist_in_s);
 	p.errors = ideal ? SWL_SYNTH_IDEAL : p.errors;
 	p.errors &= ~off;
 
