@@ -159,6 +159,16 @@ struct swl_fusion {
 	int acc_hold;
 	double acc_hold_t, acc_quiet_t;
 	double acc_quiet_gyr2;
+	/* what the gyroscope's scale errors may have done since the last
+	 * quiet block: std (rad) of the inclination and of the heading, grown
+	 * by gyr_scale_sigma |w| dt, shrunk by quiet blocks (Kalman gains) */
+	double inc_sd, head_sd;
+	double blk_turn;        /* sum of |w| over the block's samples, rad/s */
+	double inc_quiet_r0;    /* rad^2, variance of a quiet block's gravity */
+	double head_quiet_r0;   /* rad^2, variance of a quiet block's field heading */
+	double inc_quiet_t;     /* s quiet so far */
+	double inc_quiet_a0[3]; /* block acc (sensor) where the quiet began */
+	double blk_acc_mean[3]; /* the last block's mean acc (sensor) */
 	/* hard-iron fit: normal equations of x = (b, c), |m|^2 = 2 m.b + c,
 	 * each row scaled by 1 / (2 H) (H: field norm) so that its residual
 	 * is in uT; upper triangle of the 4x4 matrix, row-major */
@@ -222,6 +232,10 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->acc_quiet_s = 0.1;
 	p->acc_quiet_gyr = 10.0;
 	p->acc_quiet_acc = 1.0;
+	p->gyr_scale_sigma = 0.01;
+	p->inc_quiet_sigma = 0.5;
+	p->inc_quiet_s = 0.2;
+	p->mag_quiet_sigma = 1.0;
 	for (int i = 0; i < 3; i++)
 		p->mag_offset[i] = p->acc_offset[i] = 0.0;
 }
@@ -287,6 +301,7 @@ void swl_fusion_reset(swl_fusion *f)
 	f->recovering = 0;
 	f->acc_hold = 0;
 	f->acc_hold_t = f->acc_quiet_t = 0.0;
+	f->inc_sd = f->inc_quiet_t = f->head_sd = f->blk_turn = 0.0;
 	memset(&f->hi, 0, sizeof f->hi);
 	memset(f->hi_sens, 0, sizeof f->hi_sens);
 	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
@@ -310,7 +325,8 @@ static int params_ok(const swl_fusion_params *p)
 	       p->tau_acc_recover > 0.0 && p->recover_s >= 0.0 && p->block_hz > 0.0 &&
 	       p->mag_hi_tau >= 0.0 && p->mag_hi_sigma > 0.0 && p->mag_hi_noise > 0.0 &&
 	       p->mag_hi_robust > 0.0 && p->acc_hold_max_s >= 0.0 && p->acc_quiet_s >= 0.0 &&
-	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0 && isfinite(p->mag_offset[0]) &&
+	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0 &&
+	       p->gyr_scale_sigma >= 0.0 && p->inc_quiet_sigma > 0.0 && p->mag_quiet_sigma >= 0.0 && isfinite(p->mag_offset[0]) &&
 	       isfinite(p->mag_offset[1]) && isfinite(p->mag_offset[2]) && isfinite(p->acc_offset[0]) &&
 	       isfinite(p->acc_offset[1]) && isfinite(p->acc_offset[2]);
 }
@@ -342,6 +358,8 @@ int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range
 	f->k_mag_ref = gain_from_tau(p->mag_ref_tau, f->ts_blk);
 	f->k_hi = p->mag_hi_tau > 0.0 ? exp(-f->ts_blk / p->mag_hi_tau) : 0.0;
 	f->acc_quiet_gyr2 = pow(p->acc_quiet_gyr * DEG, 2);
+	f->inc_quiet_r0 = pow(p->inc_quiet_sigma * DEG, 2);
+	f->head_quiet_r0 = pow(p->mag_quiet_sigma * DEG, 2);
 	/* Bias covariances in units of (0.01 deg/s)^2, as in VQF. */
 	f->bias_p0 = pow(p->bias_sigma_init * 100.0, 2);
 	f->bias_v = pow(0.1 * 100.0, 2) * f->ts_blk / p->bias_forget_s;
@@ -540,6 +558,7 @@ static void sample_step(swl_fusion *f, const double gyr[3], const double acc[3])
 	double w[3] = {gyr[0] - f->bias[0], gyr[1] - f->bias[1], gyr[2] - f->bias[2]};
 	double n = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 	f->gyr_norm = n;
+	f->blk_turn += n;
 	/* Two-sample coning correction (Bortz): the rotation vector over the
 	 * period is w T + (w_prev T x w T) / 12, for a rate that changes
 	 * direction within the period (fast swings at low sample rates). */
@@ -590,6 +609,66 @@ static void sample_step(swl_fusion *f, const double gyr[3], const double acc[3])
 	f->blk_n++;
 }
 
+/* Tilt of q_inc that makes the earth-frame vector ae (unit) point up. */
+static swl_quat tilt_to_up(const double ae[3])
+{
+	double qw = sqrt(0.5 * (ae[2] + 1.0));
+	if (qw > 1e-6)
+		return (swl_quat){qw, 0.5 * ae[1] / qw, -0.5 * ae[0] / qw, 0.0};
+	return (swl_quat){0.0, 1.0, 0.0, 0.0};
+}
+
+/* A quiet block (rate below acc_quiet_gyr, |acc| within acc_quiet_acc of
+ * g, the reading within rest_th_acc of where the quiet began, for
+ * inc_quiet_s) measures gravity in I with variance inc_quiet_r0 plus the
+ * square of its norm's relative deviation from g (what motion
+ * acceleration is left). The inclination's variance inc_sd^2 has grown
+ * with the angle turned since the last such block (the gyroscope's scale
+ * errors: a fast swing leaves degrees): the Kalman gain K = P / (P + R)
+ * moves the low-pass in I that far towards this block's vector, and q_inc
+ * with it, so that a swing's error is removed at its first quiet moment
+ * instead of over tau_acc. After slow motion P is small: nothing changes.
+ * Called after the block's regular correction (the bias sees only that). */
+static void inc_quiet_step(swl_fusion *f, const double ai[3])
+{
+	if (f->p.gyr_scale_sigma <= 0.0 || f->acc_lp.count >= 0 || !(f->p.rest_bias || f->p.mag_reject))
+		return;
+	double an = sqrt(ai[0] * ai[0] + ai[1] * ai[1] + ai[2] * ai[2]);
+	if (!(an > 0.0))
+		return;
+	double dev = (an - SWL_GRAVITY) / SWL_GRAVITY;
+	/* quiet: rate low, |a| near g, and the reading (sensor frame) within
+	 * rest_th_acc of where the quiet interval started, for inc_quiet_s */
+	const double *ab = f->blk_acc_mean;
+	double d0 = ab[0] - f->inc_quiet_a0[0], d1 = ab[1] - f->inc_quiet_a0[1], d2 = ab[2] - f->inc_quiet_a0[2];
+	if (f->gyr_norm * f->gyr_norm >= f->acc_quiet_gyr2 || fabs(an - SWL_GRAVITY) >= f->p.acc_quiet_acc ||
+	    d0 * d0 + d1 * d1 + d2 * d2 >= f->rest_th_acc2) {
+		f->inc_quiet_t = 0.0;
+		memcpy(f->inc_quiet_a0, ab, sizeof f->inc_quiet_a0);
+		return;
+	}
+	f->inc_quiet_t += f->ts_blk;
+	if (f->inc_quiet_t < f->p.inc_quiet_s)
+		return;
+	double pv = f->inc_sd * f->inc_sd, r = f->inc_quiet_r0 + dev * dev;
+	double k = pv / (pv + r);
+	f->inc_sd = sqrt(pv * (1.0 - k));
+	if (k < 1e-3)
+		return;
+	for (int i = 0; i < 3; i++) {
+		f->acc_i_lp[i] += k * (ai[i] * (SWL_GRAVITY / an) - f->acc_i_lp[i]);
+		lp2_steady(&f->acc_lp, i, f->acc_i_lp[i]);
+	}
+	double ae[3];
+	qrot(f->q_inc, f->acc_i_lp, ae);
+	double nl = sqrt(ae[0] * ae[0] + ae[1] * ae[1] + ae[2] * ae[2]);
+	if (!(nl > 0.0))
+		return;
+	for (int i = 0; i < 3; i++)
+		ae[i] /= nl;
+	f->q_inc = qnorm(swl_quat_mul(tilt_to_up(ae), f->q_inc));
+}
+
 /* Once per block (about 100 Hz): rest detection, the inclination
  * correction from the block's mean acceleration in I, low-passed there,
  * and the bias Kalman filter. */
@@ -599,6 +678,12 @@ static void block_step(swl_fusion *f, int bias_frozen)
 	if (f->blk_n == 0)
 		return;
 	double kn = 1.0 / (double)f->blk_n;
+	/* A scale error makes an orientation error proportional to the angle
+	 * turned: its std grows with it (fully correlated: the stds add). */
+	double dsd = p->gyr_scale_sigma * f->ts * f->blk_turn;
+	f->inc_sd += dsd;
+	f->head_sd += dsd;
+	f->blk_turn = 0.0;
 	if (p->rest_bias || p->mag_reject) {
 		double g[3], a[3];
 		for (int i = 0; i < 3; i++) {
@@ -608,6 +693,7 @@ static void block_step(swl_fusion *f, int bias_frozen)
 		}
 		lp2_step(&f->rest_gyr_lp, g, f->rest_gyr);
 		lp2_step(&f->rest_acc_lp, a, f->rest_acc);
+		memcpy(f->blk_acc_mean, a, sizeof a);
 		f->rest_init = 1;
 		double clip = p->bias_clip * DEG;
 		/* The start averages the acceleration while at rest; motion ends
@@ -672,13 +758,8 @@ static void block_step(swl_fusion *f, int bias_frozen)
 	ae[1] /= an;
 	ae[2] /= an;
 	/* Rotate the 6D earth frame so that the filtered acc points up. */
-	swl_quat corr;
-	double qw = sqrt(0.5 * (ae[2] + 1.0));
-	if (qw > 1e-6)
-		corr = (swl_quat){qw, 0.5 * ae[1] / qw, -0.5 * ae[0] / qw, 0.0};
-	else
-		corr = (swl_quat){0.0, 1.0, 0.0, 0.0};
-	f->q_inc = qnorm(swl_quat_mul(corr, f->q_inc));
+	f->q_inc = qnorm(swl_quat_mul(tilt_to_up(ae), f->q_inc));
+	inc_quiet_step(f, ai);
 	if (!(p->motion_bias || p->rest_bias))
 		return;
 	double clip = p->bias_clip * DEG;
@@ -927,6 +1008,18 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		f->k_mag_init = f->k_mag_init / (f->k_mag_init + 1.0);
 		if (f->k_mag_init * p->mag_init_s < f->ts_blk)
 			f->k_mag_init = 0.0;
+	}
+	if (p->mag_quiet_sigma > 0.0 && p->gyr_scale_sigma > 0.0 && f->k_mag_init == 0.0 && !f->mag_dist &&
+	    f->inc_quiet_t >= p->inc_quiet_s) {
+		/* Quiet (inc_quiet_step): the heading's variance, grown with
+		 * the angle turned (the gyroscope's scale errors), against a
+		 * quiet block's field heading: a swing's heading error goes at
+		 * its first quiet moment, not over tau_mag. */
+		double pv = f->head_sd * f->head_sd;
+		double kq = pv / (pv + f->head_quiet_r0);
+		f->head_sd = sqrt(pv * (1.0 - kq));
+		if (kq > k)
+			k = kq;
 	}
 	f->delta = wrap_pi(f->delta + k * dis);
 	if (k > 0.0) {

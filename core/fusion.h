@@ -111,6 +111,17 @@ typedef struct swl_fusion_params {
 	double acc_quiet_s;      /* s (0.1) */
 	double acc_quiet_gyr;    /* deg/s (10) */
 	double acc_quiet_acc;    /* m/s^2 (1) */
+	/* After fast motion: the std of the inclination and of the heading
+	 * grows by gyr_scale_sigma x the angle turned (the gyroscope's scale
+	 * and cross-axis errors); a quiet block (rate below acc_quiet_gyr,
+	 * |acc| within acc_quiet_acc of g, the reading steady within
+	 * rest_th_acc for inc_quiet_s) measures gravity with std
+	 * inc_quiet_sigma (plus its norm's relative deviation from g) and the
+	 * heading with mag_quiet_sigma; the Kalman gains correct both. */
+	double gyr_scale_sigma;  /* 1 (0.01; 0: off) */
+	double inc_quiet_sigma;  /* deg (0.5) */
+	double inc_quiet_s;      /* s, quiet this long first (0.2) */
+	double mag_quiet_sigma;  /* deg (1; 0: heading part off) */
 	/* Not tuning parameters: the node's calibration (swl_node_info
 	 * mag_offset, acc_offset; core/calib.h), subtracted from every
 	 * magnetometer and accelerometer sample before anything else sees

@@ -40,6 +40,7 @@ typedef struct sim {
 	double range_dps;    /* gyro full scale; clip and flag above it (0: none) */
 	swl_vec3 mag_bias;   /* hard-iron offset in the sensor frame, uT */
 	double acc_range;    /* accelerometer full scale, m/s^2 (0: none) */
+	double gyro_scale;   /* scale error of every gyroscope axis (0: none) */
 } sim;
 
 static void sim_init(sim *s, swl_quat q0, uint64_t seed)
@@ -67,7 +68,8 @@ static void sim_step(sim *s, rate_fn wf, accel_fn af, void *ctx, swl_sample *out
 	memset(out, 0, sizeof *out);
 	out->t = s->t;
 	out->node = 1;
-	double wv[3] = {w.x + s->bias.x, w.y + s->bias.y, w.z + s->bias.z};
+	double gs = 1.0 + s->gyro_scale;
+	double wv[3] = {gs * w.x + s->bias.x, gs * w.y + s->bias.y, gs * w.z + s->bias.z};
 	double fv[3] = {fs.x, fs.y, fs.z};
 	double mv[3] = {ms.x + s->mag_bias.x, ms.y + s->mag_bias.y, ms.z + s->mag_bias.z};
 	for (int i = 0; i < 3; i++) {
@@ -701,6 +703,9 @@ static double run_follow(double follow, double *addr, double *b_err, double mark
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.mag_hi_follow = follow;
+	/* the follow alone: the quiet step would also correct the heading at
+	 * the final rest (test_quiet_after_turn) */
+	p.mag_quiet_sigma = 0.0;
 	swl_fusion *f = NULL;
 	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
 	sim s;
@@ -811,6 +816,66 @@ START_TEST(test_acc_clip_hold)
 }
 END_TEST
 
+/* 1 s at rest, 8 s of tumbling (the field is learnt as the reference),
+ * 2 s at rest, then a fast turn: 180 deg in 0.5 s (raised sine) about the
+ * tilted axis (1, 0, 1) / sqrt 2 from t = 11 s, then at rest. */
+static swl_vec3 rate_fast_turn(double t, void *ctx)
+{
+	double u = t - 11.0, dur = 0.5;
+	if (t > 1.0 && t < 9.0)
+		return rate_tumble(t, ctx);
+	if (u < 0.0 || u > dur)
+		return swl_vec3_make(0, 0, 0);
+	double w = M_PI * M_PI / (2.0 * dur) * sin(M_PI * u / dur);
+	return swl_vec3_make(w * M_SQRT1_2, 0.0, w * M_SQRT1_2);
+}
+
+/* The fast turn read by a gyroscope 2 % too sensitive: the estimate
+ * turns 3.6 deg too far. Returns the RMS inclination error (deg) from
+ * 0.6 to 2.5 s after the turn, *head the heading error's. */
+static double run_quiet_turn(double scale_sigma, double *head)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.gyr_scale_sigma = scale_sigma;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 17);
+	swl_sample x;
+	double si = 0.0, sh = 0.0;
+	int n = 0;
+	for (int k = 0; k < (int)(14.0 * RATE); k++) {
+		s.gyro_scale = s.t > 10.0 ? 0.02 : 0.0; /* the turn is read 2 % large */
+		sim_step(&s, rate_fast_turn, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		if (s.t > 12.1 && s.t < 14.0) {
+			double ei = incl_err(swl_fusion_get_quat(f), s.q);
+			double eh = head_err(swl_fusion_get_quat(f), s.q);
+			si += ei * ei;
+			sh += eh * eh;
+			n++;
+		}
+	}
+	swl_fusion_free(f);
+	*head = sqrt(sh / n);
+	return sqrt(si / n);
+}
+
+START_TEST(test_quiet_after_turn)
+{
+	double h1, h0;
+	double i1 = run_quiet_turn(0.01, &h1);
+	double i0 = run_quiet_turn(0.0, &h0);
+	fprintf(stderr, "fast turn, gyroscope 2 %% off: after it, inclination %.2f / heading %.2f deg with "
+		"the quiet step, %.2f / %.2f without\n", i1, h1, i0, h0);
+	ck_assert_double_gt(i0, 1.5); /* the accelerometer's tau_acc: slow */
+	ck_assert_double_gt(h0, 1.5); /* the heading's tau_mag: slower */
+	ck_assert_double_lt(i1, 0.3);
+	ck_assert_double_lt(h1, 0.5);
+}
+END_TEST
+
 static Suite *fusion_suite(void)
 {
 	Suite *s = suite_create("fusion");
@@ -830,6 +895,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_smooth_hard_iron_start);
 	tcase_add_test(tc, test_hard_iron_follow);
 	tcase_add_test(tc, test_calibrated_offset_at_rest);
+	tcase_add_test(tc, test_quiet_after_turn);
 	suite_add_tcase(s, tc);
 	return s;
 }
