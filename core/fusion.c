@@ -159,15 +159,16 @@ struct swl_fusion {
 	int acc_hold;
 	double acc_hold_t, acc_quiet_t;
 	double acc_quiet_gyr2;
-	/* what the gyroscope's scale errors may have done since the last
-	 * quiet block: std (rad) of the inclination and of the heading, grown
-	 * by gyr_scale_sigma |w| dt, shrunk by quiet blocks (Kalman gains) */
+	/* the inclination's and the heading's std (rad) after the last quiet
+	 * block's update, and q_gyr then: since, the gyroscope's scale
+	 * errors add gyr_scale_sigma x the angle turned from there */
 	double inc_sd, head_sd;
-	double blk_turn;        /* sum of |w| over the block's samples, rad/s */
+	swl_quat inc_ref, head_ref;
 	double inc_quiet_r0;    /* rad^2, variance of a quiet block's gravity */
 	double head_quiet_r0;   /* rad^2, variance of a quiet block's field heading */
 	double inc_quiet_t;     /* s quiet so far */
 	double inc_quiet_a0[3]; /* block acc (sensor) where the quiet began */
+	double inc_quiet_d2;    /* largest |acc - a0|^2 in the quiet so far */
 	double blk_acc_mean[3]; /* the last block's mean acc (sensor) */
 	/* hard-iron fit: normal equations of x = (b, c), |m|^2 = 2 m.b + c,
 	 * each row scaled by 1 / (2 H) (H: field norm) so that its residual
@@ -175,6 +176,7 @@ struct swl_fusion {
 	struct hard_iron {
 		double a[10], g[4];
 		double b[3], h; /* offset estimate (uT), fitted field norm */
+		double var;     /* mean variance of b's components (uT^2) */
 		double mm;      /* forgotten mean of |m|^2 of the fed samples */
 		double wsum;    /* forgotten number of fed samples */
 	} hi;                   /* what the smoother's passes hand on */
@@ -301,7 +303,8 @@ void swl_fusion_reset(swl_fusion *f)
 	f->recovering = 0;
 	f->acc_hold = 0;
 	f->acc_hold_t = f->acc_quiet_t = 0.0;
-	f->inc_sd = f->inc_quiet_t = f->head_sd = f->blk_turn = 0.0;
+	f->inc_sd = f->inc_quiet_t = f->head_sd = f->inc_quiet_d2 = 0.0;
+	f->inc_ref = f->head_ref = SWL_QUAT_IDENTITY;
 	memset(&f->hi, 0, sizeof f->hi);
 	memset(f->hi_sens, 0, sizeof f->hi_sens);
 	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
@@ -558,7 +561,6 @@ static void sample_step(swl_fusion *f, const double gyr[3], const double acc[3])
 	double w[3] = {gyr[0] - f->bias[0], gyr[1] - f->bias[1], gyr[2] - f->bias[2]};
 	double n = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
 	f->gyr_norm = n;
-	f->blk_turn += n;
 	/* Two-sample coning correction (Bortz): the rotation vector over the
 	 * period is w T + (w_prev T x w T) / 12, for a rate that changes
 	 * direction within the period (fast swings at low sample rates). */
@@ -618,17 +620,28 @@ static swl_quat tilt_to_up(const double ae[3])
 	return (swl_quat){0.0, 1.0, 0.0, 0.0};
 }
 
+/* The std (rad) a scale error of gyr_scale_sigma leaves after turning from
+ * q_gyr = ref to now: proportional to the net angle (a motion there and
+ * back, a stride, cancels; a swing to its finish does not). */
+static double scale_sd(const swl_fusion *f, swl_quat ref)
+{
+	swl_quat q = f->q_gyr;
+	double c = fabs(q.w * ref.w + q.x * ref.x + q.y * ref.y + q.z * ref.z);
+	return f->p.gyr_scale_sigma * 2.0 * acos(c < 1.0 ? c : 1.0);
+}
+
 /* A quiet block (rate below acc_quiet_gyr, |acc| within acc_quiet_acc of
  * g, the reading within rest_th_acc of where the quiet began, for
  * inc_quiet_s) measures gravity in I with variance inc_quiet_r0 plus the
- * square of its norm's relative deviation from g (what motion
- * acceleration is left). The inclination's variance inc_sd^2 has grown
- * with the angle turned since the last such block (the gyroscope's scale
- * errors: a fast swing leaves degrees): the Kalman gain K = P / (P + R)
- * moves the low-pass in I that far towards this block's vector, and q_inc
- * with it, so that a swing's error is removed at its first quiet moment
- * instead of over tau_acc. After slow motion P is small: nothing changes.
- * Called after the block's regular correction (the bias sees only that). */
+ * squares of its norm's relative deviation from g and of how far the
+ * reading wandered in the quiet (what motion acceleration is left). The
+ * inclination's std has grown by gyr_scale_sigma x the net angle turned
+ * since the last quiet block (the gyroscope's scale errors: a swing to
+ * its finish leaves degrees, a stride or a waggle there and back little):
+ * the Kalman gain K = P / (P + R) moves the low-pass in I that far towards
+ * this block's vector, and q_inc with it, so that a swing's error is
+ * removed at its first quiet moment instead of over tau_acc. Called after
+ * the block's regular correction (the bias sees only that one). */
 static void inc_quiet_step(swl_fusion *f, const double ai[3])
 {
 	if (f->p.gyr_scale_sigma <= 0.0 || f->acc_lp.count >= 0 || !(f->p.rest_bias || f->p.mag_reject))
@@ -641,18 +654,26 @@ static void inc_quiet_step(swl_fusion *f, const double ai[3])
 	 * rest_th_acc of where the quiet interval started, for inc_quiet_s */
 	const double *ab = f->blk_acc_mean;
 	double d0 = ab[0] - f->inc_quiet_a0[0], d1 = ab[1] - f->inc_quiet_a0[1], d2 = ab[2] - f->inc_quiet_a0[2];
+	double dd = d0 * d0 + d1 * d1 + d2 * d2;
 	if (f->gyr_norm * f->gyr_norm >= f->acc_quiet_gyr2 || fabs(an - SWL_GRAVITY) >= f->p.acc_quiet_acc ||
-	    d0 * d0 + d1 * d1 + d2 * d2 >= f->rest_th_acc2) {
-		f->inc_quiet_t = 0.0;
+	    dd >= f->rest_th_acc2) {
+		f->inc_quiet_t = f->inc_quiet_d2 = 0.0;
 		memcpy(f->inc_quiet_a0, ab, sizeof f->inc_quiet_a0);
 		return;
 	}
 	f->inc_quiet_t += f->ts_blk;
+	if (dd > f->inc_quiet_d2)
+		f->inc_quiet_d2 = dd;
 	if (f->inc_quiet_t < f->p.inc_quiet_s)
 		return;
-	double pv = f->inc_sd * f->inc_sd, r = f->inc_quiet_r0 + dev * dev;
+	/* motion acceleration left: the norm's deviation from g and how far
+	 * the reading has wandered in the quiet */
+	double sd = f->inc_sd + scale_sd(f, f->inc_ref);
+	double pv = sd * sd;
+	double r = f->inc_quiet_r0 + dev * dev + f->inc_quiet_d2 / (SWL_GRAVITY * SWL_GRAVITY);
 	double k = pv / (pv + r);
 	f->inc_sd = sqrt(pv * (1.0 - k));
+	f->inc_ref = f->q_gyr;
 	if (k < 1e-3)
 		return;
 	for (int i = 0; i < 3; i++) {
@@ -678,12 +699,6 @@ static void block_step(swl_fusion *f, int bias_frozen)
 	if (f->blk_n == 0)
 		return;
 	double kn = 1.0 / (double)f->blk_n;
-	/* A scale error makes an orientation error proportional to the angle
-	 * turned: its std grows with it (fully correlated: the stds add). */
-	double dsd = p->gyr_scale_sigma * f->ts * f->blk_turn;
-	f->inc_sd += dsd;
-	f->head_sd += dsd;
-	f->blk_turn = 0.0;
 	if (p->rest_bias || p->mag_reject) {
 		double g[3], a[3];
 		for (int i = 0; i < 3; i++) {
@@ -897,6 +912,21 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 	if (!(hh > 0.0))
 		return;
 	memcpy(f->hi.b, x, sizeof f->hi.b);
+	/* the estimate's variance: diag of (L L^T)^-1 = sum_k (L^-1)_ki^2 */
+	double li[4][4] = {{0}}, v = 0.0;
+	for (int i = 0; i < 4; i++) {
+		li[i][i] = 1.0 / l[i][i];
+		for (int j = 0; j < i; j++) {
+			double t = 0.0;
+			for (int k = j; k < i; k++)
+				t -= l[i][k] * li[k][j];
+			li[i][j] = t / l[i][i];
+		}
+	}
+	for (int i = 0; i < 3; i++)
+		for (int k = i; k < 4; k++)
+			v += li[k][i] * li[k][i];
+	f->hi.var = v / 3.0;
 	f->hi.h = sqrt(hh);
 }
 
@@ -1012,12 +1042,19 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 	if (p->mag_quiet_sigma > 0.0 && p->gyr_scale_sigma > 0.0 && f->k_mag_init == 0.0 && !f->mag_dist &&
 	    f->inc_quiet_t >= p->inc_quiet_s) {
 		/* Quiet (inc_quiet_step): the heading's variance, grown with
-		 * the angle turned (the gyroscope's scale errors), against a
-		 * quiet block's field heading: a swing's heading error goes at
-		 * its first quiet moment, not over tau_mag. */
-		double pv = f->head_sd * f->head_sd;
-		double kq = pv / (pv + f->head_quiet_r0);
+		 * the net angle turned since the last such update (the
+		 * gyroscope's scale errors), against a quiet block's field
+		 * heading: a swing's heading error goes at its first quiet
+		 * moment, not over tau_mag. */
+		double sd = f->head_sd + scale_sd(f, f->head_ref);
+		double pv = sd * sd;
+		/* the field heading's error: noise, and the offset estimate's
+		 * uncertainty (uT^2) across the horizontal field */
+		double hh = me[0] * me[0] + me[1] * me[1];
+		double hv = p->mag_hi_tau > 0.0 ? (f->hi.h > 0.0 ? f->hi.var : p->mag_hi_sigma * p->mag_hi_sigma) : 0.0;
+		double kq = hh > 1e-6 ? pv / (pv + f->head_quiet_r0 + hv / hh) : 0.0;
 		f->head_sd = sqrt(pv * (1.0 - kq));
+		f->head_ref = f->q_gyr;
 		if (kq > k)
 			k = kq;
 	}

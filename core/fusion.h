@@ -112,12 +112,13 @@ typedef struct swl_fusion_params {
 	double acc_quiet_gyr;    /* deg/s (10) */
 	double acc_quiet_acc;    /* m/s^2 (1) */
 	/* After fast motion: the std of the inclination and of the heading
-	 * grows by gyr_scale_sigma x the angle turned (the gyroscope's scale
-	 * and cross-axis errors); a quiet block (rate below acc_quiet_gyr,
-	 * |acc| within acc_quiet_acc of g, the reading steady within
-	 * rest_th_acc for inc_quiet_s) measures gravity with std
-	 * inc_quiet_sigma (plus its norm's relative deviation from g) and the
-	 * heading with mag_quiet_sigma; the Kalman gains correct both. */
+	 * grows by gyr_scale_sigma x the net angle turned since the last quiet
+	 * block (the gyroscope's scale and cross-axis errors); a quiet block
+	 * (rate below acc_quiet_gyr, |acc| within acc_quiet_acc of g, the
+	 * reading steady within rest_th_acc for inc_quiet_s) measures gravity
+	 * with std inc_quiet_sigma (plus the motion acceleration its norm and
+	 * its wander show) and the field heading with mag_quiet_sigma (plus
+	 * the hard-iron estimate's uncertainty); Kalman gains correct both. */
 	double gyr_scale_sigma;  /* 1 (0.01; 0: off) */
 	double inc_quiet_sigma;  /* deg (0.5) */
 	double inc_quiet_s;      /* s, quiet this long first (0.2) */

@@ -876,6 +876,59 @@ START_TEST(test_quiet_after_turn)
 }
 END_TEST
 
+/* Three fast swings out to 150 deg and back (1 s to 8.2 s), then, with
+ * the rate at zero, a push: 0.8 m/s^2 along world x for 0.5 s (|acc|
+ * stays within 0.04 m/s^2 of g, the reading steady: quiet by rate and
+ * norm). */
+static swl_vec3 acc_push(double t, swl_quat q, void *ctx)
+{
+	(void)q;
+	(void)ctx;
+	return swl_vec3_make(t > 8.25 && t < 8.75 ? 0.8 : 0.0, 0.0, 0.0);
+}
+
+/* The largest inclination error (deg) from 8.2 to 9.5 s, the gyroscope
+ * 2 % too sensitive. */
+static double run_push(double scale_sigma)
+{
+	swing w = {150 * DEG, 1.2, 3.0, 0.8, 1.0};
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.gyr_scale_sigma = scale_sigma;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 19);
+	s.gyro_scale = 0.02;
+	swl_sample x;
+	double worst = 0.0;
+	for (int k = 0; k < (int)(9.5 * RATE); k++) {
+		if (s.t < 8.2)
+			sim_step(&s, rate_swing, acc_swing, &w, &x);
+		else
+			sim_step(&s, rate_zero, acc_push, NULL, &x);
+		swl_fusion_update(f, &x);
+		if (s.t > 8.2)
+			worst = fmax(worst, incl_err(swl_fusion_get_quat(f), s.q));
+	}
+	swl_fusion_free(f);
+	return worst;
+}
+
+START_TEST(test_quiet_net_angle)
+{
+	/* Swings there and back leave no scale error (net angle 0): the
+	 * inclination's std stays small and the push, which looks quiet,
+	 * barely moves it (a std grown with every degree turned would take
+	 * the pushed vector, atan(0.8 / g) = 4.7 deg off, almost fully). */
+	double e1 = run_push(0.01), e0 = run_push(0.0);
+	fprintf(stderr, "push after swings there and back: largest inclination error %.2f deg with the quiet "
+		"step, %.2f without\n", e1, e0);
+	ck_assert_double_lt(e1, 1.0);
+	ck_assert_double_lt(e1, e0 + 0.3);
+}
+END_TEST
+
 static Suite *fusion_suite(void)
 {
 	Suite *s = suite_create("fusion");
@@ -896,6 +949,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_hard_iron_follow);
 	tcase_add_test(tc, test_calibrated_offset_at_rest);
 	tcase_add_test(tc, test_quiet_after_turn);
+	tcase_add_test(tc, test_quiet_net_angle);
 	suite_add_tcase(s, tc);
 	return s;
 }
