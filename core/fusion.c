@@ -136,6 +136,7 @@ struct swl_fusion {
 	double mag_norm_dip[2];
 	double mag_ref_norm, mag_ref_dip, mag_cand_norm, mag_cand_dip;
 	double mag_cand_t, mag_undist_t, mag_reject_t;
+	double mag_cand_steady_t; /* s the candidate has held, moving or not */
 	int mag_dist;
 	double k_mag_init;
 	int used_mag;
@@ -227,6 +228,7 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->recover_s = 1.5;
 	p->mag_hi_tau = 300.0;
 	p->mag_hi_sigma = 3.0;
+	p->mag_hi_sigma_cal = 0.5;
 	p->mag_hi_noise = 8.0;
 	p->mag_hi_robust = 3.0;
 	p->mag_hi_follow = 1.0;
@@ -240,6 +242,7 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	p->mag_quiet_sigma = 1.0;
 	for (int i = 0; i < 3; i++)
 		p->mag_offset[i] = p->acc_offset[i] = 0.0;
+	p->mag_field_ut = 0.0;
 }
 
 static double gain_from_tau(double tau, double ts)
@@ -287,7 +290,7 @@ void swl_fusion_reset(swl_fusion *f)
 	f->mag_ref_norm = f->mag_ref_dip = 0.0;
 	f->mag_cand_norm = -1.0;
 	f->mag_cand_dip = 0.0;
-	f->mag_cand_t = f->mag_undist_t = 0.0;
+	f->mag_cand_t = f->mag_undist_t = f->mag_cand_steady_t = 0.0;
 	/* Until a reference field is learnt the field counts as disturbed but
 	 * is used with reduced gain (the full-rejection time is used up). */
 	f->mag_reject_t = p->mag_max_reject_s;
@@ -317,6 +320,7 @@ void swl_fusion_params_node(swl_fusion_params *p, const swl_node_info *ni)
 		p->mag_offset[i] = ni && ni->has_mag_offset ? ni->mag_offset[i] : 0.0;
 		p->acc_offset[i] = ni && ni->has_acc_offset ? ni->acc_offset[i] : 0.0;
 	}
+	p->mag_field_ut = ni && ni->has_mag_offset ? ni->mag_field_ut : 0.0;
 }
 
 static int params_ok(const swl_fusion_params *p)
@@ -326,12 +330,13 @@ static int params_ok(const swl_fusion_params *p)
 	       p->bias_sigma_motion > 0.0 && p->bias_sigma_rest > 0.0 &&
 	       p->mag_ref_tau > 0.0 && p->sat_fit_s >= 0.0 && p->sat_max_factor >= 1.0 &&
 	       p->tau_acc_recover > 0.0 && p->recover_s >= 0.0 && p->block_hz > 0.0 &&
-	       p->mag_hi_tau >= 0.0 && p->mag_hi_sigma > 0.0 && p->mag_hi_noise > 0.0 &&
+	       p->mag_hi_tau >= 0.0 && p->mag_hi_sigma > 0.0 && p->mag_hi_sigma_cal > 0.0 && p->mag_hi_noise > 0.0 &&
 	       p->mag_hi_robust > 0.0 && p->acc_hold_max_s >= 0.0 && p->acc_quiet_s >= 0.0 &&
 	       p->acc_quiet_gyr > 0.0 && p->acc_quiet_acc > 0.0 &&
 	       p->gyr_scale_sigma >= 0.0 && p->inc_quiet_sigma > 0.0 && p->mag_quiet_sigma >= 0.0 && isfinite(p->mag_offset[0]) &&
 	       isfinite(p->mag_offset[1]) && isfinite(p->mag_offset[2]) && isfinite(p->acc_offset[0]) &&
-	       isfinite(p->acc_offset[1]) && isfinite(p->acc_offset[2]);
+	       isfinite(p->acc_offset[1]) && isfinite(p->acc_offset[2]) && p->mag_field_ut >= 0.0 &&
+	       isfinite(p->mag_field_ut);
 }
 
 int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
@@ -870,7 +875,8 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 			f->hi.a[t] = lam * f->hi.a[t] + w * phi[i] * phi[j];
 	}
 	/* Cholesky of A + diag(prior, prior, prior, 0) */
-	double pw = 1.0 / (p->mag_hi_sigma * p->mag_hi_sigma);
+	double sigma = p->mag_field_ut > 0.0 ? p->mag_hi_sigma_cal : p->mag_hi_sigma;
+	double pw = 1.0 / (sigma * sigma);
 	double a[4][4], l[4][4] = {{0}}, z[4], x[4];
 	for (int i = 0, t = 0; i < 4; i++)
 		for (int j = i; j < 4; j++, t++)
@@ -995,17 +1001,22 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 				    f->rest_gyr[2] * f->rest_gyr[2];
 			if (sqrt(g2) >= p->mag_new_min_gyr * DEG)
 				f->mag_cand_t += f->ts_blk;
+			f->mag_cand_steady_t += f->ts_blk;
 			f->mag_cand_norm += f->k_mag_ref * (mn - f->mag_cand_norm);
 			f->mag_cand_dip += f->k_mag_ref * (md - f->mag_cand_dip);
+			double F = p->mag_field_ut;
+			int calibrated = F > 0.0 && f->mag_cand_steady_t >= p->mag_min_undisturbed_s &&
+					 fabs(f->mag_cand_norm - F) < p->mag_norm_th * F;
 			if (f->mag_dist && (f->mag_cand_t >= p->mag_new_s ||
-					    (f->mag_ref_norm == 0.0 && f->mag_cand_t >= p->mag_new_first_s))) {
+					    (f->mag_ref_norm == 0.0 &&
+					     (f->mag_cand_t >= p->mag_new_first_s || calibrated)))) {
 				f->mag_ref_norm = f->mag_cand_norm;
 				f->mag_ref_dip = f->mag_cand_dip;
 				f->mag_dist = 0;
 				f->mag_undist_t = p->mag_min_undisturbed_s;
 			}
 		} else {
-			f->mag_cand_t = 0.0;
+			f->mag_cand_t = f->mag_cand_steady_t = 0.0;
 			f->mag_cand_norm = mn;
 			f->mag_cand_dip = md;
 		}

@@ -95,6 +95,11 @@ typedef struct swl_fusion_params {
 	 * and Cauchy weights of the fit residual (disturbances count little). */
 	double mag_hi_tau;       /* s, forgetting time of the fit (300; 0: off) */
 	double mag_hi_sigma;     /* uT, prior std of the offset per axis (3) */
+	double mag_hi_sigma_cal; /* uT, the same for a calibrated node (mag_field_ut
+				  * > 0), whose offset left after the calibration's
+				  * is known better: the fit's error plus the offset's
+				  * drift with temperature over a session (0.5). Steel
+				  * that comes near then cannot pass for an offset. */
 	double mag_hi_noise;     /* uT, assumed std of the fit residual (8: field
 				  * inhomogeneity over the room, not sensor noise) */
 	double mag_hi_robust;    /* uT, Cauchy scale of the residual weight (3) */
@@ -130,6 +135,15 @@ typedef struct swl_fusion_params {
 	 * what is left of the magnetometer's. */
 	double mag_offset[3];    /* uT */
 	double acc_offset[3];    /* m/s^2 */
+	/* uT, the field's strength where the magnetometer was calibrated
+	 * (swl_node_info mag_field_ut; 0: unknown). With it the first field
+	 * is accepted as soon as it is steady for mag_min_undisturbed_s at
+	 * that strength (within mag_norm_th), at rest too: no steel reads
+	 * the earth's strength by chance for long. Without it the first
+	 * field needs mag_new_first_s of motion, which at a golf address
+	 * can take several swings, and until then any field, a disturbed
+	 * one too, moves the heading at reduced gain. */
+	double mag_field_ut;
 } swl_fusion_params;
 
 typedef struct swl_fusion_stats {
@@ -147,7 +161,8 @@ typedef struct swl_fusion swl_fusion;
 /* Fill *p with the default (and only benchmarked) parameter set. */
 void swl_fusion_params_default(swl_fusion_params *p);
 
-/* Take node ni's calibration into p->mag_offset and p->acc_offset (zero
+/* Take node ni's calibration into p->mag_offset, p->acc_offset and
+ * p->mag_field_ut (zero
  * where the node has none). */
 void swl_fusion_params_node(swl_fusion_params *p, const swl_node_info *ni);
 

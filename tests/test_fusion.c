@@ -929,6 +929,80 @@ START_TEST(test_quiet_net_angle)
 }
 END_TEST
 
+/* With the field's strength from a calibration (mag_field_ut) a node at
+ * rest takes the earth's field at once; without it the first field waits
+ * for motion, and a resting field of another strength (steel beside the
+ * node) is not taken either. */
+static swl_fusion *make_calibrated(double field_ut)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.mag_field_ut = field_ut;
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	return f;
+}
+
+static int disturbed_after_rest(double field_ut, double scale, double t_end)
+{
+	swl_fusion *f = make_calibrated(field_ut);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 21);
+	s.mag_dist = swl_vec3_scale(B_EARTH, scale - 1.0);
+	swl_sample x;
+	while (s.t < t_end) {
+		sim_step(&s, rate_zero, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+	}
+	int d = swl_fusion_get_mag_disturbed(f);
+	swl_fusion_free(f);
+	return d;
+}
+
+START_TEST(test_calibrated_field_at_rest)
+{
+	double F = swl_vec3_norm(B_EARTH);
+	ck_assert_int_eq(disturbed_after_rest(F, 1.0, 1.0), 0);
+	ck_assert_int_eq(disturbed_after_rest(0.0, 1.0, 3.0), 1);
+	ck_assert_int_eq(disturbed_after_rest(F, 1.4, 3.0), 1);
+	ck_assert_int_eq(disturbed_after_rest(F, 1.04, 1.0), 0); /* within mag_norm_th */
+}
+END_TEST
+
+/* A calibrated node's offset is known to mag_hi_sigma_cal: a 2 uT offset
+ * the calibration did not see moves the online estimate less in the first
+ * seconds than it does on an uncalibrated node (prior mag_hi_sigma), which
+ * is what keeps steel coming near from passing for an offset. */
+static double offset_learnt(double field_ut, double t_end)
+{
+	swl_fusion *f = make_calibrated(field_ut);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 23);
+	s.mag_bias = swl_vec3_make(2.0, 0.0, 0.0);
+	swl_sample x;
+	while (s.t < t_end) {
+		sim_step(&s, rate_tumble, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+	}
+	double b[3];
+	swl_fusion_get_mag_bias(f, b);
+	swl_fusion_free(f);
+	return b[0];
+}
+
+START_TEST(test_calibrated_offset_prior)
+{
+	double F = swl_vec3_norm(B_EARTH);
+	double cal5 = offset_learnt(F, 5.0), raw5 = offset_learnt(0.0, 5.0);
+	double cal60 = offset_learnt(F, 60.0), raw60 = offset_learnt(0.0, 60.0);
+	fprintf(stderr, "offset learnt after 5 s: %.3f calibrated, %.3f not; after 60 s: %.3f, %.3f (true 2)\n",
+		cal5, raw5, cal60, raw60);
+	ck_assert_double_lt(cal5, 0.6 * raw5);
+	ck_assert_double_gt(raw60, 1.7);
+	ck_assert_double_gt(cal60, cal5); /* still learnt, more slowly */
+}
+END_TEST
+
 static Suite *fusion_suite(void)
 {
 	Suite *s = suite_create("fusion");
@@ -945,6 +1019,8 @@ static Suite *fusion_suite(void)
 		tcase_add_test(tc, test_broad_trial01);
 	tcase_add_test(tc, test_hard_iron);
 	tcase_add_test(tc, test_acc_clip_hold);
+	tcase_add_test(tc, test_calibrated_field_at_rest);
+	tcase_add_test(tc, test_calibrated_offset_prior);
 	tcase_add_test(tc, test_smooth_hard_iron_start);
 	tcase_add_test(tc, test_hard_iron_follow);
 	tcase_add_test(tc, test_calibrated_offset_at_rest);
