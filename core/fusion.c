@@ -847,6 +847,13 @@ static double wrap_pi(double a)
 
 /* One field sample into the hard-iron fit, then the offset from the
  * regularised normal equations (4x4 Cholesky). */
+/* Prior std of the offset left to the online fit (uT, per axis): a
+ * calibrated node's is known better. */
+static double hi_prior_sigma(const swl_fusion_params *p)
+{
+	return p->mag_field_ut > 0.0 ? p->mag_hi_sigma_cal : p->mag_hi_sigma;
+}
+
 static void hard_iron_step(swl_fusion *f, const double m[3])
 {
 	const swl_fusion_params *p = &f->p;
@@ -875,7 +882,7 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 			f->hi.a[t] = lam * f->hi.a[t] + w * phi[i] * phi[j];
 	}
 	/* Cholesky of A + diag(prior, prior, prior, 0) */
-	double sigma = p->mag_field_ut > 0.0 ? p->mag_hi_sigma_cal : p->mag_hi_sigma;
+	double sigma = hi_prior_sigma(p);
 	double pw = 1.0 / (sigma * sigma);
 	double a[4][4], l[4][4] = {{0}}, z[4], x[4];
 	for (int i = 0, t = 0; i < 4; i++)
@@ -1062,12 +1069,21 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		/* the field heading's error: noise, and the offset estimate's
 		 * uncertainty (uT^2) across the horizontal field */
 		double hh = me[0] * me[0] + me[1] * me[1];
-		double hv = p->mag_hi_tau > 0.0 ? (f->hi.h > 0.0 ? f->hi.var : p->mag_hi_sigma * p->mag_hi_sigma) : 0.0;
-		double kq = hh > 1e-6 ? pv / (pv + f->head_quiet_r0 + hv / hh) : 0.0;
-		f->head_sd = sqrt(pv * (1.0 - kq));
-		f->head_ref = f->q_gyr;
-		if (kq > k)
-			k = kq;
+		double hs = hi_prior_sigma(p);
+		double hv = p->mag_hi_tau > 0.0 ? (f->hi.h > 0.0 ? f->hi.var : hs * hs) : 0.0;
+		double rv = hh > 1e-6 ? f->head_quiet_r0 + hv / hh : 0.0;
+		/* Gate: a field heading further from the prediction than 3 std
+		 * of the innovation is steel nearby that the norm and dip did
+		 * not show (it can turn the field without changing either),
+		 * not the gyroscope's error: it is not taken, and the variance
+		 * keeps growing from the last update. */
+		if (hh > 1e-6 && dis * dis < 9.0 * (pv + rv)) {
+			double kq = pv / (pv + rv);
+			f->head_sd = sqrt(pv * (1.0 - kq));
+			f->head_ref = f->q_gyr;
+			if (kq > k)
+				k = kq;
+		}
 	}
 	f->delta = wrap_pi(f->delta + k * dis);
 	if (k > 0.0) {
