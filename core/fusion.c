@@ -1,4 +1,5 @@
 #include <config.h>
+#include <stdio.h>
 
 /*
  * Orientation fusion per node: see core/fusion.h for the design. The
@@ -22,6 +23,8 @@
 #define DEG (M_PI / 180.0)
 #define HIST 64 /* per-axis history of unclipped gyroscope samples */
 #define HI_STEP_COS 0.99965732497555726 /* cos(3 deg / 2): hard-iron fit spacing */
+#define MQ_TAU 0.05            /* s, low-pass of the quiet field heading (noise 0.7 deg/sample) */
+#define MQ_STEADY (1.0 * DEG)  /* its drift that counts as steel moving nearby */
 
 /* 2nd-order Butterworth low-pass, direct form II transposed, with the
  * first tau seconds averaged to start without a transient. */
@@ -164,6 +167,9 @@ struct swl_fusion {
 	 * block's update, and q_gyr then: since, the gyroscope's scale
 	 * errors add gyr_scale_sigma x the angle turned from there */
 	double inc_sd, head_sd;
+	/* the field heading (6D frame) in the quiet: its low-pass, where it
+	 * was when it last moved, and for how long it has held */
+	double mq_lp, mq_anchor, mq_t;
 	swl_quat inc_ref, head_ref;
 	double inc_quiet_r0;    /* rad^2, variance of a quiet block's gravity */
 	double head_quiet_r0;   /* rad^2, variance of a quiet block's field heading */
@@ -307,6 +313,7 @@ void swl_fusion_reset(swl_fusion *f)
 	f->acc_hold = 0;
 	f->acc_hold_t = f->acc_quiet_t = 0.0;
 	f->inc_sd = f->inc_quiet_t = f->head_sd = f->inc_quiet_d2 = 0.0;
+	f->mq_lp = f->mq_anchor = f->mq_t = 0.0;
 	f->inc_ref = f->head_ref = SWL_QUAT_IDENTITY;
 	memset(&f->hi, 0, sizeof f->hi);
 	memset(f->hi_sens, 0, sizeof f->hi_sens);
@@ -1028,7 +1035,25 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 			f->mag_cand_dip = md;
 		}
 	}
-	double dis = wrap_pi(atan2(me[0], me[1]) - f->delta);
+	double hf = atan2(me[0], me[1]);
+	double dis = wrap_pi(hf - f->delta);
+	/* While the node is quiet its 6D frame holds still, so the field's
+	 * heading there must too: steel moving nearby (carried away, its
+	 * field fading below the norm and dip thresholds) turns it. The
+	 * quiet step takes a field heading only once it has held within
+	 * MQ_STEADY for inc_quiet_s. */
+	if (f->inc_quiet_t == 0.0) {
+		f->mq_lp = f->mq_anchor = hf;
+		f->mq_t = 0.0;
+	} else {
+		f->mq_lp = wrap_pi(f->mq_lp + f->ts_blk / (f->ts_blk + MQ_TAU) * wrap_pi(hf - f->mq_lp));
+		if (fabs(wrap_pi(f->mq_lp - f->mq_anchor)) < MQ_STEADY) {
+			f->mq_t += f->ts_blk;
+		} else {
+			f->mq_anchor = f->mq_lp;
+			f->mq_t = 0.0;
+		}
+	}
 	double k = f->k_mag;
 	if (p->mag_gyr_ref > 0.0) {
 		/* Fast rotation: the field reading lags and distorts; lean on the
@@ -1058,7 +1083,7 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 			f->k_mag_init = 0.0;
 	}
 	if (p->mag_quiet_sigma > 0.0 && p->gyr_scale_sigma > 0.0 && f->k_mag_init == 0.0 && !f->mag_dist &&
-	    f->inc_quiet_t >= p->inc_quiet_s) {
+	    f->inc_quiet_t >= p->inc_quiet_s && f->mq_t >= p->inc_quiet_s) {
 		/* Quiet (inc_quiet_step): the heading's variance, grown with
 		 * the net angle turned since the last such update (the
 		 * gyroscope's scale errors), against a quiet block's field
@@ -1079,12 +1104,14 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		 * keeps growing from the last update. */
 		if (hh > 1e-6 && dis * dis < 9.0 * (pv + rv)) {
 			double kq = pv / (pv + rv);
+			if (getenv("SWL_DBGQ")) fprintf(stderr, "Q %ld pv %.3g rv %.3g kq %.4f dis %.2f\n", f->stats.fed, sqrt(pv)/DEG, sqrt(rv)/DEG, kq, dis/DEG);
 			f->head_sd = sqrt(pv * (1.0 - kq));
 			f->head_ref = f->q_gyr;
 			if (kq > k)
 				k = kq;
 		}
 	}
+	if (getenv("SWL_DBGK") && f->stats.fed > 1500 && f->stats.fed < 1650) fprintf(stderr, "K %ld k %.4f dis %.2f dist %d\n", f->stats.fed, k, dis/DEG, f->mag_dist);
 	f->delta = wrap_pi(f->delta + k * dis);
 	if (k > 0.0) {
 		/* This sample's heading atan2(e_x, e_y), e = R (m - b), moves by

@@ -834,9 +834,10 @@ static swl_vec3 rate_fast_turn(double t, void *ctx)
  * turns 3.6 deg too far. Returns the RMS inclination error (deg) from
  * 0.6 to 2.5 s after the turn, *head the heading error's. */
 /* field_turn_deg: from 11.9 s on, steel near the node turns the field
- * about the vertical by that much, its norm and dip unchanged (what the
- * disturbance detection cannot see). */
-static double run_quiet_turn(double scale_sigma, double field_turn_deg, double *head)
+ * about the vertical by that much (at field_turn_dps, or at once for 0),
+ * its norm and dip unchanged (what the disturbance detection cannot
+ * see). */
+static double run_quiet_turn(double scale_sigma, double field_turn_deg, double field_turn_dps, double *head)
 {
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
@@ -851,7 +852,10 @@ static double run_quiet_turn(double scale_sigma, double field_turn_deg, double *
 	for (int k = 0; k < (int)(14.0 * RATE); k++) {
 		s.gyro_scale = s.t > 10.0 ? 0.02 : 0.0; /* the turn is read 2 % large */
 		if (s.t > 11.9) {
-			double c = cos(field_turn_deg * DEG) - 1.0, sn = sin(field_turn_deg * DEG);
+			double a = field_turn_deg;
+			if (field_turn_dps > 0.0)
+				a = fmin(a, field_turn_dps * (s.t - 11.9));
+			double c = cos(a * DEG) - 1.0, sn = sin(a * DEG);
 			s.mag_dist = swl_vec3_make(c * B_EARTH.x - sn * B_EARTH.y, sn * B_EARTH.x + c * B_EARTH.y, 0.0);
 		}
 		sim_step(&s, rate_fast_turn, NULL, NULL, &x);
@@ -872,8 +876,8 @@ static double run_quiet_turn(double scale_sigma, double field_turn_deg, double *
 START_TEST(test_quiet_after_turn)
 {
 	double h1, h0;
-	double i1 = run_quiet_turn(0.01, 0.0, &h1);
-	double i0 = run_quiet_turn(0.0, 0.0, &h0);
+	double i1 = run_quiet_turn(0.01, 0.0, 0.0, &h1);
+	double i0 = run_quiet_turn(0.0, 0.0, 0.0, &h0);
 	fprintf(stderr, "fast turn, gyroscope 2 %% off: after it, inclination %.2f / heading %.2f deg with "
 		"the quiet step, %.2f / %.2f without\n", i1, h1, i0, h0);
 	ck_assert_double_gt(i0, 1.5); /* the accelerometer's tau_acc: slow */
@@ -886,13 +890,19 @@ END_TEST
 /* The quiet step's heading is gated by its innovation: a field turned by
  * 30 deg at the quiet moment (steel that the norm and dip do not show)
  * is not taken as the gyroscope's error; only the slow tau_mag
- * correction follows it. */
+ * correction follows it. Nor is a field heading that moves while the
+ * node is quiet. */
 START_TEST(test_quiet_gate)
 {
-	double h;
-	run_quiet_turn(0.01, 30.0, &h);
-	fprintf(stderr, "fast turn, then a field turned 30 deg: heading error %.2f deg\n", h);
+	double h, hm;
+	run_quiet_turn(0.01, 30.0, 0.0, &h);
+	/* the same field turned gradually, 10 deg/s (steel carried away: each
+	 * step is within the gate) is not taken while it moves */
+	run_quiet_turn(0.01, 30.0, 10.0, &hm);
+	fprintf(stderr, "fast turn, then a field turned 30 deg: heading error %.2f deg at once, %.2f at 10 deg/s\n",
+		h, hm);
 	ck_assert_double_lt(h, 3.0);
+	ck_assert_double_lt(hm, 3.0);
 }
 END_TEST
 
