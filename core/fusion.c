@@ -996,6 +996,8 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		else
 			memcpy(f->mag_norm_dip, nd, sizeof nd);
 		double mn = f->mag_norm_dip[0], md = f->mag_norm_dip[1];
+		if (p->mag_field_ut > 0.0 && fabs(mn - p->mag_field_ut) >= p->mag_norm_th * p->mag_field_ut)
+			f->stats.mag_off_strength++;
 		double dip_th = p->mag_dip_th * DEG;
 		if (fabs(mn - f->mag_ref_norm) < p->mag_norm_th * f->mag_ref_norm &&
 		    fabs(md - f->mag_ref_dip) < dip_th) {

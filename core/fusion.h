@@ -153,6 +153,9 @@ typedef struct swl_fusion_stats {
 	long acc_saturated;    /* fed samples with a clipped accelerometer axis */
 	long mag_used;         /* magnetometer samples used */
 	long mag_disturbed;    /* magnetometer samples judged disturbed */
+	long mag_off_strength; /* of mag_used: the field's strength (low-passed)
+				* off the calibrated mag_field_ut by mag_norm_th or
+				* more; 0 without mag_field_ut or mag_reject */
 	long rest;             /* samples during detected rest */
 } swl_fusion_stats;
 

@@ -5,7 +5,7 @@
 # the same bytes as the whole-file path (a pipe: recording_load), for fuse
 # and for analyze --json.
 . "$top_srcdir/tests/lib.sh"
-plan 13
+plan 15
 rec="$top_srcdir/recordings/novice-driver"
 out="$scratch/fused.csv"
 
@@ -59,3 +59,17 @@ then ok "bad lines: streamed = whole-file (rows and messages)"; else fail "bad l
 "$SWINGLAB" analyze --json /dev/stdin <"$rec.swrec" 2>/dev/null | sed 's/"file": "[^"]*"//' >"$scratch/aw.json"
 if [ -s "$scratch/as.json" ] && cmp -s "$scratch/as.json" "$scratch/aw.json"; then ok "analyze --json: streamed = whole-file"
 else fail "analyze --json: streamed and whole-file differ"; fi
+# Steel beside the golfer from the first sample (the dipole of
+# synth --mag-disturbance, no -in/-out): the calibrated nodes' field never
+# has the strength it had at the calibration, and fuse says so, per node,
+# on both paths; the bundled demo, away from steel, gets no such line.
+SOURCE_DATE_EPOCH=1797120000 "$SWINGLAB" synth --preset mid --swings 1 --address 1.5 --waggles 0 \
+	--mag-disturbance --seed 9 --calibrate 20 -o "$scratch/steel" 2>/dev/null
+"$SWINGLAB" fuse "$scratch/steel.swrec" -o "$scratch/st.csv" 2>"$scratch/st.err"
+"$SWINGLAB" fuse /dev/stdin <"$scratch/steel.swrec" >"$scratch/stw.csv" 2>"$scratch/stw.err"
+nw=$(grep -c "the field's strength was off its calibrated 49.0 uT in [0-9]* % of the samples (steel nearby?)" "$scratch/st.err")
+if [ "$nw" -ge 3 ] && grep -q "node 2 (lead_thumb)" "$scratch/st.err" &&
+	[ "$(sed 's#[^ ]*steel.swrec#FILE#; s#/dev/stdin#FILE#' "$scratch/st.err")" = "$(sed 's#[^ ]*steel.swrec#FILE#; s#/dev/stdin#FILE#' "$scratch/stw.err")" ]
+then ok "steel from the first sample: $nw nodes warned, both paths alike"; else fail "steel warning: $(cat "$scratch/st.err")"; fi
+"$SWINGLAB" fuse "$top_srcdir/recordings/demo.swrec" -o "$scratch/d.csv" 2>"$scratch/d.err"
+if ! grep -q "calibrated" "$scratch/d.err"; then ok "no steel warning on the demo"; else fail "demo warned: $(cat "$scratch/d.err")"; fi

@@ -143,6 +143,19 @@ typedef struct node_job {
 	int rc;
 } node_job;
 
+/* A calibrated node whose field had another strength than where it was
+ * calibrated for most of the recording: steel nearby, and no filter can
+ * tell magnetic north there. Said once per node, on stderr. */
+static void warn_field(const char *path, const swl_node_info *ni, const swl_fusion_stats *st)
+{
+	if (!ni || !(ni->mag_field_ut > 0.0) || st->mag_used == 0 || 2 * st->mag_off_strength < st->mag_used)
+		return;
+	fprintf(stderr, "swinglab fuse: %s: node %d (%s): the field's strength was off its calibrated %.1f uT "
+		"in %.0f %% of the samples (steel nearby?): its heading need not point to magnetic north\n", path,
+		ni->id, swl_placement_name(ni->placement), ni->mag_field_ut,
+		100.0 * (double)st->mag_off_strength / (double)st->mag_used);
+}
+
 static void *fuse_node(void *arg)
 {
 	node_job *j = arg;
@@ -502,6 +515,8 @@ static int fuse_streamed(const char *path, const char *out_path, int no_mag, int
 			if (fs->f[k]) {
 				missing += swl_fusion_get_stats(fs->f[k])->missing;
 				saturated += swl_fusion_get_stats(fs->f[k])->gyro_saturated;
+				if (k < rec->session.n_nodes)
+					warn_field(path, &rec->session.nodes[k], swl_fusion_get_stats(fs->f[k]));
 			}
 		if (rec->stats.bad_lines > 0)
 			fprintf(stderr, "swinglab fuse: %ld bad line%s skipped; first: %s\n", rec->stats.bad_lines,
@@ -679,6 +694,7 @@ int cmd_fuse(int argc, char **argv)
 		}
 		missing += jobs[k].stats.missing;
 		saturated += jobs[k].stats.gyro_saturated;
+		warn_field(path, jobs[k].info, &jobs[k].stats);
 	}
 	/* Joint angles on the time-ordered rows, with the latest orientation
 	 * of each node (nodes interleave instant by instant). */
