@@ -1,5 +1,4 @@
 #include <config.h>
-#include <stdio.h>
 
 /*
  * Orientation fusion per node: see core/fusion.h for the design. The
@@ -1106,14 +1105,12 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		 * keeps growing from the last update. */
 		if (hh > 1e-6 && dis * dis < 9.0 * (pv + rv)) {
 			double kq = pv / (pv + rv);
-			if (getenv("SWL_DBGQ")) fprintf(stderr, "Q %ld pv %.3g rv %.3g kq %.4f dis %.2f\n", f->stats.fed, sqrt(pv)/DEG, sqrt(rv)/DEG, kq, dis/DEG);
 			f->head_sd = sqrt(pv * (1.0 - kq));
 			f->head_ref = f->q_gyr;
 			if (kq > k)
 				k = kq;
 		}
 	}
-	if (getenv("SWL_DBGK") && f->stats.fed > 1500 && f->stats.fed < 1650) fprintf(stderr, "K %ld k %.4f dis %.2f dist %d\n", f->stats.fed, k, dis/DEG, f->mag_dist);
 	f->delta = wrap_pi(f->delta + k * dis);
 	if (k > 0.0) {
 		/* This sample's heading atan2(e_x, e_y), e = R (m - b), moves by
