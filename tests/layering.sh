@@ -1,0 +1,38 @@
+#!/bin/sh
+# The architecture, checked on the sources: core/ computes (no curses, no
+# ports, no io/ or tui/ headers, and it never prints or reads the
+# environment: messages go through swl_log, settings through parameters);
+# io/ converts the world into samples (no curses, no tui/ headers); only
+# io/serial.c includes libserialport; curses only in tui/.
+. "$top_srcdir/tests/lib.sh"
+plan 6
+cd "$top_srcdir" || exit 1
+# The code of a C file without its comments and string literals.
+code() {
+	awk '{
+		s = $0; out = ""
+		while (length(s) > 0) {
+			if (inc) { i = index(s, "*/"); if (!i) { s = ""; break } s = substr(s, i + 2); inc = 0; continue }
+			i = index(s, "/*"); j = index(s, "//")
+			if (i && (!j || i < j)) { out = out substr(s, 1, i - 1); s = substr(s, i + 2); inc = 1; continue }
+			if (j) { out = out substr(s, 1, j - 1); s = ""; break }
+			out = out s; s = ""
+		}
+		gsub(/"([^"\\]|\\.)*"/, "\"\"", out)
+		print FILENAME ":" FNR ": " out
+	}' "$@"
+}
+hits=$(code core/*.c core/*.h | grep -E ':[0-9]+: .*#include *[<"](n?curses|ncursesw/|libserialport|io/|tui/)')
+if [ -z "$hits" ]; then ok "core/ includes no curses, port, io/ or tui/ header"; else fail "core/ includes: $hits"; fi
+hits=$(code core/*.c core/*.h | grep -E ':[0-9]+: .*(\b(printf|fprintf|vfprintf|puts|fputs|putchar|perror|getenv|secure_getenv)[[:space:]]*\(|\bstd(err|out)\b)')
+if [ -z "$hits" ]; then ok "core/ never prints nor reads the environment"; else fail "core/ prints: $hits"; fi
+hits=$(code io/*.c io/*.h | grep -E ':[0-9]+: .*#include *[<"](n?curses|ncursesw/|tui/)')
+if [ -z "$hits" ]; then ok "io/ includes no curses or tui/ header"; else fail "io/ includes: $hits"; fi
+hits=$(code core/*.[ch] io/*.[ch] tui/*.[ch] | grep -E ':[0-9]+: .*#include *<libserialport\.h>' | grep -v '^io/serial\.c:')
+if [ -z "$hits" ]; then ok "only io/serial.c includes libserialport"; else fail "libserialport outside io/serial.c: $hits"; fi
+n=$(code tui/*.c | grep -cE ':[0-9]+: .*#include *[<"](n?curses|ncursesw/)')
+if [ "$n" -gt 0 ]; then ok "the interface (tui/) is where curses is ($n includes)"; else fail "no curses include found in tui/"; fi
+# The check itself sees what it must: a printing line, a commented one.
+printf 'int f(void) { fprintf(stderr, "x"); return 0; }\n/* fprintf(stderr) in a comment */\n' >"$scratch/p.c"
+n=$(code "$scratch/p.c" | grep -cE '\bfprintf[[:space:]]*\(')
+if [ "$n" -eq 1 ]; then ok "the check finds code, not comments"; else fail "the check found $n lines (want 1)"; fi
