@@ -22,7 +22,13 @@
  *    heading offset delta (first-order filter, tau_mag); its norm and dip
  *    angle are checked against a learnt reference and disturbed samples
  *    are rejected (for at most mag_max_reject_s, then with reduced gain);
- *    a new stable field is accepted after mag_new_s of motion.
+ *    a new stable field is accepted after mag_new_s of motion, the first
+ *    after mag_new_first_s of motion, or at rest as soon as it is steady
+ *    at the node's calibrated strength (mag_field_ut);
+ *  - after fast motion, the first quiet moment corrects inclination and
+ *    heading with Kalman gains (their std grown with the net angle turned:
+ *    the gyroscope's scale errors); the heading part takes a field only
+ *    within 3 std of the prediction and once it has held still;
  *  - a gyroscope axis flagged saturated (SWL_FLAG_GYRO_SAT) is not
  *    integrated as measured: its rate is extrapolated from the pre-clip
  *    trend (quadratic fit to the last unclipped samples, never below the
