@@ -111,6 +111,14 @@ static double head_err(swl_quat est, swl_quat q_true)
 	return fabs(2.0 * atan(e.z / e.w)) / DEG;
 }
 
+/* A filter at RATE with a 2000 deg/s gyroscope and parameters p. */
+static swl_fusion *new_filter(const swl_fusion_params *p)
+{
+	swl_fusion *f = NULL;
+	ck_assert_int_eq(swl_fusion_new(p, RATE, 2000, &f), 0);
+	return f;
+}
+
 static swl_fusion *make(int use_mag, double range_dps)
 {
 	swl_fusion_params p;
@@ -211,7 +219,7 @@ START_TEST(test_bias_at_rest)
 	p.use_mag = 0;
 	p.rest_bias = 0;
 	p.motion_bias = 0;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	f = new_filter(&p);
 	sim_init(&s, SWL_QUAT_IDENTITY, 3);
 	s.bias = swl_vec3_make(1.0 * DEG, -0.7 * DEG, 0.5 * DEG);
 	for (int k = 0; k < (int)(5 * RATE); k++) {
@@ -315,8 +323,7 @@ static double run_disturbance(int reject, double *during, double *after)
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.mag_reject = reject;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 5);
 	swl_sample x;
@@ -461,8 +468,7 @@ START_TEST(test_smooth_forward_backward)
 	swl_fusion_params_default(&p);
 	p.use_mag = 0;
 	ck_assert_int_eq(swl_fusion_smooth(&p, RATE, 2000, xs, n, qs, NULL), 0);
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	double se_f = 0.0, se_s = 0.0;
 	for (int k = 0; k < n; k++) {
 		swl_fusion_update(f, &xs[k]);
@@ -536,8 +542,7 @@ static double run_hard_iron(double hi_tau, double *err)
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.mag_hi_tau = hi_tau;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 9);
 	s.mag_bias = swl_vec3_make(1.5, -2.0, 1.0);
@@ -605,8 +610,7 @@ START_TEST(test_calibrated_offset_at_rest)
 			memcpy(ni.mag_offset, cal.offset, sizeof ni.mag_offset);
 		}
 		swl_fusion_params_node(&p, &ni);
-		swl_fusion *f = NULL;
-		ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+		swl_fusion *f = new_filter(&p);
 		sim s;
 		sim_init(&s, swl_quat_from_axis_angle(swl_vec3_make(0, 0, 1), 40 * DEG), 22);
 		s.mag_bias = mb;
@@ -706,8 +710,7 @@ static double run_follow(double follow, double *addr, double *b_err, double mark
 	/* the follow alone: the quiet step would also correct the heading at
 	 * the final rest (test_quiet_after_turn) */
 	p.mag_quiet_sigma = 0.0;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 13);
 	s.mag_bias = swl_vec3_make(1.5, -2.0, 1.0);
@@ -779,8 +782,7 @@ static double run_acc_clip(double hold_s, long *nsat)
 	swl_fusion_params_default(&p);
 	p.use_mag = 0;
 	p.acc_hold_max_s = hold_s;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 10);
 	s.acc_range = 2.0 * SWL_GRAVITY;
@@ -831,19 +833,17 @@ static swl_vec3 rate_fast_turn(double t, void *ctx)
 }
 
 /* The fast turn read by a gyroscope 2 % too sensitive: the estimate
- * turns 3.6 deg too far. Returns the RMS inclination error (deg) from
- * 0.6 to 2.5 s after the turn, *head the heading error's. */
-/* field_turn_deg: from 11.9 s on, steel near the node turns the field
- * about the vertical by that much (at field_turn_dps, or at once for 0),
- * its norm and dip unchanged (what the disturbance detection cannot
- * see). */
+ * turns 3.6 deg too far. field_turn_deg: from 11.9 s on, steel near the
+ * node turns the field about the vertical by that much (at
+ * field_turn_dps, or at once for 0), its norm and dip unchanged (what the
+ * disturbance detection cannot see). Returns the RMS inclination error
+ * (deg) from 0.6 to 2.5 s after the turn, *head the heading error's. */
 static double run_quiet_turn(double scale_sigma, double field_turn_deg, double field_turn_dps, double *head)
 {
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.gyr_scale_sigma = scale_sigma;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 17);
 	swl_sample x;
@@ -925,8 +925,7 @@ static double run_push(double scale_sigma)
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.gyr_scale_sigma = scale_sigma;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 19);
 	s.gyro_scale = 0.02;
@@ -968,9 +967,7 @@ static swl_fusion *make_calibrated(double field_ut)
 	swl_fusion_params p;
 	swl_fusion_params_default(&p);
 	p.mag_field_ut = field_ut;
-	swl_fusion *f = NULL;
-	ck_assert_int_eq(swl_fusion_new(&p, RATE, 2000, &f), 0);
-	return f;
+	return new_filter(&p);
 }
 
 static int disturbed_after_rest(double field_ut, double scale, double t_end)
