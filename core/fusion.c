@@ -139,6 +139,7 @@ struct swl_fusion {
 	double mag_ref_norm, mag_ref_dip, mag_cand_norm, mag_cand_dip;
 	double mag_cand_t, mag_undist_t, mag_reject_t;
 	double mag_cand_steady_t; /* s the candidate has held, moving or not */
+	double off_cal_t;       /* s the field's strength has been off mag_field_ut in a row */
 	int mag_dist;
 	double k_mag_init;
 	int used_mag;
@@ -296,6 +297,7 @@ void swl_fusion_reset(swl_fusion *f)
 	f->mag_cand_norm = -1.0;
 	f->mag_cand_dip = 0.0;
 	f->mag_cand_t = f->mag_undist_t = f->mag_cand_steady_t = 0.0;
+	f->off_cal_t = 0.0;
 	/* Until a reference field is learnt the field counts as disturbed but
 	 * is used with reduced gain (the full-rejection time is used up). */
 	f->mag_reject_t = p->mag_max_reject_s;
@@ -995,8 +997,12 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		else
 			memcpy(f->mag_norm_dip, nd, sizeof nd);
 		double mn = f->mag_norm_dip[0], md = f->mag_norm_dip[1];
-		if (p->mag_field_ut > 0.0 && fabs(mn - p->mag_field_ut) >= p->mag_norm_th * p->mag_field_ut)
+		if (p->mag_field_ut > 0.0 && fabs(mn - p->mag_field_ut) >= p->mag_norm_th * p->mag_field_ut) {
 			f->stats.mag_off_strength++;
+			f->off_cal_t += f->ts_blk;
+		} else {
+			f->off_cal_t = 0.0;
+		}
 		double dip_th = p->mag_dip_th * DEG;
 		if (fabs(mn - f->mag_ref_norm) < p->mag_norm_th * f->mag_ref_norm &&
 		    fabs(md - f->mag_ref_dip) < dip_th) {
@@ -1273,6 +1279,19 @@ int swl_fusion_get_rest(const swl_fusion *f)
 int swl_fusion_get_mag_disturbed(const swl_fusion *f)
 {
 	return f->mag_dist;
+}
+
+swl_fusion_field swl_fusion_get_field(const swl_fusion *f)
+{
+	if (!f->used_mag)
+		return SWL_FUSION_FIELD_NONE;
+	if (!f->p.mag_reject) /* no judgement: every field is taken */
+		return SWL_FUSION_FIELD_OK;
+	if (f->off_cal_t >= SWL_FUSION_FIELD_OFF_CAL_S)
+		return SWL_FUSION_FIELD_OFF_CAL;
+	if (f->mag_ref_norm == 0.0)
+		return SWL_FUSION_FIELD_LEARNING;
+	return f->mag_dist ? SWL_FUSION_FIELD_DISTURBED : SWL_FUSION_FIELD_OK;
 }
 
 const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f)

@@ -246,6 +246,24 @@ void swl_fusion_set_bias(swl_fusion *f, const double bias[3]);
 int swl_fusion_get_rest(const swl_fusion *f);
 int swl_fusion_get_mag_disturbed(const swl_fusion *f);
 
+/* The magnetometer's field as the filter judges it now (the live view
+ * shows the last two to the golfer). */
+typedef enum swl_fusion_field {
+	SWL_FUSION_FIELD_NONE,      /* no magnetometer sample used yet (6D) */
+	SWL_FUSION_FIELD_LEARNING,  /* no reference field accepted yet */
+	SWL_FUSION_FIELD_OK,        /* the reference field: the heading follows it */
+	SWL_FUSION_FIELD_DISTURBED, /* off the reference's norm or dip: the
+				     * gyroscope holds the heading */
+	SWL_FUSION_FIELD_OFF_CAL    /* a calibrated node (mag_field_ut > 0) whose
+				     * field has had another strength than at its
+				     * calibration (by mag_norm_th) for FIELD_OFF_CAL_S
+				     * in a row: steel nearby, the heading need not
+				     * point to magnetic north */
+} swl_fusion_field;
+#define SWL_FUSION_FIELD_OFF_CAL_S 1.0
+
+swl_fusion_field swl_fusion_get_field(const swl_fusion *f);
+
 /* Counters since creation or the last reset. */
 const swl_fusion_stats *swl_fusion_get_stats(const swl_fusion *f);
 

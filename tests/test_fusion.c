@@ -970,17 +970,32 @@ static swl_fusion *make_calibrated(double field_ut)
 	return new_filter(&p);
 }
 
-static int disturbed_after_rest(double field_ut, double scale, double t_end)
+/* A filter (mag_field_ut field_ut; use_mag) fed a node turning at rate
+ * until t_end, the field scaled by scale from t_on to t_off (steel beside
+ * it); the caller frees it. */
+static swl_fusion *run_steel(double field_ut, int use_mag, double scale, double t_on, double t_off, double t_end,
+			     swl_vec3 (*rate)(double, void *))
 {
-	swl_fusion *f = make_calibrated(field_ut);
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.mag_field_ut = field_ut;
+	p.use_mag = use_mag;
+	swl_fusion *f = new_filter(&p);
 	sim s;
 	sim_init(&s, SWL_QUAT_IDENTITY, 21);
-	s.mag_dist = swl_vec3_scale(B_EARTH, scale - 1.0);
 	swl_sample x;
 	while (s.t < t_end) {
-		sim_step(&s, rate_zero, NULL, NULL, &x);
+		int on = s.t >= t_on && s.t < t_off;
+		s.mag_dist = on ? swl_vec3_scale(B_EARTH, scale - 1.0) : swl_vec3_make(0, 0, 0);
+		sim_step(&s, rate, NULL, NULL, &x);
 		swl_fusion_update(f, &x);
 	}
+	return f;
+}
+
+static int disturbed_after_rest(double field_ut, double scale, double t_end)
+{
+	swl_fusion *f = run_steel(field_ut, 1, scale, 0.0, t_end, t_end, rate_zero);
 	int d = swl_fusion_get_mag_disturbed(f);
 	swl_fusion_free(f);
 	return d;
@@ -993,6 +1008,40 @@ START_TEST(test_calibrated_field_at_rest)
 	ck_assert_int_eq(disturbed_after_rest(0.0, 1.0, 3.0), 1);
 	ck_assert_int_eq(disturbed_after_rest(F, 1.4, 3.0), 1);
 	ck_assert_int_eq(disturbed_after_rest(F, 1.04, 1.0), 0); /* within mag_norm_th */
+}
+END_TEST
+
+/* The field state the live view shows: at rest, a calibrated node in the
+ * earth's field is OK at once; steel that gives the field 40 % more strength
+ * is OFF_CAL from SWL_FUSION_FIELD_OFF_CAL_S on (DISTURBED before), and
+ * the earth's field back makes it OK again; an uncalibrated node is
+ * LEARNING until motion lets it accept a field; no magnetometer: NONE. */
+static swl_fusion_field field_at(double field_ut, int use_mag, double scale, double t_on, double t_off,
+				 double t_end, swl_vec3 (*rate)(double, void *))
+{
+	swl_fusion *f = run_steel(field_ut, use_mag, scale, t_on, t_off, t_end, rate);
+	swl_fusion_field st = swl_fusion_get_field(f);
+	swl_fusion_free(f);
+	return st;
+}
+
+START_TEST(test_field_state)
+{
+	double F = swl_vec3_norm(B_EARTH), never = 1e9;
+	ck_assert_int_eq(field_at(F, 1, 1.0, never, never, 1.5, rate_zero), SWL_FUSION_FIELD_OK);
+	/* steel from 2 s: DISTURBED after 0.6 s of it, OFF_CAL after 1.5 s,
+	 * OK again 1 s after it went at 3.5 s */
+	ck_assert_int_eq(field_at(F, 1, 1.4, 2.0, never, 2.6, rate_zero), SWL_FUSION_FIELD_DISTURBED);
+	ck_assert_int_eq(field_at(F, 1, 1.4, 2.0, never, 3.5, rate_zero), SWL_FUSION_FIELD_OFF_CAL);
+	ck_assert_int_eq(field_at(F, 1, 1.4, 2.0, 3.5, 4.5, rate_zero), SWL_FUSION_FIELD_OK);
+	/* steel from the start: never the calibrated strength */
+	ck_assert_int_eq(field_at(F, 1, 1.4, 0.0, never, 3.0, rate_zero), SWL_FUSION_FIELD_OFF_CAL);
+	/* within mag_norm_th of the calibration: OK */
+	ck_assert_int_eq(field_at(F, 1, 1.04, 0.0, never, 3.0, rate_zero), SWL_FUSION_FIELD_OK);
+	/* uncalibrated: learning at rest, a field accepted after tumbling */
+	ck_assert_int_eq(field_at(0.0, 1, 1.0, never, never, 3.0, rate_zero), SWL_FUSION_FIELD_LEARNING);
+	ck_assert_int_eq(field_at(0.0, 1, 1.0, never, never, 12.0, rate_tumble), SWL_FUSION_FIELD_OK);
+	ck_assert_int_eq(field_at(F, 0, 1.0, never, never, 2.0, rate_zero), SWL_FUSION_FIELD_NONE);
 }
 END_TEST
 
@@ -1047,6 +1096,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_hard_iron);
 	tcase_add_test(tc, test_acc_clip_hold);
 	tcase_add_test(tc, test_calibrated_field_at_rest);
+	tcase_add_test(tc, test_field_state);
 	tcase_add_test(tc, test_calibrated_offset_prior);
 	tcase_add_test(tc, test_smooth_hard_iron_start);
 	tcase_add_test(tc, test_hard_iron_follow);
