@@ -6,11 +6,11 @@
 # shows so and comes back.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 12
+plan 14
 
 demo="$top_srcdir/recordings/demo.swrec"
 if [ ! -f "$demo" ]; then
-	for i in 1 2 3 4 5 6 7 8 9 10; do skip "no recordings/demo.swrec"; done
+	for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14; do skip "no recordings/demo.swrec"; done
 	exit 0
 fi
 
@@ -27,6 +27,8 @@ if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "P
 	screen_re "phase +A*B+D+F+=*"; then
 	ok "the demo shows a detected swing's card with its checks, and its phases in the band"
 else fail "the demo shows a detected swing's card with its checks, and its phases in the band"; pane | sed 's/^/# | /'; fi
+if pane_lacks "steel nearby?" && pane_lacks "field disturbed"; then ok "the demo's nodes, in the earth's field, show no field warning"
+else fail "the demo's nodes, in the earth's field, show no field warning"; pane | sed 's/^/# | /'; fi
 if screen_re "node 1 lead_wrist +r +-?[0-9]+ p +-?[0-9]+ h +-?[0-9]+ deg +100 Hz [0-9]\.[0-9][0-9] V 100%"; then
 	ok "each node shows its orientation, rate, battery (STATUS) and the share of samples that arrived"
 else fail "each node shows its orientation, rate, battery (STATUS) and the share of samples that arrived"; fi
@@ -73,3 +75,16 @@ rm -f "$link"
 ns=$!
 if screen_is "reconnects 1" && screen_re "tty:$link connected"; then ok "and reconnects when it is back"; else fail "and reconnects when it is back"; fi
 kill $ns 2>/dev/null; wait $ns 2>/dev/null
+
+# Steel beside the golfer from the start (synth --mag-disturbance, its nodes
+# calibrated in the earth's field): the live view says so on the body
+# nodes, whose field never has its calibrated strength.
+mkdir -p "$scratch/steel"
+"$SWINGLAB" synth --preset mid --swings 1 --address 1.5 --mag-disturbance --seed 9 --calibrate 20 \
+	-o "$scratch/steel/demo" > /dev/null 2>&1
+tui_start "$SWINGLAB demo --recordings $scratch/steel"
+if screen_is "node 3 thorax" "steel nearby?" &&
+	pane | awk '/node 3 thorax/ { getline; print }' | grep -qF "steel nearby?"; then
+	ok "steel near a calibrated node: 'steel nearby?' on its plot"
+else fail "steel near a calibrated node: 'steel nearby?' on its plot"; pane | sed 's/^/# | /'; fi
+keys q

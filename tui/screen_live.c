@@ -702,6 +702,23 @@ static double no_neg_zero(double v, int dec)
 	return fabs(v) < 0.5 * pow(10.0, -dec) ? 0.0 : v;
 }
 
+/* What a node's magnetometer says of its surroundings, or NULL when all
+ * is well (or it has none): a calibrated node whose field has another
+ * strength than at its calibration has steel nearby (as `fuse` warns);
+ * a field off the reference the filter learnt makes the gyroscope hold
+ * the heading until it is back. */
+static const char *field_warning(const swl_fusion *fu)
+{
+	switch (fu ? swl_fusion_get_field(fu) : SWL_FUSION_FIELD_NONE) {
+	case SWL_FUSION_FIELD_OFF_CAL:
+		return "steel nearby?";
+	case SWL_FUSION_FIELD_DISTURBED:
+		return "field disturbed";
+	default:
+		return NULL;
+	}
+}
+
 static void big_phase(plot_grid *g, int x, int y, int w, int phase)
 {
 	char name[40];
@@ -859,6 +876,12 @@ static void live_draw(app *a, void *state, plot_grid *g)
 		app_printf(g, pr[k].x, ax.r.y + ax.r.h - 1, 6, THEME_DIM, "%6d", 0);
 		if (ax.r.h >= 1 && nd->n > 0)
 			plot_trace(g, &ax, nd->t, nd->speed, nd->n, role);
+		/* Steel near a node turns its field, and its heading with it. */
+		const char *fw = field_warning(nd->fu);
+		if (fw && ax.r.h >= 1) {
+			int n = (int)strlen(fw);
+			app_printf(g, pr[k].x + pr[k].w - n, ax.r.y, n, THEME_WARN, "%s", fw);
+		}
 	}
 	if (hinge)
 		draw_hinge(a, s, g, pr[np], THEME_TRACE1 + np % 4, t0, t1);
