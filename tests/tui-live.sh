@@ -6,11 +6,11 @@
 # shows so and comes back.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-plan 14
+plan 15
 
 demo="$top_srcdir/recordings/demo.swrec"
 if [ ! -f "$demo" ]; then
-	for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14; do skip "no recordings/demo.swrec"; done
+	for i in 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15; do skip "no recordings/demo.swrec"; done
 	exit 0
 fi
 
@@ -87,4 +87,18 @@ if screen_is "node 3 thorax" "steel nearby?" &&
 	pane | awk '/node 3 thorax/ { getline; print }' | grep -qF "steel nearby?"; then
 	ok "steel near a calibrated node: 'steel nearby?' on its plot"
 else fail "steel near a calibrated node: 'steel nearby?' on its plot"; pane | sed 's/^/# | /'; fi
+keys q
+
+# Steel that comes and goes (recordings/mid-driver-magdist: set down at 8 s,
+# carried away at 15 s): warned while it is there, not before or after.
+md="$top_srcdir/recordings/mid-driver-magdist.swrec"
+mkdir -p "$scratch/md"
+cp "$md" "$scratch/md/demo.swrec"
+tui_start "$SWINGLAB demo --recordings $scratch/md"
+before=0 during=0 after=0
+wait_for 20 pane_matches "connected t [5-6]\.[0-9] s" && pane_lacks "steel nearby?" && before=1
+wait_for 20 pane_matches "connected t (9|1[0-3])\.[0-9] s" && pane_has "steel nearby?" && during=1
+wait_for 30 pane_matches "connected t (1[7-9]|2[0-9])\.[0-9] s" && pane_lacks "steel nearby?" && after=1
+if [ $before$during$after = 111 ]; then ok "steel set down and carried away: warned while it is there only"
+else fail "steel set down and carried away: warned while it is there only ($before$during$after)"; pane | sed 's/^/# | /'; fi
 keys q
