@@ -24,6 +24,8 @@
 #define HI_STEP_COS 0.99965732497555726 /* cos(3 deg / 2): hard-iron fit spacing */
 #define MQ_TAU 0.05            /* s, low-pass of the quiet field heading (noise 0.7 deg/sample) */
 #define MQ_STEADY (1.0 * DEG)  /* its drift that counts as steel moving nearby */
+#define HM_N 3                 /* states of the heading model */
+#define HM_REGROW_S 3600.0     /* s over which the drift priors' variance regrows */
 
 /* 2nd-order Butterworth low-pass, direct form II transposed, with the
  * first tau seconds averaged to start without a transient. */
@@ -140,6 +142,14 @@ struct swl_fusion {
 	double mag_cand_t, mag_undist_t, mag_reject_t;
 	double mag_cand_steady_t; /* s the candidate has held, moving or not */
 	double off_cal_t;       /* s the field's strength has been off mag_field_ut in a row */
+	/* the heading model (mag_drift; heading_model_step) and what it needs:
+	 * hm_x = (field turn per uT, heading walk, drift rate), hm_P its
+	 * covariance, since hm_c0, hm_t s of motion */
+	int hm_on;
+	double hm_x[HM_N], hm_P[HM_N * HM_N], hm_c0, hm_t;
+	double hm_g0[3];        /* d hm_c0 / d hi.b (rad/uT): hi_sens at the start */
+	double hm_gated_t;      /* s of field headings gated out in a row */
+	double hm_n0;           /* uT, the field's norm at the start */
 	int mag_dist;
 	double k_mag_init;
 	int used_mag;
@@ -249,6 +259,14 @@ void swl_fusion_params_default(swl_fusion_params *p)
 	for (int i = 0; i < 3; i++)
 		p->mag_offset[i] = p->acc_offset[i] = 0.0;
 	p->mag_field_ut = 0.0;
+	p->mag_drift = 1;
+	p->mag_drift_noise = 10.0;
+	p->mag_drift_rw = 0.015;
+	p->mag_drift_rate_sd = 0.01;
+	p->mag_drift_nreg = 1.0;
+	p->mag_drift_ndz = 0.01;
+	p->mag_drift_gate = 3.0;
+	p->mag_drift_regate_s = 5.0;
 }
 
 static double gain_from_tau(double tau, double ts)
@@ -298,6 +316,7 @@ void swl_fusion_reset(swl_fusion *f)
 	f->mag_cand_dip = 0.0;
 	f->mag_cand_t = f->mag_undist_t = f->mag_cand_steady_t = 0.0;
 	f->off_cal_t = 0.0;
+	f->hm_on = 0;
 	/* Until a reference field is learnt the field counts as disturbed but
 	 * is used with reduced gain (the full-rejection time is used up). */
 	f->mag_reject_t = p->mag_max_reject_s;
@@ -344,7 +363,9 @@ static int params_ok(const swl_fusion_params *p)
 	       p->gyr_scale_sigma >= 0.0 && p->inc_quiet_sigma > 0.0 && p->mag_quiet_sigma >= 0.0 && isfinite(p->mag_offset[0]) &&
 	       isfinite(p->mag_offset[1]) && isfinite(p->mag_offset[2]) && isfinite(p->acc_offset[0]) &&
 	       isfinite(p->acc_offset[1]) && isfinite(p->acc_offset[2]) && p->mag_field_ut >= 0.0 &&
-	       isfinite(p->mag_field_ut);
+	       isfinite(p->mag_field_ut) && p->mag_drift_noise > 0.0 && p->mag_drift_rw >= 0.0 &&
+	       p->mag_drift_rate_sd >= 0.0 && p->mag_drift_gate > 0.0 && p->mag_drift_regate_s >= 0.0 &&
+	       p->mag_drift_nreg >= 0.0 && p->mag_drift_ndz >= 0.0;
 }
 
 int swl_fusion_new(const swl_fusion_params *p, double rate_hz, double gyro_range_dps,
@@ -564,6 +585,11 @@ static double bridge_close(swl_fusion *f, int i, double v_now)
 }
 
 /* ---- the filter --------------------------------------------------------- */
+
+static inline double sq(double x)
+{
+	return x * x;
+}
 
 /* Per sample: strapdown integration of the bias-corrected rate, the
  * sample's contribution to the block means, and the rest checks (against
@@ -951,6 +977,162 @@ static void hard_iron_step(swl_fusion *f, const double m[3])
 	f->hi.h = sqrt(hh);
 }
 
+/* The variance (rad^2) of a quiet block's field heading me (6D frame), or
+ * -1 when the block is not quiet (inc_quiet_step) or its field heading has
+ * not held still (steel moving): noise, and the offset estimate's
+ * uncertainty (uT^2) across the horizontal field. */
+static double quiet_field_var(const swl_fusion *f, const double me[3])
+{
+	const swl_fusion_params *p = &f->p;
+	if (!(p->mag_quiet_sigma > 0.0 && p->gyr_scale_sigma > 0.0 && f->k_mag_init == 0.0 && !f->mag_dist &&
+	      f->inc_quiet_t >= p->inc_quiet_s && f->mq_t >= p->inc_quiet_s))
+		return -1.0;
+	double hh = me[0] * me[0] + me[1] * me[1];
+	double hs = hi_prior_sigma(p);
+	double hv = p->mag_hi_tau > 0.0 ? (f->hi.h > 0.0 ? f->hi.var : hs * hs) : 0.0;
+	return hh > 1e-6 ? f->head_quiet_r0 + hv / hh : -1.0;
+}
+
+/* The heading gain k of the first-order correction (mag_drift 0, or before
+ * the heading model starts), raised in a quiet block: the heading's
+ * variance, grown with the net angle turned since the last such update
+ * (the gyroscope's scale errors), against the quiet block's field heading
+ * (dis its innovation): a swing's heading error goes at its first quiet
+ * moment, not over tau_mag. */
+static double quiet_heading_gain(swl_fusion *f, const double me[3], double dis, double k)
+{
+	double rv = quiet_field_var(f, me);
+	if (rv < 0.0)
+		return k;
+	double sd = f->head_sd + scale_sd(f, f->head_ref);
+	double pv = sd * sd;
+	/* Gate: a field heading further from the prediction than 3 std of the
+	 * innovation is steel nearby that the norm and dip did not show (it
+	 * can turn the field without changing either), not the gyroscope's
+	 * error: it is not taken, and the variance keeps growing from the
+	 * last update. */
+	if (dis * dis < 9.0 * (pv + rv)) {
+		double kq = pv / (pv + rv);
+		f->head_sd = sqrt(pv * (1.0 - kq));
+		f->head_ref = f->q_gyr;
+		if (kq > k)
+			k = kq;
+	}
+	return k;
+}
+
+/* The heading model (mag_drift). From the first motion after the start's
+ * field heading on, the field heading (6D frame) less hm_c0, the heading
+ * offset then, is
+ *     x0 dn + x1 + x2 t + noise,
+ * x0 dn the field's own turn: where the node moves the field need not
+ * point where it did where the heading was taken. BROAD's room turns it
+ * by 2.5-4 deg between the rest place and the volume of the motion, where
+ * it is 7 % stronger: a field of another strength is another place's
+ * field, so the turn is regressed on dn, the change of the field's norm
+ * since the start beyond a dead zone (mag_drift_ndz of the norm: the
+ * norm's own noise and the offset's residual); x1 a random walk of the
+ * heading (shocks, the scale errors of a swing); x2 a drift rate, t the
+ * seconds of motion (a bias that changes in motion, which the rest does
+ * not see). The heading offset is delta = hm_c0 + x1 + x2 t: the field's
+ * turn is not the node's heading. A Kalman filter estimates x. (A fourth
+ * state, a scale error of the net rotation about the vertical, was
+ * dropped: in an earlier form of the model it helped 01 by 0.02 deg and
+ * took the magnet's turn in trial 30 for a scale error, 3.5 -> 4.1 deg.) */
+static void heading_model_start(swl_fusion *f)
+{
+	const swl_fusion_params *p = &f->p;
+	f->hm_on = 1;
+	f->hm_c0 = f->delta;
+	f->hm_t = 0.0;
+	f->hm_n0 = f->mag_norm_dip[0];
+	memcpy(f->hm_g0, f->hi_sens, sizeof f->hm_g0);
+	f->hm_gated_t = 0.0;
+	memset(f->hm_x, 0, sizeof f->hm_x);
+	memset(f->hm_P, 0, sizeof f->hm_P);
+	f->hm_P[0] = sq(p->mag_drift_nreg * DEG);
+	f->hm_P[2 * HM_N + 2] = sq(p->mag_drift_rate_sd * DEG);
+}
+
+/* One block: hf the field heading (6D frame), k the gain the disturbance
+ * checks leave (0: rejected; below k_mag: less trusted), rq >= 0 the
+ * variance of a quiet block's field heading (quiet_field_var; -1: not
+ * quiet). A quiet block's field heading is a precise measurement of the
+ * heading, against the variance the gyroscope's scale errors grew since
+ * the last one; it corrects x1 alone: the swing's scale error is a step,
+ * and read by x0 or x2 it became a lasting drift (mid-driver-magdist
+ * trail hip rotation 1.80 deg when all states took it, 1.53 with x1
+ * alone; BROAD 30, the magnet, pays: 2.53 -> 3.60 deg, Madgwick 5.18).
+ * With mag_reject 0 every field is taken as it is (no gate, no steadiness
+ * check). */
+static void heading_model_step(swl_fusion *f, double hf, double k, double rq)
+{
+	const swl_fusion_params *p = &f->p;
+	double *x = f->hm_x, *P = f->hm_P;
+	if (!f->rest)
+		f->hm_t += f->ts_blk;
+	P[1 * HM_N + 1] += sq(p->mag_drift_rw * DEG) * f->ts_blk;
+	P[2 * HM_N + 2] += sq(p->mag_drift_rate_sd * DEG) * f->ts_blk / HM_REGROW_S;
+	double dn = f->mag_norm_dip[0] - f->hm_n0, dz = p->mag_drift_ndz * f->hm_n0;
+	dn = dn > dz ? dn - dz : (dn < -dz ? dn + dz : 0.0);
+	double h[HM_N] = {dn, 1.0, f->hm_t};
+	double rn = -1.0, grow = 0.0;
+	if (rq >= 0.0) {
+		rn = rq;
+		grow = sq(scale_sd(f, f->head_ref));
+	} else if (k > 0.0 && !(p->mag_reject && f->inc_quiet_t >= p->inc_quiet_s && f->mq_t < p->inc_quiet_s)) {
+		/* not while the node is quiet and its field heading moves:
+		 * steel moving nearby */
+		rn = sq(p->mag_drift_noise * DEG) * fmax(1.0, f->k_mag / k);
+	}
+	if (rn >= 0.0) {
+		double ph[HM_N], hph = grow, pred = 0.0;
+		for (int i = 0; i < HM_N; i++) {
+			ph[i] = 0.0;
+			for (int j = 0; j < HM_N; j++)
+				ph[i] += P[i * HM_N + j] * h[j];
+			hph += h[i] * ph[i];
+			pred += h[i] * x[i];
+		}
+		double inn = wrap_pi(hf - f->hm_c0 - pred), sv = hph + rn;
+		if (p->mag_reject && inn * inn >= sq(p->mag_drift_gate) * sv) {
+			/* beyond the gate: steel nearby that the norm and dip
+			 * did not show */
+			f->hm_gated_t += f->ts_blk;
+			if (f->hm_gated_t >= p->mag_drift_regate_s) {
+				/* the field has stayed elsewhere: a field of its own */
+				for (int j = 1; j < HM_N; j++)
+					P[j] = P[j * HM_N] = 0.0;
+				P[0] = sq(p->mag_drift_nreg * DEG);
+				f->hm_gated_t = 0.0;
+			}
+		} else {
+			f->hm_gated_t = 0.0;
+			if (rq >= 0.0) {
+				/* x1 alone: gain K = (0, ph1 / sv, 0) in the Joseph
+				 * form P - K ph' - ph K' + K sv K', which keeps P
+				 * positive for any gain */
+				P[1 * HM_N + 1] += grow;
+				ph[1] += grow;
+				f->head_ref = f->q_gyr;
+				double k1 = ph[1] / sv;
+				x[1] += k1 * inn;
+				for (int j = 0; j < HM_N; j++)
+					if (j != 1)
+						P[1 * HM_N + j] = P[j * HM_N + 1] = P[1 * HM_N + j] - k1 * ph[j];
+				P[1 * HM_N + 1] -= k1 * ph[1];
+			} else {
+				for (int i = 0; i < HM_N; i++)
+					x[i] += ph[i] / sv * inn;
+				for (int i = 0; i < HM_N; i++)
+					for (int j = 0; j < HM_N; j++)
+						P[i * HM_N + j] -= ph[i] * ph[j] / sv;
+			}
+		}
+	}
+	f->delta = wrap_pi(f->hm_c0 + x[1] + x[2] * h[2]);
+}
+
 static void mag_step(swl_fusion *f, const double mag_raw[3])
 {
 	const swl_fusion_params *p = &f->p;
@@ -969,6 +1151,16 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 			 * the same weights), not to the current sample's heading. */
 			double dh = f->hi_sens[0] * (f->hi.b[0] - b0[0]) + f->hi_sens[1] * (f->hi.b[1] - b0[1]) +
 				    f->hi_sens[2] * (f->hi.b[2] - b0[2]);
+			if (f->hm_on) {
+				/* the heading model's heading is hm_c0, an average
+				 * of field headings before it started (their
+				 * sensitivity hm_g0), plus what it took from field
+				 * headings since: each moves by its share */
+				double dc = f->hm_g0[0] * (f->hi.b[0] - b0[0]) + f->hm_g0[1] * (f->hi.b[1] - b0[1]) +
+					    f->hm_g0[2] * (f->hi.b[2] - b0[2]);
+				f->hm_c0 = wrap_pi(f->hm_c0 + p->mag_hi_follow * dc);
+				f->hm_x[1] += p->mag_hi_follow * (dh - dc);
+			}
 			f->delta = wrap_pi(f->delta + p->mag_hi_follow * dh);
 		}
 	}
@@ -1089,35 +1281,14 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 		if (f->k_mag_init * p->mag_init_s < f->ts_blk)
 			f->k_mag_init = 0.0;
 	}
-	if (p->mag_quiet_sigma > 0.0 && p->gyr_scale_sigma > 0.0 && f->k_mag_init == 0.0 && !f->mag_dist &&
-	    f->inc_quiet_t >= p->inc_quiet_s && f->mq_t >= p->inc_quiet_s) {
-		/* Quiet (inc_quiet_step): the heading's variance, grown with
-		 * the net angle turned since the last such update (the
-		 * gyroscope's scale errors), against a quiet block's field
-		 * heading: a swing's heading error goes at its first quiet
-		 * moment, not over tau_mag. */
-		double sd = f->head_sd + scale_sd(f, f->head_ref);
-		double pv = sd * sd;
-		/* the field heading's error: noise, and the offset estimate's
-		 * uncertainty (uT^2) across the horizontal field */
-		double hh = me[0] * me[0] + me[1] * me[1];
-		double hs = hi_prior_sigma(p);
-		double hv = p->mag_hi_tau > 0.0 ? (f->hi.h > 0.0 ? f->hi.var : hs * hs) : 0.0;
-		double rv = hh > 1e-6 ? f->head_quiet_r0 + hv / hh : 0.0;
-		/* Gate: a field heading further from the prediction than 3 std
-		 * of the innovation is steel nearby that the norm and dip did
-		 * not show (it can turn the field without changing either),
-		 * not the gyroscope's error: it is not taken, and the variance
-		 * keeps growing from the last update. */
-		if (hh > 1e-6 && dis * dis < 9.0 * (pv + rv)) {
-			double kq = pv / (pv + rv);
-			f->head_sd = sqrt(pv * (1.0 - kq));
-			f->head_ref = f->q_gyr;
-			if (kq > k)
-				k = kq;
-		}
+	if (p->mag_drift && !f->hm_on && f->k_mag_init == 0.0 && f->gyr_norm >= p->mag_new_min_gyr * DEG)
+		heading_model_start(f);
+	if (f->hm_on) {
+		heading_model_step(f, hf, k, quiet_field_var(f, me));
+	} else {
+		k = quiet_heading_gain(f, me, dis, k);
+		f->delta = wrap_pi(f->delta + k * dis);
 	}
-	f->delta = wrap_pi(f->delta + k * dis);
 	if (k > 0.0) {
 		/* This sample's heading atan2(e_x, e_y), e = R (m - b), moves by
 		 * -R^T (e_y, -e_x, 0) / h^2 per uT of b: delta averages it. */

@@ -19,12 +19,18 @@
  *    correction during motion and, much faster, from the low-passed
  *    gyroscope during detected rest;
  *  - the magnetometer, brought into the 6D earth frame, corrects only the
- *    heading offset delta (first-order filter, tau_mag); its norm and dip
- *    angle are checked against a learnt reference and disturbed samples
- *    are rejected (for at most mag_max_reject_s, then with reduced gain);
- *    a new stable field is accepted after mag_new_s of motion, the first
- *    after mag_new_first_s of motion, or at rest as soon as it is steady
- *    at the node's calibrated strength (mag_field_ut);
+ *    heading offset delta; its norm and dip angle are checked against a
+ *    learnt reference and disturbed samples are rejected (for at most
+ *    mag_max_reject_s, then with reduced gain); a new stable field is
+ *    accepted after mag_new_s of motion, the first after mag_new_first_s
+ *    of motion, or at rest as soon as it is steady at the node's
+ *    calibrated strength (mag_field_ut);
+ *  - until the node first moves the heading correction is first-order
+ *    (tau_mag); from then on the heading model (mag_drift): a Kalman
+ *    filter of the field's own turn (regressed on its change of strength:
+ *    another place's field), a random walk of the heading and a drift
+ *    rate in motion, so that a field pointing elsewhere where the node
+ *    moves turns the field's offset, not the heading;
  *  - after fast motion, the first quiet moment corrects inclination and
  *    heading with Kalman gains (their std grown with the net angle turned:
  *    the gyroscope's scale errors); the heading part takes a field only
@@ -150,6 +156,28 @@ typedef struct swl_fusion_params {
 	 * can take several swings, and until then any field, a disturbed
 	 * one too, moves the heading at reduced gain. */
 	double mag_field_ut;
+	/* The heading model (fusion.c, heading_model_step): once the node
+	 * first moves after the start's field heading, a Kalman filter of the
+	 * field's own turn (regressed on the change of its norm: a field of
+	 * another strength is another place's field, pointing elsewhere), a
+	 * random walk of the heading and a drift rate in motion takes the
+	 * field headings instead of the first-order correction (tau_mag): a
+	 * field that points elsewhere where the node moves turns the field's
+	 * offset, not the heading, and a steady drift is followed without
+	 * lag. */
+	int mag_drift;           /* 1: on (default); 0: tau_mag's correction */
+	double mag_drift_noise;  /* deg, a block's field heading (10: its
+				  * errors along the motion are correlated) */
+	double mag_drift_rw;     /* deg/sqrt(s), heading random walk (0.015) */
+	double mag_drift_rate_sd;/* deg/s, prior std of the drift rate (0.01) */
+	double mag_drift_nreg;   /* deg/uT, prior std of the field's turn per uT
+				  * of norm change (1) */
+	double mag_drift_ndz;    /* share of the start's norm: dead zone of the
+				  * norm change (0.01) */
+	double mag_drift_gate;   /* std: a field heading's innovation beyond it
+				  * is not taken (3; with mag_reject only) */
+	double mag_drift_regate_s; /* s gated out in a row: the field's turn is
+				    * learnt anew (5) */
 } swl_fusion_params;
 
 typedef struct swl_fusion_stats {

@@ -1011,6 +1011,55 @@ START_TEST(test_calibrated_field_at_rest)
 }
 END_TEST
 
+/* Another place's field (BROAD's room): the node rests 10 s where the
+ * field is the earth's, then tumbles for 60 s where it is 7 % stronger and
+ * turned 3 deg about the vertical (mag_dist from t = 10 s). The heading
+ * the gyroscope carried from the rest is the truth's; the heading model
+ * takes the turn for the field's own (tied to its change of strength), the
+ * first-order correction (mag_drift 0) follows it. Returns the RMS heading
+ * error (deg) over the last 40 s. */
+static swl_vec3 rate_rest10_tumble(double t, void *ctx)
+{
+	return t < 10.0 ? swl_vec3_make(0, 0, 0) : rate_tumble(t, ctx);
+}
+
+static double run_other_place(int model)
+{
+	swl_fusion_params p;
+	swl_fusion_params_default(&p);
+	p.mag_drift = model;
+	swl_fusion *f = new_filter(&p);
+	sim s;
+	sim_init(&s, SWL_QUAT_IDENTITY, 27);
+	double c = 1.07 * cos(3.0 * DEG), sn = 1.07 * sin(3.0 * DEG);
+	swl_vec3 b2 = {c * B_EARTH.x - sn * B_EARTH.y, sn * B_EARTH.x + c * B_EARTH.y, 1.07 * B_EARTH.z};
+	swl_sample x;
+	double se = 0.0;
+	int n = 0;
+	while (s.t < 70.0) {
+		s.mag_dist = s.t >= 10.0 ? swl_vec3_sub(b2, B_EARTH) : swl_vec3_make(0, 0, 0);
+		sim_step(&s, rate_rest10_tumble, NULL, NULL, &x);
+		swl_fusion_update(f, &x);
+		if (s.t > 30.0) {
+			double e = head_err(swl_fusion_get_quat(f), s.q);
+			se += e * e;
+			n++;
+		}
+	}
+	swl_fusion_free(f);
+	return sqrt(se / n);
+}
+
+START_TEST(test_heading_model_other_place)
+{
+	double h1 = run_other_place(1), h0 = run_other_place(0);
+	fprintf(stderr, "another place's field (3 deg, 7 %% stronger): heading %.2f deg with the heading model, "
+		"%.2f with the first-order correction\n", h1, h0);
+	ck_assert_double_lt(h1, 0.6);
+	ck_assert_double_gt(h0, 1.5);
+}
+END_TEST
+
 /* The field state the live view shows: at rest, a calibrated node in the
  * earth's field is OK at once; steel that gives the field 40 % more strength
  * is OFF_CAL from SWL_FUSION_FIELD_OFF_CAL_S on (DISTURBED before), and
@@ -1097,6 +1146,7 @@ static Suite *fusion_suite(void)
 	tcase_add_test(tc, test_acc_clip_hold);
 	tcase_add_test(tc, test_calibrated_field_at_rest);
 	tcase_add_test(tc, test_field_state);
+	tcase_add_test(tc, test_heading_model_other_place);
 	tcase_add_test(tc, test_calibrated_offset_prior);
 	tcase_add_test(tc, test_smooth_hard_iron_start);
 	tcase_add_test(tc, test_hard_iron_follow);

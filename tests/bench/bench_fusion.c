@@ -166,11 +166,22 @@ static int set_param(swl_fusion_params *p, const char *kv)
 		P(sat_max_factor), P(tau_acc_recover), P(recover_s), P(mag_hi_tau), P(mag_hi_sigma), P(mag_hi_sigma_cal),
 		P(mag_hi_noise), P(mag_hi_robust), P(mag_hi_follow),
 		P(acc_hold_max_s), P(acc_quiet_s), P(acc_quiet_gyr), P(acc_quiet_acc), P(gyr_scale_sigma), P(inc_quiet_sigma), P(inc_quiet_s), P(mag_quiet_sigma),
+		P(mag_drift_noise), P(mag_drift_rw), P(mag_drift_rate_sd), P(mag_drift_nreg), P(mag_drift_ndz), P(mag_drift_gate), P(mag_drift_regate_s),
+#undef P
+	};
+	static const struct { const char *name; size_t off; } itab[] = {
+#define P(n) {#n, offsetof(swl_fusion_params, n)}
+		P(motion_bias), P(rest_bias), P(mag_reject), P(mag_drift),
 #undef P
 	};
 	const char *eq = strchr(kv, '=');
 	if (!eq)
 		return -1;
+	for (size_t i = 0; i < sizeof itab / sizeof itab[0]; i++)
+		if (strlen(itab[i].name) == (size_t)(eq - kv) && !strncmp(kv, itab[i].name, eq - kv)) {
+			*(int *)(void *)((char *)p + itab[i].off) = atoi(eq + 1);
+			return 0;
+		}
 	for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++)
 		if (strlen(tab[i].name) == (size_t)(eq - kv) && !strncmp(kv, tab[i].name, eq - kv)) {
 			*(double *)(void *)((char *)p + tab[i].off) = atof(eq + 1);
