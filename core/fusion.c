@@ -879,8 +879,6 @@ static double wrap_pi(double a)
 	return a;
 }
 
-/* One field sample into the hard-iron fit, then the offset from the
- * regularised normal equations (4x4 Cholesky). */
 /* Prior std of the offset left to the online fit (uT, per axis): a
  * calibrated node's is known better. */
 static double hi_prior_sigma(const swl_fusion_params *p)
@@ -888,6 +886,8 @@ static double hi_prior_sigma(const swl_fusion_params *p)
 	return p->mag_field_ut > 0.0 ? p->mag_hi_sigma_cal : p->mag_hi_sigma;
 }
 
+/* One field sample into the hard-iron fit, then the offset from the
+ * regularised normal equations (4x4 Cholesky). */
 static void hard_iron_step(swl_fusion *f, const double m[3])
 {
 	const swl_fusion_params *p = &f->p;
@@ -1149,15 +1149,14 @@ static void mag_step(swl_fusion *f, const double mag_raw[3])
 			 * with the offset of its time: move it by what the change
 			 * of the offset makes to that mean (hi_sens, tracked with
 			 * the same weights), not to the current sample's heading. */
-			double dh = f->hi_sens[0] * (f->hi.b[0] - b0[0]) + f->hi_sens[1] * (f->hi.b[1] - b0[1]) +
-				    f->hi_sens[2] * (f->hi.b[2] - b0[2]);
+			swl_vec3 db = {f->hi.b[0] - b0[0], f->hi.b[1] - b0[1], f->hi.b[2] - b0[2]};
+			double dh = swl_vec3_dot(swl_vec3_from(f->hi_sens), db);
 			if (f->hm_on) {
 				/* the heading model's heading is hm_c0, an average
 				 * of field headings before it started (their
 				 * sensitivity hm_g0), plus what it took from field
 				 * headings since: each moves by its share */
-				double dc = f->hm_g0[0] * (f->hi.b[0] - b0[0]) + f->hm_g0[1] * (f->hi.b[1] - b0[1]) +
-					    f->hm_g0[2] * (f->hi.b[2] - b0[2]);
+				double dc = swl_vec3_dot(swl_vec3_from(f->hm_g0), db);
 				f->hm_c0 = wrap_pi(f->hm_c0 + p->mag_hi_follow * dc);
 				f->hm_x[1] += p->mag_hi_follow * (dh - dc);
 			}
