@@ -156,8 +156,9 @@ typedef struct est {
  * README use the defaults). */
 static int set_param(swl_fusion_params *p, const char *kv)
 {
-	static const struct { const char *name; size_t off; } tab[] = {
-#define P(n) {#n, offsetof(swl_fusion_params, n)}
+	static const struct { const char *name; size_t off; int is_int; } tab[] = {
+#define P(n) {#n, offsetof(swl_fusion_params, n), 0}
+#define PI(n) {#n, offsetof(swl_fusion_params, n), 1}
 		P(tau_acc), P(tau_mag), P(bias_sigma_init), P(bias_forget_s), P(bias_clip),
 		P(bias_sigma_motion), P(bias_vertical_forget), P(bias_sigma_rest), P(rest_min_s), P(rest_start_s),
 		P(rest_tau), P(rest_th_gyr), P(rest_th_acc), P(mag_current_tau), P(mag_ref_tau),
@@ -167,24 +168,20 @@ static int set_param(swl_fusion_params *p, const char *kv)
 		P(mag_hi_noise), P(mag_hi_robust), P(mag_hi_follow),
 		P(acc_hold_max_s), P(acc_quiet_s), P(acc_quiet_gyr), P(acc_quiet_acc), P(gyr_scale_sigma), P(inc_quiet_sigma), P(inc_quiet_s), P(mag_quiet_sigma),
 		P(mag_drift_noise), P(mag_drift_rw), P(mag_drift_rate_sd), P(mag_drift_nreg), P(mag_drift_ndz), P(mag_drift_gate), P(mag_drift_regate_s),
-#undef P
-	};
-	static const struct { const char *name; size_t off; } itab[] = {
-#define P(n) {#n, offsetof(swl_fusion_params, n)}
-		P(motion_bias), P(rest_bias), P(mag_reject), P(mag_drift),
+		PI(motion_bias), PI(rest_bias), PI(mag_reject), PI(mag_drift),
+#undef PI
 #undef P
 	};
 	const char *eq = strchr(kv, '=');
 	if (!eq)
 		return -1;
-	for (size_t i = 0; i < sizeof itab / sizeof itab[0]; i++)
-		if (strlen(itab[i].name) == (size_t)(eq - kv) && !strncmp(kv, itab[i].name, eq - kv)) {
-			*(int *)(void *)((char *)p + itab[i].off) = atoi(eq + 1);
-			return 0;
-		}
 	for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++)
 		if (strlen(tab[i].name) == (size_t)(eq - kv) && !strncmp(kv, tab[i].name, eq - kv)) {
-			*(double *)(void *)((char *)p + tab[i].off) = atof(eq + 1);
+			char *at = (char *)p + tab[i].off;
+			if (tab[i].is_int)
+				*(int *)(void *)at = atoi(eq + 1);
+			else
+				*(double *)(void *)at = atof(eq + 1);
 			return 0;
 		}
 	return -1;
