@@ -12,18 +12,7 @@
 plan 5
 
 # Six nodes at 100 Hz, each turning slowly about its own axis.
-awk 'BEGIN {
-	print "# swinglab-recording 1"
-	print "# rate_hz 100"
-	print "# handedness right"
-	split("lead_wrist thorax pelvis trail_thigh lead_thumb club", pl, " ")
-	for (id = 1; id <= 6; id++)
-		printf "# node %d %s acc_range_g 16 gyro_range_dps 2000 mag 1\n", id, pl[id]
-	print "t_s,node,ax,ay,az,gx,gy,gz,mx,my,mz"
-	for (i = 0; i < 2000; i++)
-		for (id = 1; id <= 6; id++)
-			printf "%.2f,%d,0.01,0.02,9.80665,0,0,%.4f,20,5,-40\n", i / 100, id, 0.1 * id * sin(i / 100)
-}' > "$scratch/six.swrec"
+nodes_recording "$scratch/six.swrec" lead_wrist thorax pelvis trail_thigh lead_thumb club
 link="$scratch/node"
 "$SWINGLAB" node-sim "$scratch/six.swrec" --loop --link "$link" > "$scratch/ns.out" 2>/dev/null &
 ns=$!

@@ -55,3 +55,21 @@ stty_sane() {
 	grep -Eq '(^| )icanon( |$)' "$scratch/stty.txt" && grep -Eq '(^| )echo( |$)' "$scratch/stty.txt" &&
 		[ "$(T display -p -t t '#{alternate_on}')" = 0 ]
 }
+# nodes_recording FILE PLACEMENT...: a 100 Hz recording of 20 s with one
+# node per placement (ids from 1; "unknown" for a node without one), each
+# turning slowly about its own axis.
+nodes_recording() {
+	local f=$1; shift
+	awk -v pls="$*" 'BEGIN {
+		print "# swinglab-recording 1"
+		print "# rate_hz 100"
+		print "# handedness right"
+		n = split(pls, pl, " ")
+		for (id = 1; id <= n; id++)
+			printf "# node %d %s acc_range_g 16 gyro_range_dps 2000 mag 1\n", id, pl[id]
+		print "t_s,node,ax,ay,az,gx,gy,gz,mx,my,mz"
+		for (i = 0; i < 2000; i++)
+			for (id = 1; id <= n; id++)
+				printf "%.2f,%d,0.01,0.02,9.80665,0,0,%.4f,20,5,-40\n", i / 100, id, 0.1 * id * sin(i / 100)
+	}' > "$f"
+}

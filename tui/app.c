@@ -587,6 +587,14 @@ int app_run(const app_opts *opt)
 		app_message(a, "%s", serr); /* shown once the screen is up */
 		a->msg_until += 6.0;         /* a little longer: it is about this start */
 	}
+	/* --club and --handedness are this run's (saved only if the golfer
+	 * then changes a setting). */
+	if (a->opt.club && settings_club_index(a->opt.club) >= 0) {
+		snprintf(a->set.club, sizeof a->set.club, "%s", a->opt.club);
+		a->set.club_length_m = settings_club_length(settings_club_index(a->opt.club));
+	}
+	if (a->opt.handedness_set)
+		a->set.handedness = a->opt.handedness;
 	/* --ascii and --no-color win over the saved plot style and colours
 	 * for this run (app_plot_style, theme_init) without changing them. */
 	a->screens[APP_SCREEN_START] = &screen_start;
@@ -595,6 +603,7 @@ int app_run(const app_opts *opt)
 	a->screens[APP_SCREEN_SETTINGS] = &screen_settings;
 	a->screens[APP_SCREEN_SIMULATE] = &screen_simulate;
 	a->screens[APP_SCREEN_LIVE] = &screen_live;
+	a->screens[APP_SCREEN_PORTS] = &screen_ports;
 	int status = 1;
 	for (int i = 0; i < APP_SCREEN_COUNT; i++) {
 		a->state[i] = calloc(1, a->screens[i]->state_size ? a->screens[i]->state_size : 1);
@@ -636,6 +645,8 @@ int app_run(const app_opts *opt)
 	status = 0;
 	if (a->opt.replay && app_push(a, APP_SCREEN_REPLAY, a->opt.replay) != 0)
 		status = 1; /* the message is printed after the terminal is back */
+	if (!a->opt.demo && !a->opt.port && a->opt.n_port_specs > 0 && app_push(a, APP_SCREEN_PORTS, NULL) != 0)
+		status = 1;
 	if (a->opt.demo || a->opt.port) {
 		app_live_arg la = {a->opt.port, a->opt.demo};
 		if (app_push(a, APP_SCREEN_LIVE, &la) != 0 && !a->opt.port_auto)

@@ -24,6 +24,7 @@
 #include <stddef.h>
 
 #include "core/base/sample.h"
+#include "io/portspec.h"
 #include "io/transport.h"
 #include "tui/plot.h"
 #include "tui/theme.h"
@@ -33,8 +34,10 @@
 #define APP_MIN_ROWS 24
 #define APP_MAX_DIRS 8
 #define APP_MAX_PORTS 8
-#define APP_MAX_FDS 16
+#define APP_MAX_FDS 24 /* the terminal, the signal pipe and up to PORTSPEC_MAX ports */
 #define APP_STACK 8
+#define APP_MAX_PLACEMENTS 64 /* sensors whose placement is remembered */
+#define APP_IDENTITY_LEN 160
 
 enum app_screen_id {
 	APP_SCREEN_START = 0,
@@ -43,6 +46,7 @@ enum app_screen_id {
 	APP_SCREEN_SETTINGS,
 	APP_SCREEN_SIMULATE,
 	APP_SCREEN_LIVE,
+	APP_SCREEN_PORTS,  /* the session of several ports (tui/ports_screen.c) */
 	APP_SCREEN_COUNT
 };
 
@@ -81,6 +85,15 @@ typedef struct app_opts {
 	const char *replay;    /* open this recording at start (NULL: none) */
 	const char *demo;      /* start the demo on this recording (NULL: no) */
 	const char *port;      /* start live on this port (NULL: no) */
+	/* -p/--port, each with its own settings (io/portspec.h, checked
+	 * together): one bare port opens the live view as port above;
+	 * several, or one with settings, open the session screen over one
+	 * live session of all of them (tui/ports_session.h). */
+	portspec port_specs[PORTSPEC_MAX];
+	int n_port_specs;
+	const char *club;      /* --club: this run's club (NULL: the settings') */
+	int handedness_set;    /* --handedness given: handedness for this run */
+	int handedness;        /* enum swl_handedness */
 	int port_auto;         /* port was found, not asked for: failing is fine */
 	const char *dirs[APP_MAX_DIRS]; /* recordings folders to list */
 	int n_dirs;
@@ -115,6 +128,12 @@ typedef struct app_live_arg {
 	const char *port;   /* "tty:/dev/pts/3", "/dev/ttyUSB0", ... */
 	const char *demo;   /* a recording for the simulated node, or NULL */
 } app_live_arg;
+/* The session screen's enter() argument: the ports of one session
+ * (NULL, 0: the command line's -p ports, app_opts.port_specs). */
+typedef struct app_ports_arg {
+	const portspec *ports;
+	int n;
+} app_ports_arg;
 typedef struct app_settings {
 	int angle_unit;   /* enum app_angle_unit for angles and rates */
 	int speed_unit;   /* enum app_speed_unit for club-head speeds */
@@ -124,6 +143,14 @@ typedef struct app_settings {
 	int handedness;   /* enum swl_handedness of core/base/sample.h */
 	char club[24];    /* club name (settings.h lists them) */
 	double club_length_m; /* its length, editable */
+	/* Where each sensor the golfer placed in the interface is strapped
+	 * on, by the identity of shared/spec/devices.md (tui/placement.h):
+	 * "placement IDENTITY NAME" lines of the settings file. */
+	struct app_placement {
+		char identity[APP_IDENTITY_LEN];
+		int placement; /* enum swl_placement, never UNKNOWN */
+	} placements[APP_MAX_PLACEMENTS];
+	int n_placements;
 } app_settings;
 
 typedef void (*app_fd_fn)(app *a, void *user, short revents);
@@ -163,6 +190,7 @@ extern const app_screen screen_help;
 extern const app_screen screen_settings;
 extern const app_screen screen_simulate;
 extern const app_screen screen_live;
+extern const app_screen screen_ports;
 
 /* Set up the terminal and the screens, run the loop until quit, restore
  * the terminal. Blocks until the user quits. Returns the exit status (0,

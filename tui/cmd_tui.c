@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "io/datadir.h"
+#include "io/portspec.h"
 #include "io/recording.h"
 #include "io/transport.h"
 #include "io/xdg.h"
@@ -32,14 +33,28 @@ struct dirs {
 
 enum mode { MODE_TUI, MODE_REPLAY, MODE_DEMO };
 
+static const char *const tui_hands[] = {"right", "left", NULL};
+
 /* The options of tui, replay and demo: one set of rows, three tables. */
 static const cmdtable_opt tui_opts[] = {
 	{CT_FILE("--recordings", "DIR",
 		 "list the recordings in DIR (repeatable; replaces the default folders: the installed recordings "
 		 "(the source tree's when run from its build tree) and $XDG_DATA_HOME/swinglab, else "
 		 "~/.local/share/swinglab, the user's folder, where CSV exports are written)"), .repeat = 1},
-	{CT_STRING("--port", "PORT", NULL, "open the live view on PORT (/dev/ttyUSB0, serial:NAME, tty:PATH for "
-					   "pseudo-terminals)")},
+	{CT_STRING("--port", "PORT[=PLACEMENT][,device=D][,baud=N][,configure=no]", NULL,
+		   "live on PORT (/dev/ttyUSB0, serial:NAME, tty:PATH for pseudo-terminals). Repeat for "
+		   "several ports, one live session of all of them on the session screen (a row per port "
+		   "and per node; Enter places a node). =PLACEMENT places the port's node; device=, baud=, "
+		   "configure=no set this port alone"), .short_name = 'p', .repeat = 1},
+	{CT_STRING("--device", "D", "auto", "what ports that do not say speak: auto (recognised from the bytes) or "
+					  "a device name of the port syntax")},
+	{CT_INT("--baud", "N", 50, 20000000L, CMDTABLE_STR(TRANSPORT_DEFAULT_BAUD), "baud",
+		"line speed of ports that do not say (USB CDC ignores it)")},
+	{CT_FLAG("--no-configure", "send nothing to the sensors of ports that do not say")},
+	{CT_STRING("--club", "NAME", NULL, "live: the club of this run, one of the settings' (driver, wood3, iron5, "
+					"iron7, iron9, wedge) at its standard length; the settings' club otherwise")},
+	{CT_CHOICE("--handedness", "H", tui_hands, NULL,
+		   "live: the golfer's handedness for this run (the settings' otherwise)")},
 	{CT_STRING("--add-port", "PORT", NULL,
 		   "list PORT on the start screen with the nodes it hears, as for the ports found (repeatable; "
 		   "for ports the system does not list: tty:PATH, an rfcomm link)"), .repeat = 1},
@@ -161,6 +176,39 @@ static int check_replay_file(const char *path)
 	return 0;
 }
 
+/* -p/--port (repeated, with per-port settings) and the session's
+ * defaults for ports that do not say; --club and --handedness. One bare
+ * port is the live view's (app_opts.port); anything more is a session.
+ * Returns 0, or 2 after a usage message naming the option. */
+static int port_options(const cmdtable_args *a, app_opts *opt)
+{
+	char err[2 * PORTSPEC_PORT_LEN + 200];
+	int n = cmdtable_given(a, "--port");
+	if (n > PORTSPEC_MAX)
+		return cmdtable_usage_error(a, "at most %d ports", PORTSPEC_MAX);
+	for (int i = 0; i < n; i++)
+		if (portspec_parse(cmdtable_nth(a, "--port", i), &opt->port_specs[i], err, sizeof err) < 0)
+			return cmdtable_usage_error(a, "--port: %s", err);
+	const device_ops *dev = NULL;
+	if (portspec_device(cmdtable_string(a, "--device"), &dev, err, sizeof err) < 0)
+		return cmdtable_usage_error(a, "--device: %s", err);
+	portspec_defaults(opt->port_specs, n, dev, cmdtable_long(a, "--baud"), !cmdtable_given(a, "--no-configure"));
+	if (portspec_check(opt->port_specs, n, err, sizeof err) < 0)
+		return cmdtable_usage_error(a, "--port: %s", err);
+	opt->n_port_specs = n;
+	const portspec *p0 = &opt->port_specs[0];
+	if (n == 1 && !p0->placement && !p0->dev_set && !p0->baud_set && !p0->configure_set &&
+	    !cmdtable_given(a, "--device") && !cmdtable_given(a, "--baud") && !cmdtable_given(a, "--no-configure"))
+		opt->port = p0->port;
+	const char *club = cmdtable_string(a, "--club");
+	if (club && settings_club_index(club) < 0)
+		return cmdtable_usage_error(a, "--club '%s': one of driver, wood3, iron5, iron7, iron9, wedge", club);
+	opt->club = club;
+	opt->handedness_set = cmdtable_given(a, "--handedness") > 0;
+	opt->handedness = cmdtable_choice(a, "--handedness") == 1 ? SWL_LEFT_HANDED : SWL_RIGHT_HANDED;
+	return 0;
+}
+
 static int tui_exec(const cmdtable_args *a)
 {
 	const char *cmd = a->cmd->name;
@@ -172,7 +220,8 @@ static int tui_exec(const cmdtable_args *a)
 	opt.color = !cmdtable_given(a, "--no-color") && !cmdtable_given(a, "--no-colour");
 	opt.ascii = cmdtable_given(a, "--ascii");
 	opt.frames = cmdtable_long(a, "--frames");
-	opt.port = cmdtable_string(a, "--port");
+	if (port_options(a, &opt) != 0)
+		return 2;
 	opt.stats_path = cmdtable_string(a, "--stats");
 	opt.golfer = cmdtable_string(a, "--golfer");
 	opt.note = cmdtable_string(a, "--note");
@@ -226,7 +275,7 @@ static int tui_exec(const cmdtable_args *a)
 	char usb_port[128];
 	transport_port_info *ports = NULL;
 	opt.n_ports = -1;
-	if (mode == MODE_TUI && !opt.port && !opt.replay) {
+	if (mode == MODE_TUI && !opt.port && !opt.n_port_specs && !opt.replay) {
 		char perr[TRANSPORT_MSG_LEN];
 		int np = transport_list_ports(&ports, perr, sizeof perr);
 		if (np >= 0) {

@@ -15,6 +15,7 @@
 #include "io/xdg.h"
 #include "core/synth/synth.h"
 #include "tui/plot.h"
+#include "tui/placement.h"
 #include "tui/settings.h"
 
 /* The synthesizer's clubs: their lengths come from core/synth/synth.c. */
@@ -129,6 +130,24 @@ static int apply(app_settings *s, const char *key, char *val, char *why, size_t 
 		}
 		snprintf(s->club, sizeof s->club, "%s", val);
 		s->club_length_m = len;
+	} else if (strcmp(key, "placement") == 0) {
+		/* "placement IDENTITY NAME": the identity may hold spaces,
+		 * the placement name never does. */
+		char *sp = strrchr(val, ' ');
+		if (!sp || sp == val)
+			goto bad;
+		*sp = '\0';
+		int pl = swl_placement_from_name(sp + 1);
+		if (pl == SWL_PLACE_UNKNOWN) {
+			*sp = ' ';
+			snprintf(why, wlen, "placement: '%s' does not end in a placement name (lead_wrist, pelvis, ...)",
+				 val);
+			return -1;
+		}
+		if (placement_remember(s, val, pl) != 0) {
+			snprintf(why, wlen, "placement: more than %d sensors", APP_MAX_PLACEMENTS);
+			return -1;
+		}
 	}
 	/* Unknown keys: skipped (written by a newer version). */
 	return 0;
@@ -221,6 +240,9 @@ int settings_save(const app_settings *s, const char *path, char *err, size_t err
 			 plot_words[s->plot_style >= 0 && s->plot_style < PLOT_STYLE_COUNT ? s->plot_style : 0],
 			 onoff_words[s->color != 0], hand_words[s->handedness == SWL_LEFT_HANDED],
 			 s->club, s->club_length_m) > 0;
+	for (int i = 0; ok && i < s->n_placements; i++)
+		ok = fprintf(fp, "placement %s %s\n", s->placements[i].identity,
+			     swl_placement_name(s->placements[i].placement)) > 0;
 	if (fclose(fp) != 0)
 		ok = 0;
 	if (!ok || rename(tmp, path) != 0) {

@@ -1,0 +1,291 @@
+/* SPDX-License-Identifier: MIT */
+/* swinglab tui: the interface's live session over several ports
+ * (ports_session.h). */
+#include <config.h>
+
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/live.h"
+#include "tui/placement.h"
+#include "tui/ports_session.h"
+
+struct ports_session {
+	livesession *ls;
+	ports_session_node node[SWL_MAX_NODES];
+	int n_nodes;
+	int fds[PORTSPEC_MAX]; /* the descriptors registered with the app */
+	int n_fds;
+	ports_session_sink_fn sink;
+	void *sink_user;
+};
+
+static void fd_ready(app *a, void *user, short revents)
+{
+	(void)revents;
+	ports_session_service(a, user, live_now());
+}
+
+/* Register the descriptors of the connected ports, drop those of ports
+ * gone: a reconnect brings a new descriptor. */
+static void sync_fds(app *a, ports_session *ps)
+{
+	struct pollfd p[PORTSPEC_MAX];
+	int n = livesession_pollfds(ps->ls, p, PORTSPEC_MAX);
+	int same = n == ps->n_fds;
+	for (int i = 0; same && i < n; i++)
+		same = p[i].fd == ps->fds[i];
+	if (same)
+		return;
+	for (int i = 0; i < ps->n_fds; i++)
+		app_fd_remove(a, ps->fds[i]);
+	ps->n_fds = 0;
+	for (int i = 0; i < n; i++)
+		if (app_fd_add(a, p[i].fd, POLLIN, fd_ready, ps) == 0)
+			ps->fds[ps->n_fds++] = p[i].fd;
+}
+
+int ports_session_open(app *a, const portspec *ports, int n, ports_session **out, char *err, size_t errlen)
+{
+	ports_session *ps = calloc(1, sizeof *ps);
+	if (!ps) {
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
+	if (livesession_open(ports, n, &ps->ls, err, errlen) != 0) {
+		free(ps);
+		return -1;
+	}
+	sync_fds(a, ps);
+	*out = ps;
+	return 0;
+}
+
+void ports_session_close(app *a, ports_session *ps)
+{
+	if (!ps)
+		return;
+	for (int i = 0; i < ps->n_fds; i++)
+		app_fd_remove(a, ps->fds[i]);
+	livesession_free(ps->ls);
+	free(ps);
+}
+
+void ports_session_sink(ports_session *ps, ports_session_sink_fn fn, void *user)
+{
+	ps->sink = fn;
+	ps->sink_user = user;
+}
+
+/* The node that has placement, other than node skip; -1 if none. */
+static int holder(const ports_session *ps, int placement, int skip)
+{
+	for (int i = 0; i < ps->n_nodes; i++)
+		if (i != skip && ps->node[i].placement == placement)
+			return i;
+	return -1;
+}
+
+static const char *port_name(const ports_session *ps, int port)
+{
+	return live_port(livesession_port(ps->ls, port));
+}
+
+static void refusal(const ports_session *ps, int i, int other, int placement, char *err, size_t errlen)
+{
+	const ports_session_node *a = &ps->node[i], *b = &ps->node[other];
+	snprintf(err, errlen, "%s is node %d's on %s already: node %d on %s not placed there",
+		 swl_placement_name(placement), b->id, port_name(ps, b->port), a->id, port_name(ps, a->port));
+}
+
+/* Node k takes placement, as placed says. A placement its port or the
+ * node itself names wins over one only remembered (that node is then
+ * unplaced); any other clash refuses the newcomer. Both ways the message
+ * names both ports. Returns 0 when k has it. */
+static int claim(app *a, ports_session *ps, int k, int placement, int placed)
+{
+	int other = holder(ps, placement, k);
+	char msg[400];
+	if (other >= 0 && placed == PORTS_PLACED_PORT && ps->node[other].placed == PORTS_PLACED_MEMORY) {
+		refusal(ps, other, k, placement, msg, sizeof msg);
+		app_message(a, "remembered placement: %s", msg);
+		ps->node[other].placement = SWL_PLACE_UNKNOWN;
+		ps->node[other].placed = PORTS_PLACED_NONE;
+	} else if (other >= 0) {
+		refusal(ps, k, other, placement, msg, sizeof msg);
+		app_message(a, "%s%s", placed == PORTS_PLACED_MEMORY ? "remembered placement: " : "", msg);
+		return -1;
+	}
+	ps->node[k].placement = placement;
+	ps->node[k].placed = placed;
+	return 0;
+}
+
+/* A node first heard: its identity, and the placement its port or the
+ * node names, else the one remembered for it. */
+static int add_node(app *a, ports_session *ps, uint8_t id)
+{
+	livesession_node_state st;
+	if (ps->n_nodes >= SWL_MAX_NODES || !livesession_node(ps->ls, id, &st))
+		return -1;
+	/* Kept in id order, so that rows do not depend on which port
+	 * spoke first. */
+	int k = 0;
+	while (k < ps->n_nodes && ps->node[k].id < id)
+		k++;
+	memmove(&ps->node[k + 1], &ps->node[k], (size_t)(ps->n_nodes - k) * sizeof ps->node[0]);
+	ps->n_nodes++;
+	ports_session_node *nd = &ps->node[k];
+	memset(nd, 0, sizeof *nd);
+	nd->id = id;
+	nd->port = st.port;
+	nd->mark_t = -1;
+	/* A one-sensor port is its sensor; a protocol v1 port is a hub
+	 * whose nodes have ids of their own. */
+	placement_identity(nd->identity, sizeof nd->identity, port_name(ps, st.port),
+			   st.dev && st.dev->one_sensor ? 0 : st.device_id);
+	int remembered = placement_recall(&a->set, nd->identity);
+	if (st.info.placement != SWL_PLACE_UNKNOWN)
+		claim(a, ps, k, st.info.placement, PORTS_PLACED_PORT);
+	else if (remembered != SWL_PLACE_UNKNOWN)
+		claim(a, ps, k, remembered, PORTS_PLACED_MEMORY);
+	return k;
+}
+
+/* A node's INFO may name its placement after its first samples; it
+ * counts as the port's (claim). Tried once per INFO placement. */
+static void update_node(app *a, ports_session *ps, ports_session_node *nd)
+{
+	livesession_node_state st;
+	if (!livesession_node(ps->ls, nd->id, &st))
+		return;
+	nd->lost = st.lost;
+	if (st.info.placement != SWL_PLACE_UNKNOWN && st.info.placement != nd->info_placement &&
+	    (nd->placed == PORTS_PLACED_NONE || nd->placed == PORTS_PLACED_MEMORY)) {
+		nd->info_placement = st.info.placement;
+		if (nd->placement != st.info.placement)
+			claim(a, ps, (int)(nd - ps->node), st.info.placement, PORTS_PLACED_PORT);
+	}
+}
+
+static int node_index(app *a, ports_session *ps, uint8_t id)
+{
+	for (int i = 0; i < ps->n_nodes; i++)
+		if (ps->node[i].id == id)
+			return i;
+	return add_node(a, ps, id);
+}
+
+/* Port events become messages: which port went, came back, or says
+ * nothing known (livesession_port_message words them). */
+static void port_messages(app *a, ports_session *ps, unsigned evs)
+{
+	if (!(evs & (LIVE_EV_GONE | LIVE_EV_BACK | LIVESESSION_EV_SILENT)))
+		return;
+	for (int p = 0; p < livesession_n_ports(ps->ls); p++) {
+		unsigned pe = livesession_port_events(ps->ls, p);
+		if (pe & LIVE_EV_BACK)
+			app_message(a, "%s: back", port_name(ps, p));
+		else if (pe & (LIVE_EV_GONE | LIVESESSION_EV_SILENT))
+			app_message(a, "%s", livesession_port_message(ps->ls, p));
+	}
+}
+
+/* The received rate over windows of at least a second. */
+static void update_rate(ports_session_node *nd, double now)
+{
+	if (nd->mark_t < 0) {
+		nd->mark_t = now;
+		nd->mark_samples = nd->samples;
+	} else if (now - nd->mark_t >= 1.0) {
+		nd->rate_hz = (double)(nd->samples - nd->mark_samples) / (now - nd->mark_t);
+		nd->mark_t = now;
+		nd->mark_samples = nd->samples;
+	}
+}
+
+long ports_session_service(app *a, ports_session *ps, double now)
+{
+	unsigned evs = livesession_service(ps->ls, now);
+	port_messages(a, ps, evs);
+	swl_sample smp;
+	int64_t node_us;
+	long taken = 0;
+	while (livesession_next(ps->ls, now, 0, &smp, &node_us) == 1) {
+		int k = node_index(a, ps, smp.node);
+		if (k >= 0) {
+			ps->node[k].samples++;
+			ps->node[k].last = smp;
+		}
+		if (ps->sink)
+			ps->sink(ps->sink_user, &smp, node_us);
+		taken++;
+	}
+	for (int i = 0; i < ps->n_nodes; i++) {
+		update_node(a, ps, &ps->node[i]);
+		update_rate(&ps->node[i], now);
+	}
+	sync_fds(a, ps);
+	if (taken)
+		app_dirty(a);
+	return taken;
+}
+
+int ports_session_n_ports(const ports_session *ps)
+{
+	return livesession_n_ports(ps->ls);
+}
+
+int ports_session_n_nodes(const ports_session *ps)
+{
+	return ps->n_nodes;
+}
+
+const ports_session_node *ports_session_node_at(const ports_session *ps, int i)
+{
+	return i >= 0 && i < ps->n_nodes ? &ps->node[i] : NULL;
+}
+
+const livesession *ports_session_live(const ports_session *ps)
+{
+	return ps->ls;
+}
+
+void ports_session_port_line(const ports_session *ps, int p, char *buf, size_t len)
+{
+	const live *l = livesession_port(ps->ls, p);
+	device_counters c;
+	live_device_counters(l, &c);
+	const device_ops *dev = live_device(l);
+	int gone = live_state(l) == LIVE_GONE;
+	/* Nothing parsed yet: say so rather than name the parser that
+	 * listens (a port that speaks nothing known, devices.md). */
+	const char *speaks = c.packets > 0 ? (dev ? dev->name : "?") : c.bytes > 0 ? "nothing known" : "silent";
+	snprintf(buf, len, "%s: %s, %s, reconnects %ld; packets %llu crc %llu lost %llu garbage %llu",
+		 live_port(l), speaks, gone ? "gone" : "connected", live_reconnects(l),
+		 (unsigned long long)c.packets, (unsigned long long)c.checksum_errors,
+		 (unsigned long long)c.lost_samples, (unsigned long long)c.garbage_bytes);
+}
+
+int ports_session_place(app *a, ports_session *ps, int i, int placement, char *err, size_t errlen)
+{
+	if (i < 0 || i >= ps->n_nodes) {
+		snprintf(err, errlen, "no such node");
+		return -1;
+	}
+	int other = placement != SWL_PLACE_UNKNOWN ? holder(ps, placement, i) : -1;
+	if (other >= 0) {
+		refusal(ps, i, other, placement, err, errlen);
+		return -1;
+	}
+	ports_session_node *nd = &ps->node[i];
+	nd->placement = placement;
+	nd->placed = placement != SWL_PLACE_UNKNOWN ? PORTS_PLACED_MENU : PORTS_PLACED_NONE;
+	if (placement_remember(&a->set, nd->identity, placement) != 0) {
+		snprintf(err, errlen, "placed, but not remembered: more than %d sensors", APP_MAX_PLACEMENTS);
+		return -1;
+	}
+	return 0;
+}
