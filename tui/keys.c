@@ -28,6 +28,7 @@ static const keys_binding table[] = {
 	{'x', "x", SI, KEYS_CANCEL, "cancel a running sweep or tuning"},
 
 	{'r', "r", ST, KEYS_RESCAN, "look for ports and recordings again"},
+	{' ', "Space", ST, KEYS_MARK, "pick the port (again: unpick) for a session of several; Enter opens them"},
 
 	{' ', "Space", R, KEYS_PLAY, "play / pause"},
 	{KEY_RIGHT, "Right", R, KEYS_STEP_FWD, "one sample forward (pauses)"},

@@ -70,6 +70,7 @@ enum keys_action {
 	KEYS_HISTORY_ADD, /* replay: store the recording's swings in the history */
 	KEYS_BELL_TOGGLE, /* live: bell at impact, flash when a check fails */
 	KEYS_TUNE,        /* robot: tune the controller for the target speed */
+	KEYS_MARK,        /* start screen: pick a port for a session of several */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT

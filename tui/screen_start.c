@@ -12,7 +12,10 @@
  * the nodes that sent frames show under the port with placement (INFO),
  * rate (node clock of SAMPLEs), battery (STATUS) and the share of samples
  * that arrived (sequence gaps); they stay listed once the port is closed.
- * A port where nothing answers by then shows "no node answering". The
+ * A port where nothing answers by then shows "no node answering", and
+ * then what its bytes say it speaks (tui/ports_probe.h: a WitMotion, an
+ * x-IMU3, nothing known, or silence). Space picks ports; Enter with
+ * ports picked opens one session of them all (tui/ports_screen.c). The
  * probe waits up to START_PROBE_STATUS_S for each node's INFO and STATUS
  * (nodes send them about every 1 and 5 s). Every probe is closed before another screen opens,
  * so the live view opens the port alone; back on top, and with r, the
@@ -28,8 +31,10 @@
 
 #include "io/live.h"
 #include "io/recording.h"
+#include "io/portspec.h"
 #include "io/transport.h"
 #include "tui/app.h"
+#include "tui/ports_probe.h"
 #include "tui/keys.h"
 
 #define START_MAX_ITEMS 400
@@ -48,6 +53,7 @@ struct item {
 	off_t size;
 	int described;        /* detail is from the header (read lazily) */
 	int probe;            /* ports: index into probes, or -1 */
+	int marked;           /* ports: picked for a session of several (Space) */
 };
 
 /* What a probe saw of one node (kept after the port is closed). */
@@ -70,6 +76,9 @@ struct probe {
 	char msg[LIVE_MSG_LEN]; /* why it could not be opened, or "" */
 	int n;
 	struct probe_node node[SWL_MAX_NODES];
+	/* No protocol v1 node answered: what the port speaks, from its
+	 * bytes (tui/ports_probe.h), once the probe above has closed. */
+	ports_probe speaks;
 };
 
 struct start_state {
@@ -101,14 +110,16 @@ static void probe_close(app *a, struct probe *p)
 
 static void probes_close(app *a, struct start_state *s)
 {
-	for (int i = 0; i < s->n_probes; i++)
+	for (int i = 0; i < s->n_probes; i++) {
 		probe_close(a, &s->probes[i]);
+		ports_probe_stop(a, &s->probes[i].speaks);
+	}
 }
 
 static int probes_active(const struct start_state *s)
 {
 	for (int i = 0; i < s->n_probes; i++)
-		if (!s->probes[i].done)
+		if (!s->probes[i].done || s->probes[i].speaks.state == PORTS_PROBE_LISTENING)
 			return 1;
 	return 0;
 }
@@ -116,6 +127,19 @@ static int probes_active(const struct start_state *s)
 static void want_ticks(app *a, const struct start_state *s)
 {
 	app_want_ticks(a, s->undescribed > 0 || probes_active(s));
+}
+
+/* The protocol v1 probe is over: close it, and where no node answered
+ * listen to what else the port speaks (devices.md). */
+static void probe_speaks(app *a, struct probe *p)
+{
+	char port[sizeof p->speaks.port];
+	int other = p->n == 0 && p->src && !p->msg[0];
+	if (other)
+		snprintf(port, sizeof port, "%s", live_port(p->src));
+	probe_close(a, p);
+	if (other)
+		ports_probe_start(a, &p->speaks, port);
 }
 
 /* Read what the port sent, note its nodes; close it when done. */
@@ -165,7 +189,7 @@ static void probe_service(app *a, struct probe *p)
 			}
 	double el = now - p->t0;
 	if ((el >= START_PROBE_S && (p->n == 0 || all_status)) || el >= START_PROBE_STATUS_S) {
-		probe_close(a, p);
+		probe_speaks(a, p);
 		return;
 	}
 	int fd = live_fd(p->src);
@@ -225,6 +249,11 @@ static void probe_line(const struct probe *p, int k, char *buf, size_t len)
 			snprintf(buf, len, "cannot listen: %.100s", p->msg);
 		else if (!p->done)
 			snprintf(buf, len, "listening for nodes ...");
+		else if (p->speaks.state != PORTS_PROBE_IDLE) {
+			char v[300];
+			ports_probe_verdict(&p->speaks, v, sizeof v);
+			snprintf(buf, len, "no node answering; %s", v);
+		}
 		else
 			snprintf(buf, len, "no node answering");
 		return;
@@ -434,8 +463,10 @@ static void start_tick(app *a, void *state, double now)
 		probes_reopen(a, s);
 	}
 	/* The probes' deadlines come without input. */
-	for (int i = 0; i < s->n_probes; i++)
+	for (int i = 0; i < s->n_probes; i++) {
 		probe_service(a, &s->probes[i]);
+		ports_probe_service(a, &s->probes[i].speaks, live_now());
+	}
 	want_ticks(a, s);
 	app_dirty(a);
 }
@@ -513,7 +544,7 @@ static void start_draw(app *a, void *state, plot_grid *g)
 		int m = map[i];
 		if (m <= START_NODE_LINE) {
 			int pk = START_NODE_LINE - m;
-			char line[160];
+			char line[400];
 			probe_line(&s->probes[pk / SWL_MAX_NODES], pk % SWL_MAX_NODES, line, sizeof line);
 			plot_text(g, 5, y, g->w - 6, line, THEME_NORMAL);
 			continue;
@@ -534,7 +565,9 @@ static void start_draw(app *a, void *state, plot_grid *g)
 		int role = m == s->sel ? THEME_SELECT : THEME_NORMAL;
 		if (m == s->sel)
 			app_fill_row(g, y, role);
-		plot_text(g, 1, y, 2, m == s->sel ? ">" : " ", role);
+		plot_text(g, 1, y, 2, m == s->sel ? ">" : it->marked ? "*" : " ", role);
+		if (it->marked && m == s->sel)
+			plot_text(g, 2, y, 1, "*", role);
 		/* A port's name is never cut (tty:PATH can be long): its
 		 * detail moves right instead. */
 		int xe = 3 + plot_text(g, 3, y, it->kind == ITEM_PORT ? g->w - 4 : 36, it->name, role);
@@ -559,10 +592,48 @@ static void start_draw(app *a, void *state, plot_grid *g)
 	int x = 1;
 	x = app_hint(g, x, g->h - 1, "Enter", "open");
 	x = app_hint(g, x, g->h - 1, "Up/Down", "choose");
+	x = app_hint(g, x, g->h - 1, "Space", "pick ports");
 	x = app_hint(g, x, g->h - 1, "r", "rescan");
 	x = app_hint(g, x, g->h - 1, "o", "settings");
 	x = app_hint(g, x, g->h - 1, "?", "help");
 	app_hint(g, x, g->h - 1, "q", "quit");
+}
+
+/* Space on a port: pick it (again: unpick it) for a session of several. */
+static void mark_port(app *a, struct start_state *s)
+{
+	if (s->sel < 0 || s->sel >= s->n_items || s->items[s->sel].kind != ITEM_PORT) {
+		app_message(a, "Space picks ports for a session of several: choose a port");
+		return;
+	}
+	s->items[s->sel].marked = !s->items[s->sel].marked;
+}
+
+/* Enter with ports picked: one session of all of them on the session
+ * screen (tui/ports_screen.c), each recognised from its bytes. Returns 1
+ * when it opened (or refused) one, 0 when no port is picked. */
+static int open_marked(app *a, struct start_state *s)
+{
+	portspec ports[PORTSPEC_MAX];
+	int n = 0;
+	char err[PORTSPEC_PORT_LEN + 100];
+	for (int i = 0; i < s->n_items && n < PORTSPEC_MAX; i++)
+		if (s->items[i].kind == ITEM_PORT && s->items[i].marked) {
+			if (portspec_parse(s->items[i].path, &ports[n], err, sizeof err) != 0) {
+				app_message(a, "%s", err);
+				return 1;
+			}
+			n++;
+		}
+	if (n == 0)
+		return 0;
+	portspec_defaults(ports, n, NULL, 0, 1);
+	probes_close(a, s);
+	s->reprobe = s->n_probes > 0;
+	app_want_ticks(a, 1);
+	app_ports_arg pa = {ports, n};
+	app_push(a, APP_SCREEN_PORTS, &pa);
+	return 1;
 }
 
 static int start_key(app *a, void *state, int action, int ch)
@@ -581,8 +652,13 @@ static int start_key(app *a, void *state, int action, int ch)
 		app_message(a, "found %d recording%s and %d port%s", s->n_recordings,
 			    s->n_recordings == 1 ? "" : "s", s->n_ports, s->n_ports == 1 ? "" : "s");
 		break;
+	case KEYS_MARK:
+		mark_port(a, s);
+		break;
 	case KEYS_OPEN:
 		if (s->sel < 0 || s->sel >= s->n_items)
+			break;
+		if (open_marked(a, s))
 			break;
 		/* The live view opens the port alone; other screens do not
 		 * need the probes either (r probes again). */
