@@ -68,8 +68,9 @@ static const cmdtable_opt tui_opts[] = {
 	{CT_FLAG("--ascii", "ASCII plots and boxes (no braille, no box characters)")},
 	{CT_FLAG("--no-color", "no colours (also when NO_COLOR is set)")},
 	{CT_FLAG("--no-colour", "the same as --no-color")},
-	{CT_FILE("--stats", "FILE", "when the live view closes, write its latency figures (frame arrival to "
-				    "screen: mean, p50, p95, p99, max) to FILE as 'key value' lines (for benchmarks)")},
+	{CT_FILE("--stats", "FILE", "when the live view or the session screen closes, write its latency "
+				    "figures (frame arrival to screen: mean, p50, p95, p99, max) to FILE as 'key value' "
+				    "lines (for benchmarks)")},
 };
 
 #define TUI_EPILOG                                                                                      \

@@ -58,6 +58,8 @@ static int ports_enter(app *a, void *state, const void *arg)
 static void ports_leave(app *a, void *state)
 {
 	struct ports_view *v = state;
+	if (a->opt.stats_path && ports_session_write_stats(v->ps, a->opt.stats_path) != 0)
+		app_message(a, "%s: cannot write the statistics", a->opt.stats_path);
 	ports_session_close(a, v->ps);
 	v->ps = NULL;
 }
@@ -160,6 +162,8 @@ static void ports_draw(app *a, void *state, plot_grid *g)
 		plot_text(g, 1, y, g->w - 2, "no node heard yet", THEME_DIM);
 	if (v->menu)
 		draw_menu(v, g);
+	/* The frame is on the screen right after this draw (app.c). */
+	ports_session_frame(v->ps, live_now());
 	app_status(a, g, v->menu ? "Up/Down placement  Enter choose  Esc leave"
 				 : "Up/Down node  Enter place the node  q leave the session");
 }

@@ -20,6 +20,13 @@ struct ports_session {
 	int n_fds;
 	ports_session_sink_fn sink;
 	void *sink_user;
+	/* latency of drawn frames (ports_session_frame) */
+	double newest;      /* session time of the newest sample taken */
+	int fresh;          /* samples taken since the last frame */
+	long frames;
+	long taken;
+	float *lat;         /* seconds, n_lat of them */
+	long n_lat;
 };
 
 static void fd_ready(app *a, void *user, short revents)
@@ -54,7 +61,11 @@ int ports_session_open(app *a, const portspec *ports, int n, ports_session **out
 		snprintf(err, errlen, "out of memory");
 		return -1;
 	}
-	if (livesession_open(ports, n, &ps->ls, err, errlen) != 0) {
+	ps->lat = malloc(PORTS_SESSION_LATENCIES * sizeof *ps->lat);
+	if (!ps->lat || livesession_open(ports, n, &ps->ls, err, errlen) != 0) {
+		if (!ps->lat)
+			snprintf(err, errlen, "out of memory");
+		free(ps->lat);
 		free(ps);
 		return -1;
 	}
@@ -70,6 +81,7 @@ void ports_session_close(app *a, ports_session *ps)
 	for (int i = 0; i < ps->n_fds; i++)
 		app_fd_remove(a, ps->fds[i]);
 	livesession_free(ps->ls);
+	free(ps->lat);
 	free(ps);
 }
 
@@ -221,6 +233,8 @@ long ports_session_service(app *a, ports_session *ps, double now)
 		}
 		if (ps->sink)
 			ps->sink(ps->sink_user, &smp, node_us);
+		if (smp.t > ps->newest)
+			ps->newest = smp.t;
 		taken++;
 	}
 	for (int i = 0; i < ps->n_nodes; i++) {
@@ -228,8 +242,11 @@ long ports_session_service(app *a, ports_session *ps, double now)
 		update_rate(&ps->node[i], now);
 	}
 	sync_fds(a, ps);
-	if (taken)
+	if (taken) {
+		ps->fresh = 1;
+		ps->taken += taken;
 		app_dirty(a);
+	}
 	return taken;
 }
 
@@ -288,4 +305,47 @@ int ports_session_place(app *a, ports_session *ps, int i, int placement, char *e
 		return -1;
 	}
 	return 0;
+}
+
+void ports_session_frame(ports_session *ps, double now)
+{
+	ps->frames++;
+	if (!ps->fresh)
+		return;
+	ps->fresh = 0;
+	if (ps->n_lat < PORTS_SESSION_LATENCIES)
+		ps->lat[ps->n_lat++] = (float)(now - ps->newest);
+}
+
+static int cmp_float(const void *x, const void *y)
+{
+	float a = *(const float *)x, b = *(const float *)y;
+	return (a > b) - (a < b);
+}
+
+/* The q-quantile (0..1) of the sorted latencies, nearest rank, in ms. */
+static double rank_ms(const float *sorted, long n, double q)
+{
+	long k = (long)(q * (double)n + 0.999999);
+	k = k < 1 ? 1 : k > n ? n : k;
+	return 1000.0 * sorted[k - 1];
+}
+
+int ports_session_write_stats(ports_session *ps, const char *path)
+{
+	FILE *fp = fopen(path, "w");
+	if (!fp)
+		return -1;
+	long n = ps->n_lat;
+	double sum = 0;
+	qsort(ps->lat, (size_t)n, sizeof *ps->lat, cmp_float);
+	for (long i = 0; i < n; i++)
+		sum += ps->lat[i];
+	fprintf(fp, "frames_drawn %ld\nframes_with_samples %ld\nsamples_taken %ld\n", ps->frames, n, ps->taken);
+	if (n > 0)
+		fprintf(fp, "latency_mean_ms %.2f\nlatency_p50_ms %.1f\nlatency_p95_ms %.1f\nlatency_p99_ms %.1f\n"
+			"latency_max_ms %.1f\n", 1000 * sum / (double)n, rank_ms(ps->lat, n, 0.5),
+			rank_ms(ps->lat, n, 0.95), rank_ms(ps->lat, n, 0.99), 1000.0 * ps->lat[n - 1]);
+	ps->n_lat = 0; /* sorted: the figures are written */
+	return fclose(fp) == 0 ? 0 : -1;
 }

@@ -20,8 +20,15 @@
  *               --live-seconds: five one-node ports at 200 Hz (node-sim
  *               --nodes K --speed 0.2 of the 1 kHz recording) beside one
  *               port of all its nodes at 1 kHz, each a pseudo-terminal:
- *               the cost of reading, merging and writing six ports (the
- *               interface does not open several ports yet)
+ *               the cost of reading, merging and writing six ports
+ *   CPU session the interface's session screen over the same kind of
+ *               session (`swinglab -p ... x6 --stats FILE`): five ports of
+ *               one protocol v1 node at 200 Hz (WitMotion node-sims once
+ *               node-sim has --device witmotion; not yet) beside one port
+ *               of an 8-node protocol v1 recording at 1 kHz written here;
+ *               its CPU over --live-seconds and the latency of its frames
+ *               (newest sample's session time to the frame that shows it,
+ *               which includes io/livesession's 50 ms merge hold)
  *
  * Prints one markdown table (figure, target, measured, how) that
  * tests/bench/run collects, with the load average before and after: the
@@ -34,6 +41,7 @@
 #include <config.h>
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
@@ -312,6 +320,75 @@ static double record_ports_cpu(const char *swl, const char *rec, const char *dir
 	return c0 >= 0 && c1 >= 0 ? 100 * (c1 - c0) / (w1 - w0) : -1;
 }
 
+/* An 8-node protocol v1 recording at 1 kHz, 10 s, each node turning
+ * about its own axis: the hub port of the session benchmark. */
+static void write_eight_nodes(const char *path)
+{
+	static const char *const place[8] = {"pelvis", "thorax", "head", "lead_upper_arm",
+					     "lead_forearm", "lead_wrist", "trail_thigh", "club"};
+	FILE *fp = fopen(path, "w");
+	if (!fp)
+		die(path, strerror(errno));
+	fprintf(fp, "# swinglab-recording 1\n# rate_hz 1000\n# handedness right\n");
+	for (int id = 1; id <= 8; id++)
+		fprintf(fp, "# node %d %s acc_range_g 16 gyro_range_dps 2000 mag 1\n", id, place[id - 1]);
+	fprintf(fp, "t_s,node,ax,ay,az,gx,gy,gz,mx,my,mz\n");
+	for (int i = 0; i < 10000; i++)
+		for (int id = 1; id <= 8; id++)
+			fprintf(fp, "%.3f,%d,0.01,0.02,9.80665,0,0,%.4f,20,5,-40\n", i / 1000.0, id,
+				0.2 * id * sin(i / 1000.0));
+	if (fclose(fp) != 0)
+		die(path, "cannot write");
+}
+
+/* The session figures of the interface: CPU (% of a core, -1: failed)
+ * and the --stats file's latencies into lat[5] (p50 p95 p99 max mean). */
+static double session_cpu(const char *swl, const char *rec, const char *dir, char *const env[], double seconds,
+			  double lat[5], double *samples)
+{
+	static char links[BENCH_PORTS][4300], ports[BENCH_PORTS][4400], eight[4300], stats[4300], recs[4300];
+	pid_t ns[BENCH_PORTS];
+	snprintf(eight, sizeof eight, "%.4200s/eight.swrec", dir);
+	snprintf(stats, sizeof stats, "%.4200s/session-stats.txt", dir);
+	snprintf(recs, sizeof recs, "%.4200s", dir);
+	write_eight_nodes(eight);
+	for (int i = 0; i < BENCH_PORTS; i++) {
+		snprintf(links[i], sizeof links[i], "%.4200s/sport%d", dir, i);
+		snprintf(ports[i], sizeof ports[i], "tty:%.4300s", links[i]);
+		ns[i] = i < BENCH_PORTS - 1 ? start_nodesim(swl, rec, links[i], 1 + i % 4)
+					    : start_nodesim(swl, eight, links[i], 0);
+	}
+	static char a_recs[] = "--recordings", a_port[] = "-p", a_stats[] = "--stats";
+	char *av[6 + 2 * BENCH_PORTS] = {(char *)swl, a_recs, recs, a_stats, stats};
+	for (int i = 0; i < BENCH_PORTS; i++) {
+		av[5 + 2 * i] = a_port;
+		av[6 + 2 * i] = ports[i];
+	}
+	av[5 + 2 * BENCH_PORTS] = NULL;
+	struct tui t;
+	double pct = -1;
+	tui_spawn(&t, av, env);
+	if (tui_drain(&t, 15, "Ports 6")) {
+		tui_drain(&t, 3, NULL); /* every port streams */
+		double c0 = cpu_seconds(t.pid), w0 = now_s();
+		tui_drain(&t, seconds, NULL);
+		double c1 = cpu_seconds(t.pid), w1 = now_s();
+		if (c0 >= 0 && c1 >= 0)
+			pct = 100 * (c1 - c0) / (w1 - w0);
+	}
+	tui_stop(&t);
+	for (int i = 0; i < BENCH_PORTS; i++) {
+		kill(ns[i], SIGTERM);
+		waitpid(ns[i], NULL, 0);
+	}
+	static const char *const keys[5] = {"latency_p50_ms", "latency_p95_ms", "latency_p99_ms", "latency_max_ms",
+					    "latency_mean_ms"};
+	for (int k = 0; k < 5; k++)
+		lat[k] = stat_value(stats, keys[k]);
+	*samples = stat_value(stats, "samples_taken");
+	return pct;
+}
+
 static void usage(void)
 {
 	printf("usage: bench_tui [--swinglab PATH] [--recording REC] [--startup-runs N]\n"
@@ -470,6 +547,8 @@ int main(int argc, char **argv)
 	waitpid(ns, NULL, 0);
 	double port_samples = -1;
 	double ports_pct = record_ports_cpu(swl, rec, dir, live_s, &port_samples);
+	double ses_lat[5], ses_samples = -1;
+	double ses_pct = session_cpu(swl, rec, dir, env, live_s, ses_lat, &ses_samples);
 	double load1 = loadavg();
 
 	printf("| figure | target | measured | how |\n|---|---|---|---|\n");
@@ -507,6 +586,16 @@ int main(int argc, char **argv)
 		       ports_pct, live_s, port_samples);
 	else
 		printf("| record CPU, 6 ports | < 10 %% of a core | failed | |\n");
+	if (ses_pct >= 0 && ses_lat[1] >= 0)
+		printf("| interface CPU, session of 6 ports: 5 x 1 protocol v1 node at 200 Hz (no WitMotion node-sim yet) "
+		       "+ 8 nodes at 1 kHz | < 10 %% of a core | %.2f %% over %.0f s (%.0f samples) | swinglab -p x6 "
+		       "--stats, node-sim --link each |\n"
+		       "| interface session latency, newest sample to screen | p95 <= 30 ms | p50 %.0f ms, p95 %.0f ms, "
+		       "p99 %.0f ms, worst %.0f ms, mean %.1f ms | the session screen's --stats (includes the 50 ms "
+		       "merge hold of io/livesession) |\n",
+		       ses_pct, live_s, ses_samples, ses_lat[0], ses_lat[1], ses_lat[2], ses_lat[3], ses_lat[4]);
+	else
+		printf("| interface CPU, session of 6 ports | < 10 %% of a core | failed: no session screen or no --stats | |\n");
 	printf("\nload_average: 1-minute %.2f before, %.2f after (the machine is shared)\n", load0, load1);
 
 	/* Clean up the private home (the session file can be large). */
