@@ -26,10 +26,26 @@ EXTRA_PROGRAMS =
 bench_bins =
 
 # ---- libswingcore: computes; no curses, no ports, no printing ------------
+# The installed library exports the documented API only: the functions and
+# tables declared in the installed headers (core/exports.sh lists them from
+# the headers at build time, so the list cannot drift from them). Private
+# helpers (core/base/linalg.h, *_internal.h, ...) and the SUNDIALS code
+# linked into it stay hidden. The program's own layers and the unit tests
+# link libswingcore_internal.la instead: the same objects, every symbol.
 lib_LTLIBRARIES = libswingcore.la
 libswingcore_la_SOURCES =
-libswingcore_la_LDFLAGS = -version-info $(SWINGCORE_LT_VERSION) $(AM_LDFLAGS)
+libswingcore_la_LDFLAGS = -version-info $(SWINGCORE_LT_VERSION) \
+	-export-symbols core/swingcore.sym $(AM_LDFLAGS)
 libswingcore_la_LIBADD = $(SUNDIALS_LIBS) -lm
+EXTRA_libswingcore_la_DEPENDENCIES = core/swingcore.sym
+noinst_LTLIBRARIES += libswingcore_internal.la
+libswingcore_internal_la_LIBADD = $(SUNDIALS_LIBS) -lm
+core/swingcore.sym: $(nobase_swingcore_HEADERS) $(srcdir)/core/exports.sh
+	$(AM_V_GEN)$(MKDIR_P) core && \
+	$(SHELL) $(srcdir)/core/exports.sh '$(CC)' '$(srcdir)' $(nobase_swingcore_HEADERS) >$@.tmp && \
+	mv $@.tmp $@
+CLEANFILES += core/swingcore.sym core/swingcore.sym.tmp
+EXTRA_DIST += core/exports.sh
 # Headers include each other as "core/DOMAIN/x.h": install them, folders
 # kept, under $(includedir)/swingcore (swingcore.pc adds that to -I).
 swingcoredir = $(includedir)/swingcore
@@ -41,13 +57,13 @@ pkgconfig_DATA = swingcore.pc
 noinst_LTLIBRARIES += libswingio.la
 libswingio_la_SOURCES =
 libswingio_la_CFLAGS = $(AM_CFLAGS) $(SERIALPORT_CFLAGS)
-libswingio_la_LIBADD = libswingcore.la $(SERIALPORT_LIBS)
+libswingio_la_LIBADD = $(SERIALPORT_LIBS)
 
 # ---- the program -----------------------------------------------------------
 bin_PROGRAMS = swinglab
 swinglab_SOURCES =
 swinglab_CFLAGS = $(AM_CFLAGS) $(NCURSES_CFLAGS)
-swinglab_LDADD = libswingio.la libswingcore.la $(NCURSES_LIBS) $(SERIALPORT_LIBS) $(SUNDIALS_LIBS) -lm
+swinglab_LDADD = libswingio.la libswingcore_internal.la $(NCURSES_LIBS) $(SERIALPORT_LIBS) $(SUNDIALS_LIBS) -lm
 # Link the uninstalled libraries statically: ./swinglab in the build tree is
 # then the real binary, not a libtool wrapper script.
 swinglab_LDFLAGS = -static $(AM_LDFLAGS)
@@ -56,7 +72,7 @@ swinglab_LDFLAGS = -static $(AM_LDFLAGS)
 # Check writes TAP when CK_TAP_LOG_FILE_NAME is '-', so automake counts each
 # test case, not each program.
 TEST_CFLAGS = $(AM_CFLAGS) $(CHECK_CFLAGS) -DSRCDIR='"$(abs_top_srcdir)"' -DBUILDDIR='"$(abs_top_builddir)"' -DSHARED_DATA='"$(SHARED_DATA)"'
-TEST_LIBS = libswingio.la libswingcore.la $(CHECK_LIBS) $(SERIALPORT_LIBS) $(SUNDIALS_LIBS) -lm
+TEST_LIBS = libswingio.la libswingcore_internal.la $(CHECK_LIBS) $(SERIALPORT_LIBS) $(SUNDIALS_LIBS) -lm
 TEST_EXTENSIONS = .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
 SH_LOG_DRIVER = $(LOG_DRIVER)
@@ -65,8 +81,8 @@ AM_TESTS_ENVIRONMENT = \
 	CK_TAP_LOG_FILE_NAME=- CK_VERBOSITY=silent CK_DEFAULT_TIMEOUT=120 \
 	top_srcdir='$(abs_top_srcdir)' top_builddir='$(abs_top_builddir)' \
 	SHARED_DATA='$(SHARED_DATA)' SWINGLAB='$(abs_top_builddir)/swinglab$(EXEEXT)' \
-	TMUX_BIN='$(TMUX)' PYTHON3='$(PYTHON3)'; \
-	export CK_TAP_LOG_FILE_NAME CK_VERBOSITY CK_DEFAULT_TIMEOUT top_srcdir top_builddir SHARED_DATA SWINGLAB TMUX_BIN PYTHON3;
+	TMUX_BIN='$(TMUX)' PYTHON3='$(PYTHON3)' CC='$(CC)'; \
+	export CK_TAP_LOG_FILE_NAME CK_VERBOSITY CK_DEFAULT_TIMEOUT top_srcdir top_builddir SHARED_DATA SWINGLAB TMUX_BIN PYTHON3 CC;
 EXTRA_DIST += tests/lib.sh
 
 if !HAVE_CHECK
@@ -91,6 +107,10 @@ include $(srcdir)/doc/doc.am
 include $(srcdir)/tests/tests.am
 include $(srcdir)/tests/bench/bench.am
 include $(srcdir)/tests/fuzz/fuzz.am
+
+# The fragments above list core's files in libswingcore_la_SOURCES; the
+# internal library is built from the same objects.
+libswingcore_internal_la_SOURCES = $(libswingcore_la_SOURCES)
 
 # `make bench`: every performance figure, medians of runs, into doc/benchmarks.md.
 bench: all $(bench_bins)
