@@ -20,7 +20,7 @@
 static const char *const analyze_levels[] = {"tour", "mid", "novice", NULL};
 
 static const cmdtable_opt analyze_opts[] = {
-	{CT_FLAG("--json", "one JSON object on stdout (keys: shared/spec/cli.md)")},
+	{CT_FLAG("--json", "one JSON object on stdout (keys: doc/json.md)")},
 	{CT_CHOICE("--level", "LEVEL", analyze_levels, "mid", "bands of the checks")},
 	{CT_FLAG("--no-mag", "fuse without magnetometers (relative heading)")},
 	{CT_FLAG("--smooth", "offline forward-backward fusion (replay accuracy)")},

@@ -41,7 +41,7 @@ static const char *const club_param_names[] = {"mu_w", "mu_h", "mu_s", "gamma", 
 
 static const cmdtable_opt release_opts[] = {
 	/* The rows of core/physics/pendulum_params.def. */
-	{CT_SECTION("model and wrist action (defaults: Table 3.1 as read in shared/thesis-notes.md):")},
+	{CT_SECTION("model and wrist action (defaults: the thesis' Table 3.1, see doc/thesis.md):")},
 #define PARAM(f, o, pl, l, s, u, lo, hi, op) {CT_DOUBLE(o, pl, lo, hi, NULL, u, l), .open = op, .tag = FIELD(f)},
 #include "core/physics/pendulum_params.def"
 #undef PARAM

@@ -54,7 +54,7 @@ static const cmdtable_opt robot_opts[] = {
 	{CT_FILE("--csv", "FILE", "time history: t_s,phase,event,theta1_deg,theta2_deg,dtheta1_rad_s,"
 				  "dtheta2_rad_s,theta_deg,dtheta_rad_s,energy,tau1_cmd_nm,tau1_nm,tau2_nm,"
 				  "tau_stop_nm,vx_mps,vy_mps,residual")},
-	{CT_FLAG("--json", "one JSON object (keys: shared/spec/cli.md, plus more)")},
+	{CT_FLAG("--json", "one JSON object (keys: doc/json.md)")},
 	{CT_SECTION("tuning (beyond the thesis):")},
 	{CT_FLAG("--tune", "search w, Ke, Kh and the start cock theta2_0 (theta1_0 = -a(theta2_0)) by Nelder-Mead "
 			   "with restarts so that theta1 = theta2 = 0 within --tune-tol at the requested speed "
