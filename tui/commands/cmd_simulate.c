@@ -34,8 +34,10 @@ int cmd_simulate(int argc, char **argv)
 {
 	/* Bad usage: one line and the usage line (cli.md), not the list. */
 	if (argc < 2) {
-		fprintf(stderr, "swinglab simulate: which model? (release or robot)\n"
-				"usage: swinglab simulate MODEL [OPTIONS] [--json]\n");
+		fprintf(stderr, "swinglab simulate: which model? (");
+		for (const struct model *m = models; m->name; m++)
+			fprintf(stderr, "%s%s", m == models ? "" : m[1].name ? ", " : " or ", m->name);
+		fprintf(stderr, ")\nusage: swinglab simulate MODEL [OPTIONS] [--json]\n");
 		return 2;
 	}
 	if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
