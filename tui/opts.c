@@ -34,32 +34,33 @@ static int parse_finite(const char *cmd, const char *opt, const char *val, doubl
 	return 0;
 }
 
-int opts_double(const char *cmd, const char *opt, const char *val,
-		double lo, double hi, double *out)
+/* One checked double for both kinds of range: closed [lo, hi] or open
+ * (lo, hi), the message naming the brackets the user must meet. */
+static int ranged_double(const char *cmd, const char *opt, const char *val, double lo, double hi,
+			 int open, double *out)
 {
 	double v;
 	if (parse_finite(cmd, opt, val, &v) < 0)
 		return -1;
-	if (v < lo || v > hi) {
-		opts_usage_error(cmd, "%s: %s is out of range [%g, %g]", opt, val, lo, hi);
+	if (open ? !(v > lo && v < hi) : v < lo || v > hi) {
+		opts_usage_error(cmd, open ? "%s: %s is out of range (%g, %g)" : "%s: %s is out of range [%g, %g]",
+				 opt, val, lo, hi);
 		return -1;
 	}
 	*out = v;
 	return 0;
 }
 
+int opts_double(const char *cmd, const char *opt, const char *val,
+		double lo, double hi, double *out)
+{
+	return ranged_double(cmd, opt, val, lo, hi, 0, out);
+}
+
 int opts_double_open(const char *cmd, const char *opt, const char *val,
 		     double lo, double hi, double *out)
 {
-	double v;
-	if (parse_finite(cmd, opt, val, &v) < 0)
-		return -1;
-	if (!(v > lo && v < hi)) {
-		opts_usage_error(cmd, "%s: %s is out of range (%g, %g)", opt, val, lo, hi);
-		return -1;
-	}
-	*out = v;
-	return 0;
+	return ranged_double(cmd, opt, val, lo, hi, 1, out);
 }
 
 int opts_long(const char *cmd, const char *opt, const char *val,
@@ -100,8 +101,7 @@ int opts_num_table(const char *cmd, const opts_num *table, size_t n,
 	for (size_t k = 0; k < n; k++) {
 		if (strcmp(opt, table[k].name) != 0)
 			continue;
-		int r = table[k].open ? opts_double_open(cmd, opt, val, table[k].lo, table[k].hi, table[k].dst)
-				      : opts_double(cmd, opt, val, table[k].lo, table[k].hi, table[k].dst);
+		int r = ranged_double(cmd, opt, val, table[k].lo, table[k].hi, table[k].open, table[k].dst);
 		return r < 0 ? -1 : 1;
 	}
 	return 0;
