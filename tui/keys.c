@@ -18,91 +18,71 @@
 #define LV KEYS_CTX_LIVE
 
 /* Screen rows first, then shared lists, then global keys: keys_lookup
- * takes the first match, so a screen may rebind a global key. */
+ * takes the first match, so a screen may rebind a global key. A row is
+ * one action with all the keys that trigger it (an arrow and its vi
+ * letter), so their help is written once; keys_key_name names the codes. */
 static const keys_binding table[] = {
-	{'y', "y", C, KEYS_YES, "yes"},
-	{'\n', "Enter", C, KEYS_YES, "yes"},
-	{'n', "n", C, KEYS_NO, "no"},
-	{27, "Esc", C, KEYS_NO, "no"},
-	{'q', "q", C, KEYS_NO, "no"},
-	{'x', "x", SI, KEYS_CANCEL, "cancel a running sweep or tuning"},
+	{C, KEYS_YES, "yes", {'y', '\n'}},
+	{C, KEYS_NO, "no", {'n', 27, 'q'}},
+	{SI, KEYS_CANCEL, "cancel a running sweep or tuning", {'x'}},
 
-	{'r', "r", ST, KEYS_RESCAN, "look for ports and recordings again"},
+	{ST, KEYS_RESCAN, "look for ports and recordings again", {'r'}},
 
-	{' ', "Space", R, KEYS_PLAY, "play / pause"},
-	{KEY_RIGHT, "Right", R, KEYS_STEP_FWD, "one sample forward (pauses)"},
-	{'l', "l", R, KEYS_STEP_FWD, "one sample forward (pauses)"},
-	{KEY_LEFT, "Left", R, KEYS_STEP_BACK, "one sample back (pauses)"},
-	{'h', "h", R, KEYS_STEP_BACK, "one sample back (pauses)"},
-	{KEY_NPAGE, "PgDn", R, KEYS_JUMP_FWD, "one second forward"},
-	{KEY_PPAGE, "PgUp", R, KEYS_JUMP_BACK, "one second back"},
-	{'+', "+", R, KEYS_FASTER, "play faster (up to 8x)"},
-	{']', "]", R, KEYS_FASTER, "play faster (up to 8x)"},
-	{'-', "-", R, KEYS_SLOWER, "play slower (down to 0.1x)"},
-	{'[', "[", R, KEYS_SLOWER, "play slower (down to 0.1x)"},
-	{'n', "n", R, KEYS_NEXT_EVENT, "jump to the next event"},
-	{'p', "p", R, KEYS_PREV_EVENT, "jump to the previous event"},
-	{'>', ">", R, KEYS_NEXT_SWING, "jump to the next swing's impact"},
-	{'.', ".", R, KEYS_NEXT_SWING, "jump to the next swing's impact"},
-	{'<', "<", R, KEYS_PREV_SWING, "jump to the previous swing's impact"},
-	{',', ",", R, KEYS_PREV_SWING, "jump to the previous swing's impact"},
-	{'m', "m", R, KEYS_COMPARE, "keep this swing; others show it overlaid at impact"},
-	{'v', "v", R, KEYS_SUMMARY, "session summary: mean, spread, trend per metric"},
-	{'a', "a", R, KEYS_HISTORY_ADD, "add this recording's swings to the history"},
-	{KEY_HOME, "Home", R, KEYS_START_OF, "go to the start"},
-	{KEY_END, "End", R, KEYS_END_OF, "go to the end"},
-	{'z', "z", R, KEYS_ZOOM_IN, "shorter plot window (zoom in)"},
-	{'Z', "Z", R, KEYS_ZOOM_OUT, "longer plot window (zoom out)"},
-	{'c', "c", R, KEYS_CHANNEL, "plot angular speed / acceleration / field"},
-	{'\t', "Tab", R, KEYS_NEXT_NODE, "next node in the readout"},
+	{R, KEYS_PLAY, "play / pause", {' '}},
+	{R, KEYS_STEP_FWD, "one sample forward (pauses)", {KEY_RIGHT, 'l'}},
+	{R, KEYS_STEP_BACK, "one sample back (pauses)", {KEY_LEFT, 'h'}},
+	{R, KEYS_JUMP_FWD, "one second forward", {KEY_NPAGE}},
+	{R, KEYS_JUMP_BACK, "one second back", {KEY_PPAGE}},
+	{R, KEYS_FASTER, "play faster (up to 8x)", {'+', ']'}},
+	{R, KEYS_SLOWER, "play slower (down to 0.1x)", {'-', '['}},
+	{R, KEYS_NEXT_EVENT, "jump to the next event", {'n'}},
+	{R, KEYS_PREV_EVENT, "jump to the previous event", {'p'}},
+	{R, KEYS_NEXT_SWING, "jump to the next swing's impact", {'>', '.'}},
+	{R, KEYS_PREV_SWING, "jump to the previous swing's impact", {'<', ','}},
+	{R, KEYS_COMPARE, "keep this swing; others show it overlaid at impact", {'m'}},
+	{R, KEYS_SUMMARY, "session summary: mean, spread, trend per metric", {'v'}},
+	{R, KEYS_HISTORY_ADD, "add this recording's swings to the history", {'a'}},
+	{R, KEYS_START_OF, "go to the start", {KEY_HOME}},
+	{R, KEYS_END_OF, "go to the end", {KEY_END}},
+	{R, KEYS_ZOOM_IN, "shorter plot window (zoom in)", {'z'}},
+	{R, KEYS_ZOOM_OUT, "longer plot window (zoom out)", {'Z'}},
+	{R, KEYS_CHANNEL, "plot angular speed / acceleration / field", {'c'}},
+	{R, KEYS_NEXT_NODE, "next node in the readout", {'\t'}},
 
-	{'\t', "Tab", LV, KEYS_NEXT_NODE, "plot the next nodes (more nodes than plots)"},
-	{'b', "b", LV, KEYS_BELL_TOGGLE, "bell at impact and flash when a check fails, on/off"},
-	{'z', "z", LV, KEYS_ZOOM_IN, "shorter plot window"},
-	{'Z', "Z", LV, KEYS_ZOOM_OUT, "longer plot window"},
-	{'q', "q", LV, KEYS_QUIT, "stop recording (asks first) and go back"},
-	{27, "Esc", LV, KEYS_QUIT, "stop recording (asks first) and go back"},
+	{LV, KEYS_NEXT_NODE, "plot the next nodes (more nodes than plots)", {'\t'}},
+	{LV, KEYS_BELL_TOGGLE, "bell at impact and flash when a check fails, on/off", {'b'}},
+	{LV, KEYS_ZOOM_IN, "shorter plot window", {'z'}},
+	{LV, KEYS_ZOOM_OUT, "longer plot window", {'Z'}},
+	{LV, KEYS_QUIT, "stop recording (asks first) and go back", {'q', 27}},
 
-	{'r', "r", SI, KEYS_RUN, "run the model with the values of the form"},
-	{KEY_F(5), "F5", SI, KEYS_RUN, "run the model with the values of the form"},
-	{'w', "w", SI, KEYS_SWEEP, "release model: sweep the shoulder torque (x cancels)"},
-	{'t', "t", SI, KEYS_TUNE, "robot: tune omega, Ke, Kh, start posture for the target (x cancels)"},
-	{'e', "e", SI, KEYS_EXPORT, "export the last run as CSV to the user's folder"},
-	{'d', "d", SI, KEYS_DEFAULTS, "restore the default values (the thesis' tables)"},
-	{KEY_RIGHT, "Right", SI, KEYS_VALUE_UP, "next value / one step up"},
-	{'l', "l", SI, KEYS_VALUE_UP, "next value / one step up"},
-	{KEY_LEFT, "Left", SI, KEYS_VALUE_DOWN, "previous value / one step down"},
-	{'h', "h", SI, KEYS_VALUE_DOWN, "previous value / one step down"},
-	{'\n', "Enter", SI, KEYS_OPEN, "type a value (digits also start typing)"},
+	{SI, KEYS_RUN, "run the model with the values of the form", {'r', KEY_F(5)}},
+	{SI, KEYS_SWEEP, "release model: sweep the shoulder torque (x cancels)", {'w'}},
+	{SI, KEYS_TUNE, "robot: tune omega, Ke, Kh, start posture for the target (x cancels)", {'t'}},
+	{SI, KEYS_EXPORT, "export the last run as CSV to the user's folder", {'e'}},
+	{SI, KEYS_DEFAULTS, "restore the default values (the thesis' tables)", {'d'}},
+	{SI, KEYS_VALUE_UP, "next value / one step up", {KEY_RIGHT, 'l'}},
+	{SI, KEYS_VALUE_DOWN, "previous value / one step down", {KEY_LEFT, 'h'}},
+	{SI, KEYS_OPEN, "type a value (digits also start typing)", {'\n'}},
 
-	{KEY_RIGHT, "Right", SE, KEYS_VALUE_UP, "next value"},
-	{'l', "l", SE, KEYS_VALUE_UP, "next value"},
-	{'\n', "Enter", SE, KEYS_VALUE_UP, "next value; on the club length: type it (digits too)"},
-	{' ', "Space", SE, KEYS_VALUE_UP, "next value"},
-	{KEY_LEFT, "Left", SE, KEYS_VALUE_DOWN, "previous value"},
-	{'h', "h", SE, KEYS_VALUE_DOWN, "previous value"},
+	/* The help shows the first row's line for an action; Enter's own
+	 * says what it does more on the club length's row. */
+	{SE, KEYS_VALUE_UP, "next value", {KEY_RIGHT, 'l'}},
+	{SE, KEYS_VALUE_UP, "next value; on the club length: type it (digits too)", {'\n'}},
+	{SE, KEYS_VALUE_UP, "next value", {' '}},
+	{SE, KEYS_VALUE_DOWN, "previous value", {KEY_LEFT, 'h'}},
 
-	{KEY_UP, "Up", L, KEYS_UP, "move up"},
-	{'k', "k", L, KEYS_UP, "move up"},
-	{KEY_DOWN, "Down", L, KEYS_DOWN, "move down"},
-	{'j', "j", L, KEYS_DOWN, "move down"},
-	{KEY_PPAGE, "PgUp", L, KEYS_PAGE_UP, "page up"},
-	{KEY_NPAGE, "PgDn", L, KEYS_PAGE_DOWN, "page down"},
-	{KEY_HOME, "Home", L, KEYS_FIRST, "first item"},
-	{'g', "g", L, KEYS_FIRST, "first item"},
-	{KEY_END, "End", L, KEYS_LAST, "last item"},
-	{'G', "G", L, KEYS_LAST, "last item"},
-	{'\n', "Enter", L, KEYS_OPEN, "open the selected item"},
-	{KEY_ENTER, "Enter", L, KEYS_OPEN, "open the selected item"},
-	{KEY_RIGHT, "Right", L, KEYS_OPEN, "open the selected item"},
+	{L, KEYS_UP, "move up", {KEY_UP, 'k'}},
+	{L, KEYS_DOWN, "move down", {KEY_DOWN, 'j'}},
+	{L, KEYS_PAGE_UP, "page up", {KEY_PPAGE}},
+	{L, KEYS_PAGE_DOWN, "page down", {KEY_NPAGE}},
+	{L, KEYS_FIRST, "first item", {KEY_HOME, 'g'}},
+	{L, KEYS_LAST, "last item", {KEY_END, 'G'}},
+	{L, KEYS_OPEN, "open the selected item", {'\n', KEY_ENTER, KEY_RIGHT}},
 
-	{'?', "?", G, KEYS_HELP, "this help"},
-	{KEY_F(1), "F1", G, KEYS_HELP, "this help"},
-	{'o', "o", G, KEYS_SETTINGS, "settings: level, handedness, club, units, plots, colours"},
-	{KEY_F(2), "F2", G, KEYS_SETTINGS, "settings: level, handedness, club, units, plots, colours"},
-	{'q', "q", G, KEYS_QUIT, "back; quit from the start screen"},
-	{27, "Esc", G, KEYS_QUIT, "back; quit from the start screen"},
-	{12, "Ctrl-L", G, KEYS_REDRAW, "redraw the screen"},
+	{G, KEYS_HELP, "this help", {'?', KEY_F(1)}},
+	{G, KEYS_SETTINGS, "settings: level, handedness, club, units, plots, colours", {'o', KEY_F(2)}},
+	{G, KEYS_QUIT, "back; quit from the start screen", {'q', 27}},
+	{G, KEYS_REDRAW, "redraw the screen", {12}},
 };
 
 #define N_KEYS ((int)(sizeof table / sizeof table[0]))
@@ -110,8 +90,9 @@ static const keys_binding table[] = {
 int keys_lookup(unsigned ctx_mask, int key)
 {
 	for (int i = 0; i < N_KEYS; i++)
-		if (table[i].key == key && (table[i].ctx & ctx_mask))
-			return table[i].action;
+		for (int k = 0; k < KEYS_PER_BINDING && table[i].keys[k]; k++)
+			if (table[i].keys[k] == key && (table[i].ctx & ctx_mask))
+				return table[i].action;
 	return KEYS_NONE;
 }
 
@@ -128,6 +109,48 @@ const char *keys_help_of(unsigned ctx, int action)
 	return NULL;
 }
 
+const char *keys_key_name(int key, char *buf, int len)
+{
+	const char *fixed = NULL;
+	switch (key) {
+	case ' ': fixed = "Space"; break;
+	case '\n':
+	case KEY_ENTER: fixed = "Enter"; break;
+	case '\t': fixed = "Tab"; break;
+	case 27: fixed = "Esc"; break;
+	case KEY_UP: fixed = "Up"; break;
+	case KEY_DOWN: fixed = "Down"; break;
+	case KEY_LEFT: fixed = "Left"; break;
+	case KEY_RIGHT: fixed = "Right"; break;
+	case KEY_PPAGE: fixed = "PgUp"; break;
+	case KEY_NPAGE: fixed = "PgDn"; break;
+	case KEY_HOME: fixed = "Home"; break;
+	case KEY_END: fixed = "End"; break;
+	default: break;
+	}
+	if (fixed)
+		snprintf(buf, (size_t)len, "%s", fixed);
+	else if (key >= KEY_F(1) && key <= KEY_F(12))
+		snprintf(buf, (size_t)len, "F%d", key - KEY_F0);
+	else if (key >= 1 && key <= 26)
+		snprintf(buf, (size_t)len, "Ctrl-%c", 'A' + key - 1);
+	else if (key > ' ' && key < 127)
+		snprintf(buf, (size_t)len, "%c", key);
+	else
+		snprintf(buf, (size_t)len, "#%d", key);
+	return buf;
+}
+
+/* Whether name is one of the space-separated words of list. */
+static int listed(const char *list, const char *name)
+{
+	size_t n = strlen(name);
+	for (const char *p = list; (p = strstr(p, name)) != NULL; p += n)
+		if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0'))
+			return 1;
+	return 0;
+}
+
 char *keys_names(unsigned ctx, int action, char *buf, int len)
 {
 	int o = 0;
@@ -135,18 +158,17 @@ char *keys_names(unsigned ctx, int action, char *buf, int len)
 	for (int i = 0; i < N_KEYS; i++) {
 		if (table[i].action != action || !(table[i].ctx & ctx))
 			continue;
-		/* Two codes may share a name (Enter): list it once. */
-		int dup = 0;
-		for (int j = 0; j < i; j++)
-			if (table[j].action == action && (table[j].ctx & ctx) &&
-			    strcmp(table[j].name, table[i].name) == 0)
-				dup = 1;
-		if (dup)
-			continue;
-		int k = snprintf(buf + o, (size_t)(len - o), "%s%s", o ? " " : "", table[i].name);
-		if (k < 0 || k >= len - o)
-			break;
-		o += k;
+		for (int k = 0; k < KEYS_PER_BINDING && table[i].keys[k]; k++) {
+			char name[16];
+			keys_key_name(table[i].keys[k], name, sizeof name);
+			/* Two codes may share a name (Enter): list it once. */
+			if (listed(buf, name))
+				continue;
+			int w = snprintf(buf + o, (size_t)(len - o), "%s%s", o ? " " : "", name);
+			if (w < 0 || w >= len - o)
+				return buf; /* full: the names that fit */
+			o += w;
+		}
 	}
 	return buf;
 }

@@ -2,9 +2,10 @@
 /*
  * swinglab tui: the one key-binding table.
  *
- * Every key the interface reacts to is a row of one const table: the key,
- * the name shown in the help, the contexts (screens) where it applies, the
- * action it triggers and one line of help. Dispatch (keys_lookup) and the
+ * Every key the interface reacts to is in one const table, a row per
+ * action: the contexts (screens) where it applies, the action, one line of
+ * help and the keys that trigger it (their names in the help come from
+ * the codes, keys_key_name). Dispatch (keys_lookup) and the
  * help screen (keys_get) both read this table, so the help cannot drift
  * from what the keys do. A screen that is not built is not in the table.
  *
@@ -75,12 +76,14 @@ enum keys_action {
 	KEYS_ACTION_COUNT
 };
 
+/* The most keys one row binds (Enter, its keypad twin and Right). */
+#define KEYS_PER_BINDING 3
+
 typedef struct keys_binding {
-	int key;            /* curses key code or character */
-	const char *name;   /* as shown in the help: "q", "Space", "F1" */
 	unsigned ctx;       /* enum keys_context bits */
 	int action;         /* enum keys_action */
 	const char *help;   /* one line */
+	int keys[KEYS_PER_BINDING]; /* curses key codes or characters; 0 ends the list */
 } keys_binding;
 
 /* The action bound to key in any of the contexts of ctx_mask, searching
@@ -96,6 +99,10 @@ const char *keys_help_of(unsigned ctx, int action);
 /* All key names bound to action in ctx, joined by spaces, into buf.
  * Returns buf ("" when none). */
 char *keys_names(unsigned ctx, int action, char *buf, int len);
+
+/* The name the help shows for a key code ("q", "Space", "F1", "Ctrl-L")
+ * into buf. Returns buf. */
+const char *keys_key_name(int key, char *buf, int len);
 
 /* Heading for a context bit in the help ("Replay"). */
 const char *keys_context_name(unsigned ctx);
