@@ -233,6 +233,13 @@ int app_hint(plot_grid *g, int x, int y, const char *key, const char *label)
 	return x;
 }
 
+int app_hints(plot_grid *g, int x, int y, const char *const *pairs)
+{
+	for (; pairs[0] && pairs[1]; pairs += 2)
+		x = app_hint(g, x, y, pairs[0], pairs[1]);
+	return x;
+}
+
 void app_status(app *a, plot_grid *g, const char *text)
 {
 	(void)a;

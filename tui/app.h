@@ -209,6 +209,9 @@ void app_status(app *a, plot_grid *g, const char *text);
 int app_text_tail(plot_grid *g, int x, int y, int max_w, int role, const char *text);
 
 int app_hint(plot_grid *g, int x, int y, const char *key, const char *label);
+/* A row of hints from pairs {key, label, key, label, ..., NULL}, from x
+ * in row y; returns the next x. A status bar is then one table. */
+int app_hints(plot_grid *g, int x, int y, const char *const *pairs);
 /* printf into the grid at (x, y), clipped to max_w cells (<= 0: edge). */
 int app_printf(plot_grid *g, int x, int y, int max_w, int role, const char *fmt, ...)
 #if defined(__GNUC__)

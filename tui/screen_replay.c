@@ -492,14 +492,9 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	if (r->summary && r->an)
 		draw_summary(r, g);
 	app_fill_row(g, H - 1, THEME_STATUS);
-	x = 1;
-	x = app_hint(g, x, H - 1, "Space", "play");
-	x = app_hint(g, x, H - 1, "Left/Right", "step");
-	x = app_hint(g, x, H - 1, "n/p", "event");
-	x = app_hint(g, x, H - 1, "+/-", "speed");
-	x = app_hint(g, x, H - 1, "z/Z", "zoom");
-	x = app_hint(g, x, H - 1, "c", "channel");
-	app_hint(g, x, H - 1, "q", "back");
+	static const char *const hints[] = {"Space", "play", "Left/Right", "step", "n/p", "event", "+/-", "speed",
+					    "z/Z", "zoom", "c", "channel", "q", "back", NULL};
+	app_hints(g, 1, H - 1, hints);
 }
 
 static void seek(struct replay_state *r, double t)

@@ -725,22 +725,20 @@ static void sim_draw(app *a, void *state, plot_grid *g)
 	plot_rect area = {fw + 2, 2, W - fw - 3, H - 4};
 	draw_plots(a, s, g, area);
 	app_fill_row(g, H - 1, THEME_STATUS);
-	int x = 1;
+	static const char *const editing[] = {"Enter", "set", "Esc", "cancel", NULL};
+	static const char *const form[] = {"Left/Right", "change", "0-9", "type", "e", "CSV", "d", "defaults",
+					   "q", "back", NULL};
 	if (s->editing) {
-		x = app_hint(g, x, H - 1, "Enter", "set");
-		app_hint(g, x, H - 1, "Esc", "cancel");
+		app_hints(g, 1, H - 1, editing);
 		return;
 	}
-	x = app_hint(g, x, H - 1, "r", "run");
+	int x = app_hint(g, 1, H - 1, "r", "run");
+	/* The model's own long job: the release sweep or the robot's tuning. */
 	if (s->model == APP_SIM_RELEASE)
 		x = app_hint(g, x, H - 1, "w", "sweep");
 	else
 		x = app_hint(g, x, H - 1, "t", "tune");
-	x = app_hint(g, x, H - 1, "Left/Right", "change");
-	x = app_hint(g, x, H - 1, "0-9", "type");
-	x = app_hint(g, x, H - 1, "e", "CSV");
-	x = app_hint(g, x, H - 1, "d", "defaults");
-	app_hint(g, x, H - 1, "q", "back");
+	app_hints(g, x, H - 1, form);
 }
 
 /* ---- keys ------------------------------------------------------------- */
