@@ -216,6 +216,59 @@ static int run_single(const swl_robot_params *p, double speed, int json, const c
 	return 0;
 }
 
+/* The columns of a tuning row (robot_tune.def): the JSON key, the text
+ * table's heading (NULL: JSON only), its width and decimals, and the
+ * double of swl_robot_tune_result. One list for the heading, the text row
+ * and the JSON object, so that the three cannot drift apart; the count,
+ * times and verdict follow them (tune_row). */
+typedef struct tune_column {
+	const char *key, *head;
+	int width, decimals;
+	size_t off;
+} tune_column;
+
+static const tune_column tune_columns[] = {
+#define TUNE_COLUMN(f, key, head, w, d) {key, head, w, d, offsetof(swl_robot_tune_result, f)},
+#include "tui/commands/robot_tune.def"
+#undef TUNE_COLUMN
+};
+#define N_TUNE_COLUMNS (sizeof tune_columns / sizeof tune_columns[0])
+
+static double tuned_value(const swl_robot_tune_result *r, const tune_column *c)
+{
+	return *(const double *)(const void *)((const char *)r + c->off); /* offsetof of a double */
+}
+
+static void tune_heading(void)
+{
+	for (size_t k = 0; k < N_TUNE_COLUMNS; k++)
+		if (tune_columns[k].head)
+			printf("%*s ", tune_columns[k].width, tune_columns[k].head);
+	printf("%6s %7s %s\n", "evals", "cpu_s", "ok");
+}
+
+/* One tuning as a JSON object of the array (json) or a line of the text
+ * table; dt and dc: its wall-clock and CPU seconds. */
+static void tune_row(json_out *j, const swl_robot_tune_result *r, double dt, double dc)
+{
+	if (j) {
+		json_obj_begin(j, NULL);
+		for (size_t k = 0; k < N_TUNE_COLUMNS; k++)
+			json_num(j, tune_columns[k].key, tuned_value(r, &tune_columns[k]));
+		json_int(j, "evals", r->evals);
+		json_num(j, "seconds", dt);
+		json_num(j, "cpu_seconds", dc);
+		json_bool(j, "ok", r->ok);
+		json_obj_end(j);
+		return;
+	}
+	for (size_t k = 0; k < N_TUNE_COLUMNS; k++)
+		if (tune_columns[k].head)
+			printf("%*.*f ", tune_columns[k].width, tune_columns[k].decimals,
+			       tuned_value(r, &tune_columns[k]));
+	printf("%6d %7.2f %s\n", r->evals, dc, r->ok ? "yes" : "NO");
+}
+
 static int run_tune(const swl_robot_params *p, double speed, const swl_robot_tune_opts *o, int json)
 {
 	static const double table[] = {15, 20, 25, 30};
@@ -232,9 +285,7 @@ static int run_tune(const swl_robot_params *p, double speed, const swl_robot_tun
 		printf("# tuned so that theta1 = theta2 = 0 within %.2f deg at the speed within %.2f m/s;\n"
 		       "# start posture theta1_0 = -a(theta2_0), wrist speed %.3g rad/s; L1 + L2 = %.3f m\n",
 		       o->posture_tol_deg, o->speed_tol, p->wrist_speed0, p->l1 + p->l2);
-		printf("%8s %8s %9s %8s %9s %9s %9s %9s %9s %8s %8s %8s %8s %6s %7s %s\n", "v_mps",
-		       "omega", "ke", "kh", "th1_0", "th2_0", "th1_imp", "th2_imp", "v_imp", "t_imp",
-		       "top_imp", "tau1pk", "tau2pk", "evals", "cpu_s", "ok");
+		tune_heading();
 	}
 	int all_ok = 1;
 	double missed = 0;
@@ -255,34 +306,7 @@ static int run_tune(const swl_robot_params *p, double speed, const swl_robot_tun
 		if (!r.ok && all_ok)
 			missed = speeds[i];
 		all_ok &= r.ok;
-		if (json) {
-			json_obj_begin(&j, NULL);
-			json_num(&j, "speed_mps", r.speed);
-			json_num(&j, "energy_target", r.energy_cmd);
-			json_num(&j, "omega", r.omega);
-			json_num(&j, "ke", r.ke);
-			json_num(&j, "kh", r.kh);
-			json_num(&j, "theta1_0_deg", r.theta1_0_deg);
-			json_num(&j, "theta2_0_deg", r.theta2_0_deg);
-			json_num(&j, "wrist_speed0", r.wrist_speed0);
-			json_num(&j, "theta1_impact_deg", r.th1_impact_deg);
-			json_num(&j, "theta2_impact_deg", r.th2_impact_deg);
-			json_num(&j, "head_speed_mps", r.head_speed);
-			json_num(&j, "impact_time_s", r.impact_time);
-			json_num(&j, "top_to_impact_s", r.top_to_impact);
-			json_num(&j, "peak_tau1_nm", r.peak_tau1);
-			json_num(&j, "peak_tau2_nm", r.peak_tau2);
-			json_int(&j, "evals", r.evals);
-			json_num(&j, "seconds", dt);
-			json_num(&j, "cpu_seconds", dc);
-			json_bool(&j, "ok", r.ok);
-			json_obj_end(&j);
-		} else {
-			printf("%8.2f %8.4f %9.5f %8.4f %9.3f %9.3f %9.3f %9.3f %9.3f %8.4f %8.4f %8.2f %8.2f %6d %7.2f %s\n",
-			       r.speed, r.omega, r.ke, r.kh, r.theta1_0_deg, r.theta2_0_deg, r.th1_impact_deg,
-			       r.th2_impact_deg, r.head_speed, r.impact_time, r.top_to_impact, r.peak_tau1,
-			       r.peak_tau2, r.evals, dc, r.ok ? "yes" : "NO");
-		}
+		tune_row(json ? &j : NULL, &r, dt, dc);
 	}
 	if (json) {
 		json_arr_end(&j);
