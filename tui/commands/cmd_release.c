@@ -239,6 +239,189 @@ static void json_peak(json_out *j, const char *key, double p, double t)
 	json_obj_end(j);
 }
 
+/* One downswing's outcome, as the JSON and the text report read it. */
+typedef struct single_run {
+	const swl_pend_config *c;
+	swl_pend_result r;
+	peaks pk;
+	swl_pend_closed cf;
+	int have_cf;          /* the closed form applies (NaN in the JSON if not) */
+	swl_pend_sample s0;   /* potential energies at the top: the energies' zero */
+	int released;
+} single_run;
+
+/* The time history of the downswing into csv, sampled every dt s (a
+ * second run: the first kept only the peaks). Returns 0 or 1 (printed). */
+static int write_history_csv(swl_pend *pd, const swl_pend_config *c, const char *csv, double dt, int *rc)
+{
+	FILE *fp = fopen(csv, "w");
+	if (!fp) {
+		fprintf(stderr, "swinglab " CMD ": %s: %s\n", csv, strerror(errno));
+		return 1;
+	}
+	fprintf(fp, "t_s,phase,th1_deg,th2_deg,w1_rad_s,w2_rad_s,a1_rad_s2,a2_rad_s2,q1_nm,q2_nm,"
+		    "q2hold_nm,head_speed_mps,head_vx_mps,ke_arm_j,ke_club_j,pe_arm_j,pe_club_j,"
+		    "p_shoulder_w,p_wrist_muscle_club_w,p_wrist_joint_club_w,p_wrist_muscle_arm_w,"
+		    "p_wrist_joint_arm_w,w_shoulder_j,w_wrist_muscle_club_j,w_wrist_joint_club_j,"
+		    "w_wrist_muscle_arm_j,w_wrist_joint_arm_j\n");
+	swl_pend_result r2;
+	*rc = swl_pend_run(pd, c, &r2, write_csv_row, dt, fp);
+	if (fclose(fp) != 0 || *rc == SWL_ERR_IO) {
+		fprintf(stderr, "swinglab " CMD ": %s: write failed\n", csv);
+		return 1;
+	}
+	return 0;
+}
+
+/* A failed run's message and exit status: 2 for a configuration the
+ * model refuses (with the usage), 1 for no impact or a solver failure. */
+static int run_failure(swl_pend *pd, int rc)
+{
+	if (rc == SWL_ERR_ARG) {
+		fprintf(stderr, "swinglab " CMD ": %s\n", swl_pend_error(pd));
+		cmdtable_print_usage(&cmd_simulate_release_table, stderr);
+		return 2;
+	}
+	if (rc == SWL_ERR_NOIMPACT)
+		fprintf(stderr, "swinglab " CMD ": %s\n", swl_pend_error(pd));
+	else
+		fprintf(stderr, "swinglab " CMD ": solver failure: %s\n", swl_pend_error(pd));
+	return 1;
+}
+
+/* The closed form and the zero of the energies, for a run that ended. */
+static void single_finish(single_run *o)
+{
+	const swl_pend_config *c = o->c;
+	o->have_cf = swl_pend_closed_form(&c->p, c->cock_deg * DEG, c->q1, &o->cf) == 0;
+	memset(&o->s0, 0, sizeof o->s0);
+	double g = c->p.gravity ? c->p.g * cos(c->p.plane_deg * DEG) : 0;
+	o->s0.pe_arm = g * c->p.m1 * c->p.r1 * sin(c->top_deg * DEG);
+	o->s0.pe_club = g * c->p.m2 * (c->p.l1 * sin(c->top_deg * DEG) + c->p.r2 * sin((c->top_deg - c->cock_deg) * DEG));
+	o->released = o->r.release_cause != SWL_PEND_RELEASE_NONE;
+}
+
+static void json_closed_form(json_out *j, const single_run *o)
+{
+	int ok = o->have_cf;
+	json_obj_begin(j, "closed_form");
+	json_num(j, "release_time_s", ok ? o->cf.t_w : NAN);
+	json_num(j, "release_arm_speed_rad_s", ok ? o->cf.w1_w : NAN);
+	json_num(j, "delta_deg", ok ? o->cf.delta / DEG : NAN);
+	json_num(j, "v_hr_index_mps", ok ? o->cf.v_hr : NAN);
+	json_str(j, "v_hr_note", "trend index of eq 3.19, not a head-speed prediction");
+	json_num(j, "phi_r", ok ? o->cf.phi_r : NAN);
+	json_num(j, "r2e_m", ok ? o->cf.r2e : NAN);
+	json_num(j, "j0_kg_m2", ok ? o->cf.j0 : NAN);
+	json_num(j, "jr_kg_m2", ok ? o->cf.jr : NAN);
+	json_num(j, "energy_j", ok ? o->cf.energy : NAN);
+	json_str(j, "exact_when", "gravity off and constant shoulder torque");
+	json_obj_end(j);
+}
+
+/* The solver as used (defaults filled in) and its work. */
+static void json_solver(json_out *j, const swl_ode_opts *eo, const swl_pend_result *r)
+{
+	json_obj_begin(j, "solver");
+	json_str(j, "method", eo->adams ? "adams" : "bdf");
+	json_str(j, "corrector", eo->fixed_point ? "fixed-point" : "newton-dense");
+	json_num(j, "rtol", eo->rtol);
+	json_num(j, "atol", eo->atol);
+	json_num(j, "eta_fixed", eo->eta_fixed);
+	json_num(j, "nls_coef", eo->nls_coef > 0 ? eo->nls_coef : 0.1);
+	json_int(j, "steps", r->steps);
+	json_int(j, "rhs_evals", r->rhs);
+	json_obj_end(j);
+}
+
+/* The keys of shared/spec/cli.md, then the model's details. */
+static void single_json(const single_run *o, const swl_ode_opts *eo)
+{
+	const swl_pend_config *c = o->c;
+	const swl_pend_result *r = &o->r;
+	const peaks *pk = &o->pk;
+	json_out j;
+	json_init(&j, stdout, 1);
+	json_obj_begin(&j, NULL);
+	json_num(&j, "release_time_s", r->release_t);
+	json_num(&j, "release_arm_angle_deg", r->release_th1 / DEG);
+	json_num(&j, "release_arm_speed_rad_s", r->release_w1);
+	json_num(&j, "impact_time_s", r->impact.t);
+	json_num(&j, "impact_arm_angle_deg", r->impact.th1 / DEG);
+	json_num(&j, "impact_club_angle_deg", r->impact.th2 / DEG);
+	json_num(&j, "head_speed_mps", r->impact.head_speed);
+	json_num(&j, "head_speed_x_mps", r->impact.head_vx);
+	json_closed_form(&j, o);
+	json_str(&j, "wrist", wrist_names[c->wrist]);
+	json_str(&j, "criterion", criterion_names[c->criterion]);
+	json_str(&j, "shoulder", shoulder_names[c->shoulder]);
+	json_bool(&j, "gravity", c->p.gravity);
+	json_bool(&j, "released", o->released);
+	json_str(&j, "release_cause", cause_names[r->release_cause]);
+	json_num(&j, "release_arm_accel_rad_s2", r->release_a1);
+	json_num(&j, "release_holding_torque_nm", r->release_q2hold);
+	json_num(&j, "release_residual", r->release_residual);
+	json_num(&j, "holding_torque_min_nm", fmin(r->hold_min, pk->q2hold_min));
+	json_num(&j, "wrist_torque_on_time_s", r->onset_t);
+	json_num(&j, "wrist_torque_on_arm_angle_deg", r->onset_th1 / DEG);
+	json_num(&j, "wrist_torque_off_time_s", r->offset_t);
+	json_num(&j, "wrist_torque_off_arm_angle_deg", r->offset_th1 / DEG);
+	json_num(&j, "impact_arm_speed_rad_s", r->impact.w1);
+	json_num(&j, "impact_club_speed_rad_s", r->impact.w2);
+	json_num(&j, "impact_residual", r->impact_residual);
+	json_obj_begin(&j, "energy");
+	if (o->released)
+		json_segment_energy(&j, "at_release", &r->release, &o->s0);
+	else
+		json_null(&j, "at_release");
+	json_segment_energy(&j, "at_impact", &r->impact, &o->s0);
+	json_obj_end(&j);
+	json_obj_begin(&j, "peak_power");
+	json_peak(&j, "arm_shoulder_muscle", pk->p_shoulder, pk->t_shoulder);
+	json_peak(&j, "arm_wrist_muscle", pk->p_muscle_arm, pk->t_muscle_arm);
+	json_peak(&j, "arm_wrist_joint_force", pk->p_joint_arm, pk->t_joint_arm);
+	json_peak(&j, "club_wrist_muscle", pk->p_muscle_club, pk->t_muscle_club);
+	json_peak(&j, "club_wrist_joint_force", pk->p_joint_club, pk->t_joint_club);
+	json_obj_end(&j);
+	json_solver(&j, eo, r);
+	json_obj_end(&j);
+	json_finish(&j);
+}
+
+static void single_text(const single_run *o)
+{
+	const swl_pend_config *c = o->c;
+	const swl_pend_result *r = &o->r;
+	if (o->released)
+		printf("release (%s): t = %.4f s, arm %.2f deg, arm speed %.3f rad/s, holding torque %.3g N m\n",
+		       cause_names[r->release_cause], r->release_t, r->release_th1 / DEG, r->release_w1,
+		       r->release_q2hold);
+	else
+		printf("release: none (the wrist was still locked at impact; holding torque down to %.1f N m)\n",
+		       r->hold_min);
+	if (!isnan(r->onset_t))
+		printf("wrist torque %+.1f N m on at t = %.4f s (arm %.2f deg)%s\n", c->wrist_torque, r->onset_t,
+		       r->onset_th1 / DEG, isnan(r->offset_t) ? ", to impact" : "");
+	if (!isnan(r->offset_t))
+		printf("wrist torque off at t = %.4f s (arm %.2f deg)\n", r->offset_t, r->offset_th1 / DEG);
+	printf("impact (%s): t = %.4f s, arm %.2f deg, club %.2f deg\n",
+	       c->criterion == SWL_PEND_IMPACT_VERTICAL ? "vertical shaft" : "max horizontal head speed",
+	       r->impact.t, r->impact.th1 / DEG, r->impact.th2 / DEG);
+	printf("head speed %.2f m/s (horizontal %.2f m/s)\n", r->impact.head_speed, r->impact.head_vx);
+	if (o->have_cf)
+		printf("closed form (eqs 3.5-3.19; exact with gravity off and constant torque): t_W %.4f s, "
+		       "arm speed %.3f rad/s, delta %.2f deg, V_HR %.2f m/s (trend index, not a head speed)\n",
+		       o->cf.t_w, o->cf.w1_w, o->cf.delta / DEG, o->cf.v_hr);
+	printf("energy at impact: arm %.1f J kinetic (shoulder muscles %.1f J, wrist muscles %.1f J, "
+	       "wrist joint force %.1f J); club %.1f J kinetic (wrist muscles %.1f J, wrist joint force %.1f J)\n",
+	       r->impact.ke_arm, r->impact.w_shoulder, r->impact.w_wrist_muscle_arm, r->impact.w_wrist_joint_arm,
+	       r->impact.ke_club, r->impact.w_wrist_muscle_club, r->impact.w_wrist_joint_club);
+	printf("peak power into the club: wrist muscles %.0f W, wrist joint force %.0f W\n", o->pk.p_muscle_club,
+	       o->pk.p_joint_club);
+}
+
+/* One downswing: run it (tracking the peak powers), write its history
+ * when asked, and report it as JSON or text. */
 static int run_single(const swl_pend_config *c, const swl_ode_opts *so, int json, const char *csv, double dt)
 {
 	swl_pend *pd = swl_pend_new(1, so);
@@ -246,151 +429,24 @@ static int run_single(const swl_pend_config *c, const swl_ode_opts *so, int json
 		fprintf(stderr, "swinglab " CMD ": cannot create the solver\n");
 		return 1;
 	}
-	swl_pend_result r;
-	peaks pk;
-	memset(&pk, 0, sizeof pk);
-	int rc = swl_pend_run(pd, c, &r, track_peaks, 0, &pk);
-	if (rc == 0 && csv) {
-		FILE *fp = fopen(csv, "w");
-		if (!fp) {
-			fprintf(stderr, "swinglab " CMD ": %s: %s\n", csv, strerror(errno));
-			swl_pend_free(pd);
-			return 1;
-		}
-		fprintf(fp, "t_s,phase,th1_deg,th2_deg,w1_rad_s,w2_rad_s,a1_rad_s2,a2_rad_s2,q1_nm,q2_nm,"
-			    "q2hold_nm,head_speed_mps,head_vx_mps,ke_arm_j,ke_club_j,pe_arm_j,pe_club_j,"
-			    "p_shoulder_w,p_wrist_muscle_club_w,p_wrist_joint_club_w,p_wrist_muscle_arm_w,"
-			    "p_wrist_joint_arm_w,w_shoulder_j,w_wrist_muscle_club_j,w_wrist_joint_club_j,"
-			    "w_wrist_muscle_arm_j,w_wrist_joint_arm_j\n");
-		swl_pend_result r2;
-		rc = swl_pend_run(pd, c, &r2, write_csv_row, dt, fp);
-		if (fclose(fp) != 0 || rc == SWL_ERR_IO) {
-			fprintf(stderr, "swinglab " CMD ": %s: write failed\n", csv);
-			swl_pend_free(pd);
-			return 1;
-		}
-	}
-	if (rc < 0) {
-		if (rc == SWL_ERR_ARG) {
-			fprintf(stderr, "swinglab " CMD ": %s\n", swl_pend_error(pd));
-			swl_pend_free(pd);
-			cmdtable_print_usage(&cmd_simulate_release_table, stderr);
-			return 2;
-		}
-		if (rc == SWL_ERR_NOIMPACT)
-			fprintf(stderr, "swinglab " CMD ": %s\n", swl_pend_error(pd));
+	single_run o;
+	memset(&o, 0, sizeof o);
+	o.c = c;
+	int rc = swl_pend_run(pd, c, &o.r, track_peaks, 0, &o.pk);
+	int status = 0;
+	if (rc == 0 && csv)
+		status = write_history_csv(pd, c, csv, dt, &rc);
+	if (status == 0 && rc < 0)
+		status = run_failure(pd, rc);
+	if (status == 0) {
+		single_finish(&o);
+		if (json)
+			single_json(&o, swl_pend_opts(pd));
 		else
-			fprintf(stderr, "swinglab " CMD ": solver failure: %s\n", swl_pend_error(pd));
-		swl_pend_free(pd);
-		return 1;
-	}
-	swl_pend_closed cf;
-	int have_cf = swl_pend_closed_form(&c->p, c->cock_deg * DEG, c->q1, &cf) == 0;
-	swl_pend_sample s0;
-	memset(&s0, 0, sizeof s0);
-	s0.pe_arm = (c->p.gravity ? c->p.g * cos(c->p.plane_deg * DEG) : 0) * c->p.m1 * c->p.r1 * sin(c->top_deg * DEG);
-	s0.pe_club = (c->p.gravity ? c->p.g * cos(c->p.plane_deg * DEG) : 0) * c->p.m2 *
-		     (c->p.l1 * sin(c->top_deg * DEG) + c->p.r2 * sin((c->top_deg - c->cock_deg) * DEG));
-	int released = r.release_cause != SWL_PEND_RELEASE_NONE;
-	if (json) {
-		json_out j;
-		json_init(&j, stdout, 1);
-		json_obj_begin(&j, NULL);
-		json_num(&j, "release_time_s", r.release_t);
-		json_num(&j, "release_arm_angle_deg", r.release_th1 / DEG);
-		json_num(&j, "release_arm_speed_rad_s", r.release_w1);
-		json_num(&j, "impact_time_s", r.impact.t);
-		json_num(&j, "impact_arm_angle_deg", r.impact.th1 / DEG);
-		json_num(&j, "impact_club_angle_deg", r.impact.th2 / DEG);
-		json_num(&j, "head_speed_mps", r.impact.head_speed);
-		json_num(&j, "head_speed_x_mps", r.impact.head_vx);
-		json_obj_begin(&j, "closed_form");
-		json_num(&j, "release_time_s", have_cf ? cf.t_w : NAN);
-		json_num(&j, "release_arm_speed_rad_s", have_cf ? cf.w1_w : NAN);
-		json_num(&j, "delta_deg", have_cf ? cf.delta / DEG : NAN);
-		json_num(&j, "v_hr_index_mps", have_cf ? cf.v_hr : NAN);
-		json_str(&j, "v_hr_note", "trend index of eq 3.19, not a head-speed prediction");
-		json_num(&j, "phi_r", have_cf ? cf.phi_r : NAN);
-		json_num(&j, "r2e_m", have_cf ? cf.r2e : NAN);
-		json_num(&j, "j0_kg_m2", have_cf ? cf.j0 : NAN);
-		json_num(&j, "jr_kg_m2", have_cf ? cf.jr : NAN);
-		json_num(&j, "energy_j", have_cf ? cf.energy : NAN);
-		json_str(&j, "exact_when", "gravity off and constant shoulder torque");
-		json_obj_end(&j);
-		json_str(&j, "wrist", wrist_names[c->wrist]);
-		json_str(&j, "criterion", criterion_names[c->criterion]);
-		json_str(&j, "shoulder", shoulder_names[c->shoulder]);
-		json_bool(&j, "gravity", c->p.gravity);
-		json_bool(&j, "released", released);
-		json_str(&j, "release_cause", cause_names[r.release_cause]);
-		json_num(&j, "release_arm_accel_rad_s2", r.release_a1);
-		json_num(&j, "release_holding_torque_nm", r.release_q2hold);
-		json_num(&j, "release_residual", r.release_residual);
-		json_num(&j, "holding_torque_min_nm", fmin(r.hold_min, pk.q2hold_min));
-		json_num(&j, "wrist_torque_on_time_s", r.onset_t);
-		json_num(&j, "wrist_torque_on_arm_angle_deg", r.onset_th1 / DEG);
-		json_num(&j, "wrist_torque_off_time_s", r.offset_t);
-		json_num(&j, "wrist_torque_off_arm_angle_deg", r.offset_th1 / DEG);
-		json_num(&j, "impact_arm_speed_rad_s", r.impact.w1);
-		json_num(&j, "impact_club_speed_rad_s", r.impact.w2);
-		json_num(&j, "impact_residual", r.impact_residual);
-		json_obj_begin(&j, "energy");
-		if (released)
-			json_segment_energy(&j, "at_release", &r.release, &s0);
-		else
-			json_null(&j, "at_release");
-		json_segment_energy(&j, "at_impact", &r.impact, &s0);
-		json_obj_end(&j);
-		json_obj_begin(&j, "peak_power");
-		json_peak(&j, "arm_shoulder_muscle", pk.p_shoulder, pk.t_shoulder);
-		json_peak(&j, "arm_wrist_muscle", pk.p_muscle_arm, pk.t_muscle_arm);
-		json_peak(&j, "arm_wrist_joint_force", pk.p_joint_arm, pk.t_joint_arm);
-		json_peak(&j, "club_wrist_muscle", pk.p_muscle_club, pk.t_muscle_club);
-		json_peak(&j, "club_wrist_joint_force", pk.p_joint_club, pk.t_joint_club);
-		json_obj_end(&j);
-		const swl_ode_opts *eo = swl_pend_opts(pd); /* as used: defaults filled in */
-		json_obj_begin(&j, "solver");
-		json_str(&j, "method", eo->adams ? "adams" : "bdf");
-		json_str(&j, "corrector", eo->fixed_point ? "fixed-point" : "newton-dense");
-		json_num(&j, "rtol", eo->rtol);
-		json_num(&j, "atol", eo->atol);
-		json_num(&j, "eta_fixed", eo->eta_fixed);
-		json_num(&j, "nls_coef", eo->nls_coef > 0 ? eo->nls_coef : 0.1);
-		json_int(&j, "steps", r.steps);
-		json_int(&j, "rhs_evals", r.rhs);
-		json_obj_end(&j);
-		json_obj_end(&j);
-		json_finish(&j);
-	} else {
-		if (released)
-			printf("release (%s): t = %.4f s, arm %.2f deg, arm speed %.3f rad/s, holding torque %.3g N m\n",
-			       cause_names[r.release_cause], r.release_t, r.release_th1 / DEG, r.release_w1,
-			       r.release_q2hold);
-		else
-			printf("release: none (the wrist was still locked at impact; holding torque down to %.1f N m)\n",
-			       r.hold_min);
-		if (!isnan(r.onset_t))
-			printf("wrist torque %+.1f N m on at t = %.4f s (arm %.2f deg)%s\n", c->wrist_torque, r.onset_t,
-			       r.onset_th1 / DEG, isnan(r.offset_t) ? ", to impact" : "");
-		if (!isnan(r.offset_t))
-			printf("wrist torque off at t = %.4f s (arm %.2f deg)\n", r.offset_t, r.offset_th1 / DEG);
-		printf("impact (%s): t = %.4f s, arm %.2f deg, club %.2f deg\n",
-		       c->criterion == SWL_PEND_IMPACT_VERTICAL ? "vertical shaft" : "max horizontal head speed",
-		       r.impact.t, r.impact.th1 / DEG, r.impact.th2 / DEG);
-		printf("head speed %.2f m/s (horizontal %.2f m/s)\n", r.impact.head_speed, r.impact.head_vx);
-		if (have_cf)
-			printf("closed form (eqs 3.5-3.19; exact with gravity off and constant torque): t_W %.4f s, "
-			       "arm speed %.3f rad/s, delta %.2f deg, V_HR %.2f m/s (trend index, not a head speed)\n",
-			       cf.t_w, cf.w1_w, cf.delta / DEG, cf.v_hr);
-		printf("energy at impact: arm %.1f J kinetic (shoulder muscles %.1f J, wrist muscles %.1f J, "
-		       "wrist joint force %.1f J); club %.1f J kinetic (wrist muscles %.1f J, wrist joint force %.1f J)\n",
-		       r.impact.ke_arm, r.impact.w_shoulder, r.impact.w_wrist_muscle_arm, r.impact.w_wrist_joint_arm,
-		       r.impact.ke_club, r.impact.w_wrist_muscle_club, r.impact.w_wrist_joint_club);
-		printf("peak power into the club: wrist muscles %.0f W, wrist joint force %.0f W\n", pk.p_muscle_club,
-		       pk.p_joint_club);
+			single_text(&o);
 	}
 	swl_pend_free(pd);
-	return 0;
+	return status;
 }
 
 /* ---- eqs 3.32-3.34 --------------------------------------------------------- */
