@@ -360,6 +360,159 @@ static int cmp_double(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
+/* The columns to smooth into cols[] (at most 64): the --column names, or
+ * every numeric column but time, node and frame. Returns their count, or
+ * -1 when a named column is missing (printed). */
+static int pick_columns(const struct opts *o, const struct table *t, int tcol, int ncol, int *cols)
+{
+	int nc = 0;
+	if (o->ncolumns > 0) {
+		for (int k = 0; k < o->ncolumns; k++) {
+			int c = col_index(t, o->columns[k]);
+			if (c < 0) {
+				fprintf(stderr, "swinglab " CMD ": %s:1: no column '%s'\n", o->angles, o->columns[k]);
+				return -1;
+			}
+			cols[nc++] = c;
+		}
+		return nc;
+	}
+	for (int c = 0; c < t->ncol && nc < 64; c++) {
+		if (c == tcol || c == ncol || strcmp(t->names[c], "frame") == 0)
+			continue;
+		int numeric = t->nrow > 0;
+		for (int r = 0; r < t->nrow && numeric; r++) {
+			const char *sv = t->cells[(size_t)r * (size_t)t->ncol + (size_t)c];
+			double v;
+			numeric = !sv[0] || swl_parse_double_str(sv, &v) == 0;
+		}
+		if (numeric)
+			cols[nc++] = c;
+	}
+	return nc;
+}
+
+/* One node's rows: the table's rows, the chosen columns and where they
+ * land on the node's uniform time grid. */
+struct node_rows {
+	const struct table *t;
+	int tcol;
+	const int *cols;
+	int nc;
+	const char *node;       /* its name, NULL: no node column, all rows */
+	int *rows, n;           /* the rows of the node, in file order */
+	double t0, dt;          /* the grid: first time, median step */
+	long G;                 /* grid points */
+	long *gi;               /* grid index of each row */
+};
+
+/* The rows of the node of row r0 (all rows without a node column) into
+ * nr->rows, marking them in done. */
+static void node_collect(struct node_rows *nr, int ncol, int r0, char *done)
+{
+	const struct table *t = nr->t;
+	nr->n = 0;
+	nr->node = ncol >= 0 ? t->cells[(size_t)r0 * (size_t)t->ncol + (size_t)ncol] : NULL;
+	for (int r = r0; r < t->nrow; r++)
+		if (!nr->node || strcmp(t->cells[(size_t)r * (size_t)t->ncol + (size_t)ncol], nr->node) == 0) {
+			nr->rows[nr->n++] = r;
+			done[r] = 1;
+		}
+}
+
+/* A uniform grid at the median step of the node's times (z: scratch of
+ * n doubles); missing rows become gaps. Returns 0, or -1 when the times
+ * do not increase or would need a grid far longer than the rows. */
+static int node_grid(struct node_rows *nr, double *z)
+{
+	const struct table *t = nr->t;
+	int n = nr->n;
+	nr->t0 = cell_num(t, nr->rows[0], nr->tcol);
+	for (int i = 0; i + 1 < n; i++)
+		z[i] = cell_num(t, nr->rows[i + 1], nr->tcol) - cell_num(t, nr->rows[i], nr->tcol);
+	nr->dt = NAN;
+	int bad_t = n < 2 || !isfinite(nr->t0);
+	for (int i = 0; i + 1 < n && !bad_t; i++)
+		bad_t = !(z[i] > 0);
+	if (!bad_t) {
+		qsort(z, (size_t)(n - 1), sizeof(double), cmp_double);
+		nr->dt = z[(n - 1) / 2];
+	}
+	nr->G = bad_t ? 0 : lround((cell_num(t, nr->rows[n - 1], nr->tcol) - nr->t0) / nr->dt) + 1;
+	return bad_t || nr->G > 20L * n + 1000 ? -1 : 0;
+}
+
+/* Smooth every column of the node on its grid into rg (per column G x 5
+ * states) and write the node's rows to out. Returns 0 or -1 (printed). */
+static int node_smooth(const struct opts *o, struct node_rows *nr, double *zg, double *rg, swl_smooth *sg,
+		       FILE *out)
+{
+	const struct table *t = nr->t;
+	int ns = (int)o->order + 1;
+	long G = nr->G;
+	double srot, strans;
+	swl_study_default_sigma((int)o->order, &srot, &strans);
+	for (int i = 0; i < nr->n; i++)
+		nr->gi[i] = lround((cell_num(t, nr->rows[i], nr->tcol) - nr->t0) / nr->dt);
+	for (int k = 0; k < nr->nc; k++) {
+		for (long g = 0; g < G; g++)
+			zg[g] = NAN;
+		for (int i = 0; i < nr->n; i++)
+			if (nr->gi[i] >= 0 && nr->gi[i] < G)
+				zg[nr->gi[i]] = cell_num(t, nr->rows[i], nr->cols[k]);
+		swl_smooth_params p;
+		memset(&p, 0, sizeof p);
+		p.order = (int)o->order;
+		p.dt = nr->dt;
+		p.sigma_meas = o->sigma_meas > 0 ? o->sigma_meas : 0.5;
+		p.sigma_proc = o->sigma_proc > 0 ? o->sigma_proc : srot * 180.0 / M_PI;
+		double *dst = rg + (size_t)k * (size_t)G * 5;
+		int rc = swl_smooth_run(sg, &p, zg, 1, (int)G, o->filter ? SWL_SMOOTH_FILTER : SWL_SMOOTH_RTS, dst, NULL);
+		if (rc == SWL_ERR_DATA) {
+			for (long i = 0; i < G * ns; i++)
+				dst[i] = NAN; /* a column with too little data: gaps, not a failure */
+		} else if (rc != 0) {
+			fprintf(stderr, "swinglab " CMD ": %s: column %s: %s\n", o->angles, t->names[nr->cols[k]], swl_strerror(rc));
+			return -1;
+		}
+	}
+	for (int i = 0; i < nr->n; i++) {
+		fprintf(out, "%s", t->cells[(size_t)nr->rows[i] * (size_t)t->ncol + (size_t)nr->tcol]);
+		if (nr->node)
+			fprintf(out, ",%s", nr->node);
+		for (int k = 0; k < nr->nc; k++) {
+			const double *x = rg + (size_t)k * (size_t)G * 5 + (size_t)nr->gi[i] * (size_t)ns;
+			fprintf(out, ",%.9g,%.9g,%.9g", x[0], x[1], ns > 2 ? x[2] : 0.0);
+		}
+		fprintf(out, "\n");
+	}
+	return 0;
+}
+
+/* One node: its rows, its grid, the smoothing and its output, with the
+ * grid's arrays. Returns 0 or -1 (printed). */
+static int angles_node(const struct opts *o, struct node_rows *nr, double *z, FILE *out)
+{
+	if (node_grid(nr, z) != 0) {
+		fprintf(stderr, "swinglab " CMD ": %s: t_s does not increase steadily%s%s\n", o->angles,
+			nr->node ? " for node " : "", nr->node ? nr->node : "");
+		return -1;
+	}
+	long G = nr->G;
+	nr->gi = malloc(sizeof(long) * (size_t)nr->n);
+	double *zg = malloc(sizeof(double) * (size_t)G);
+	double *rg = malloc(sizeof(double) * (size_t)G * 5 * (size_t)nr->nc);
+	swl_smooth *sg = swl_smooth_new((int)G);
+	int rc = -1;
+	if (!nr->gi || !zg || !rg || !sg)
+		fprintf(stderr, "swinglab " CMD ": out of memory\n");
+	else
+		rc = node_smooth(o, nr, zg, rg, sg, out);
+	free(nr->gi); free(zg); free(rg); swl_smooth_free(sg);
+	nr->gi = NULL;
+	return rc;
+}
+
 static int run_angles(const struct opts *o, FILE *out)
 {
 	struct table t;
@@ -370,140 +523,41 @@ static int run_angles(const struct opts *o, FILE *out)
 	int rcx = 1;
 	int tcol = col_index(&t, "t_s"), ncol = col_index(&t, "node");
 	int cols[64], nc = 0;
-	int *rows = NULL;
 	double *z = NULL;
+	char *done_node = NULL;
+	struct node_rows nr = {.t = &t, .tcol = tcol, .cols = cols};
 	if (tcol < 0) {
 		fprintf(stderr, "swinglab " CMD ": %s:1: no t_s column\n", o->angles);
 		goto done;
 	}
-	if (o->ncolumns > 0) {
-		for (int k = 0; k < o->ncolumns; k++) {
-			int c = col_index(&t, o->columns[k]);
-			if (c < 0) {
-				fprintf(stderr, "swinglab " CMD ": %s:1: no column '%s'\n", o->angles, o->columns[k]);
-				goto done;
-			}
-			cols[nc++] = c;
-		}
-	} else {
-		for (int c = 0; c < t.ncol && nc < 64; c++) {
-			if (c == tcol || c == ncol || strcmp(t.names[c], "frame") == 0)
-				continue;
-			int numeric = t.nrow > 0;
-			for (int r = 0; r < t.nrow && numeric; r++) {
-				const char *sv = t.cells[(size_t)r * (size_t)t.ncol + (size_t)c];
-				double v;
-				numeric = !sv[0] || swl_parse_double_str(sv, &v) == 0;
-			}
-			if (numeric)
-				cols[nc++] = c;
-		}
-	}
+	if ((nc = pick_columns(o, &t, tcol, ncol, cols)) < 0)
+		goto done;
 	if (nc == 0 || t.nrow < 2) {
 		fprintf(stderr, "swinglab " CMD ": %s: nothing to smooth (no numeric column or fewer than 2 rows)\n", o->angles);
 		goto done;
 	}
-	rows = malloc(sizeof(int) * (size_t)t.nrow);
+	nr.nc = nc;
+	nr.rows = malloc(sizeof(int) * (size_t)t.nrow);
 	z = malloc(sizeof(double) * (size_t)t.nrow);
-	char *done_node = calloc((size_t)t.nrow, 1);
-	if (!rows || !z || !done_node) {
-		free(done_node);
+	done_node = calloc((size_t)t.nrow, 1);
+	if (!nr.rows || !z || !done_node) {
 		fprintf(stderr, "swinglab " CMD ": out of memory\n");
 		goto done;
 	}
-	int ns = (int)o->order + 1;
 	fprintf(out, "t_s%s", ncol >= 0 ? ",node" : "");
 	for (int k = 0; k < nc; k++)
 		fprintf(out, ",%s,%s_vel,%s_acc", t.names[cols[k]], t.names[cols[k]], t.names[cols[k]]);
 	fprintf(out, "\n");
-	double srot, strans;
-	swl_study_default_sigma((int)o->order, &srot, &strans);
 	for (int r0 = 0; r0 < t.nrow; r0++) {
 		if (done_node[r0])
 			continue;
-		/* the rows of this node (or all rows) */
-		int n = 0;
-		const char *node = ncol >= 0 ? t.cells[(size_t)r0 * (size_t)t.ncol + (size_t)ncol] : NULL;
-		for (int r = r0; r < t.nrow; r++)
-			if (!node || strcmp(t.cells[(size_t)r * (size_t)t.ncol + (size_t)ncol], node) == 0) {
-				rows[n++] = r;
-				done_node[r] = 1;
-			}
-		/* a uniform grid at the median step; missing rows become gaps */
-		double t0 = cell_num(&t, rows[0], tcol);
-		for (int i = 0; i + 1 < n; i++)
-			z[i] = cell_num(&t, rows[i + 1], tcol) - cell_num(&t, rows[i], tcol);
-		double dt = NAN;
-		int bad_t = n < 2 || !isfinite(t0);
-		for (int i = 0; i + 1 < n && !bad_t; i++)
-			bad_t = !(z[i] > 0);
-		if (!bad_t) {
-			qsort(z, (size_t)(n - 1), sizeof(double), cmp_double);
-			dt = z[(n - 1) / 2];
-		}
-		long G = bad_t ? 0 : lround((cell_num(&t, rows[n - 1], tcol) - t0) / dt) + 1;
-		if (bad_t || G > 20L * n + 1000) {
-			fprintf(stderr, "swinglab " CMD ": %s: t_s does not increase steadily%s%s\n", o->angles,
-				node ? " for node " : "", node ? node : "");
-			free(done_node);
+		node_collect(&nr, ncol, r0, done_node);
+		if (angles_node(o, &nr, z, out) != 0)
 			goto done;
-		}
-		long *gi = malloc(sizeof(long) * (size_t)n);
-		double *zg = malloc(sizeof(double) * (size_t)G);
-		double *rg = malloc(sizeof(double) * (size_t)G * 5 * (size_t)nc);
-		swl_smooth *sg = swl_smooth_new((int)G);
-		if (!gi || !zg || !rg || !sg) {
-			free(gi); free(zg); free(rg); swl_smooth_free(sg);
-			free(done_node);
-			fprintf(stderr, "swinglab " CMD ": out of memory\n");
-			goto done;
-		}
-		for (int i = 0; i < n; i++)
-			gi[i] = lround((cell_num(&t, rows[i], tcol) - t0) / dt);
-
-		int failed = 0;
-		for (int k = 0; k < nc && !failed; k++) {
-			for (long g = 0; g < G; g++)
-				zg[g] = NAN;
-			for (int i = 0; i < n; i++)
-				if (gi[i] >= 0 && gi[i] < G)
-					zg[gi[i]] = cell_num(&t, rows[i], cols[k]);
-			swl_smooth_params p;
-			memset(&p, 0, sizeof p);
-			p.order = (int)o->order;
-			p.dt = dt;
-			p.sigma_meas = o->sigma_meas > 0 ? o->sigma_meas : 0.5;
-			p.sigma_proc = o->sigma_proc > 0 ? o->sigma_proc : srot * 180.0 / M_PI;
-			double *dst = rg + (size_t)k * (size_t)G * 5;
-			int rc = swl_smooth_run(sg, &p, zg, 1, (int)G, o->filter ? SWL_SMOOTH_FILTER : SWL_SMOOTH_RTS, dst, NULL);
-			if (rc == SWL_ERR_DATA) {
-				for (long i = 0; i < G * ns; i++)
-					dst[i] = NAN;
-			} else if (rc != 0) {
-				fprintf(stderr, "swinglab " CMD ": %s: column %s: %s\n", o->angles, t.names[cols[k]], swl_strerror(rc));
-				failed = 1;
-			}
-		}
-		for (int i = 0; i < n && !failed; i++) {
-			fprintf(out, "%s", t.cells[(size_t)rows[i] * (size_t)t.ncol + (size_t)tcol]);
-			if (node)
-				fprintf(out, ",%s", node);
-			for (int k = 0; k < nc; k++) {
-				const double *x = rg + (size_t)k * (size_t)G * 5 + (size_t)gi[i] * (size_t)ns;
-				fprintf(out, ",%.9g,%.9g,%.9g", x[0], x[1], ns > 2 ? x[2] : 0.0);
-			}
-			fprintf(out, "\n");
-		}
-		free(gi); free(zg); free(rg); swl_smooth_free(sg);
-		if (failed) {
-			free(done_node);
-			goto done;
-		}
 	}
-	free(done_node);
 	rcx = 0;
 done:
-	free(rows); free(z);
+	free(nr.rows); free(z); free(done_node);
 	table_free(&t);
 	return rcx;
 }
