@@ -355,16 +355,11 @@ static void draw_summary(struct replay_state *r, plot_grid *g)
 	}
 }
 
-static void replay_draw(app *a, void *state, plot_grid *g)
+/* Row 1: the file's name, its rates, nodes, length and sample counts. */
+static void draw_header(struct replay_state *r, plot_grid *g)
 {
-	struct replay_state *r = state;
 	const recording *rec = r->rec;
-	int W = g->w, H = g->h;
-	if (r->an_level != a->set.level ||
-	    (r->rec->session.club_length_m <= 0 && r->an_club != a->set.club_length_m))
-		replay_data_analyse(a, r); /* the level or the club changed in the settings */
-	int card_w = r->an && r->an->n_swings > 0 ? 35 : 0;
-	double dur = r->t_last - r->t_first;
+	int W = g->w;
 	app_printf(g, 1, 1, W - 2, THEME_HEADING, "%s", r->name);
 	double rate_lo, rate_hi;
 	rate_range(&rec->session, &rate_lo, &rate_hi);
@@ -375,11 +370,16 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		snprintf(rates, sizeof rates, "%.6g Hz", rate_hi);
 	app_printf(g, 1 + (int)strlen(r->name) + 2, 1, W - (int)strlen(r->name) - 4, THEME_DIM,
 		   "%s, %d node%s, %.3f s, %zu samples, bad %ld, missing %ld, saturated %ld",
-		   rates, r->n_nodes, r->n_nodes == 1 ? "" : "s", dur, rec->n_samples,
+		   rates, r->n_nodes, r->n_nodes == 1 ? "" : "s", r->t_last - r->t_first, rec->n_samples,
 		   rec->stats.bad_lines, rec->stats.missing_samples, rec->stats.saturated_samples);
-	/* Cursor line. */
+}
+
+/* Row 2: the cursor's time, play state, window and the event there. */
+static void draw_cursor_line(struct replay_state *r, plot_grid *g)
+{
 	const struct event *ev = event_at(r);
-	int x = app_printf(g, 1, 2, 0, THEME_NORMAL, "t %8.3f s of %.3f s", r->cur - r->t_first, dur);
+	int x = app_printf(g, 1, 2, 0, THEME_NORMAL, "t %8.3f s of %.3f s", r->cur - r->t_first,
+			   r->t_last - r->t_first);
 	x += 3;
 	x += app_printf(g, x, 2, 0, r->playing ? THEME_GOOD : THEME_WARN, "%s %.2gx",
 			r->playing ? "playing" : "paused", r->speed) + 3;
@@ -388,13 +388,35 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		app_printf(g, x, 2, 0, THEME_MARK, "event: %s (swing %d)", ev->name, ev->swing);
 	else if (ev)
 		app_printf(g, x, 2, 0, THEME_MARK, "event: %s%s", ev->name, ev->truth ? " (truth)" : " (file)");
-	/* Plot panels, one per node. */
-	double t0 = r->cur - 0.75 * r->window, t1;
-	if (t0 > r->t_last - r->window)
-		t0 = r->t_last - r->window;
-	if (t0 < r->t_first)
-		t0 = r->t_first;
-	t1 = t0 + r->window;
+}
+
+/* The detected phases on the plots' time axis, as in live: B backswing,
+ * D downswing, F follow-through; under the panels, first panel's width. */
+static void draw_phase_band(struct replay_state *r, plot_grid *g, plot_rect first, double t0, double t1)
+{
+	int bx = first.x + 9, bw = first.w - 9, by = g->h - 5;
+	plot_text(g, first.x, by, 8, "phase", THEME_DIM);
+	for (int c = 0; c < bw; c++) {
+		double tc = t0 + (c + 0.5) * (t1 - t0) / bw;
+		for (int k = 0; k < r->an->n_swings; k++) {
+			const swl_swing *sw = &r->an->swings[k].ev;
+			const char *ch = tc >= sw->takeaway && tc < sw->top ? "B" :
+				tc >= sw->top && tc < sw->impact ? "D" :
+				tc >= sw->impact && tc < sw->finish ? "F" : NULL;
+			if (ch) {
+				plot_text(g, bx + c, by, 1, ch, *ch == 'B' ? THEME_WARN : *ch == 'D' ? THEME_BAD : THEME_MARK);
+				break;
+			}
+		}
+	}
+}
+
+/* The panels over t0..t1 left of the card (card_w columns): one per node
+ * (at most REPLAY_PANELS), the wrist hinge under them when it fits, the
+ * phase band when swings were found, and the window's time labels. */
+static void draw_panels(app *a, struct replay_state *r, plot_grid *g, int card_w, double t0, double t1)
+{
+	int W = g->w, H = g->h;
 	int np = r->n_nodes < REPLAY_PANELS ? r->n_nodes : REPLAY_PANELS;
 	int band = card_w > 0; /* a phase band when swings were found */
 	int hinge = r->hinge_n > 0; /* and a hinge panel under the nodes' */
@@ -408,25 +430,8 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		draw_panel(a, r, g, panels[k], k, t0, t1);
 	if (hinge)
 		draw_hinge_panel(a, r, g, panels[np], THEME_TRACE1 + np % 4, t0, t1);
-	if (band && np > 0) {
-		/* The detected phases on the plots' time axis, as in live:
-		 * B backswing, D downswing, F follow-through. */
-		int bx = panels[0].x + 9, bw = panels[0].w - 9, by = H - 5;
-		plot_text(g, panels[0].x, by, 8, "phase", THEME_DIM);
-		for (int c = 0; c < bw; c++) {
-			double tc = t0 + (c + 0.5) * (t1 - t0) / bw;
-			for (int k = 0; k < r->an->n_swings; k++) {
-				const swl_swing *sw = &r->an->swings[k].ev;
-				const char *ch = tc >= sw->takeaway && tc < sw->top ? "B" :
-					tc >= sw->top && tc < sw->impact ? "D" :
-					tc >= sw->impact && tc < sw->finish ? "F" : NULL;
-				if (ch) {
-					plot_text(g, bx + c, by, 1, ch, *ch == 'B' ? THEME_WARN : *ch == 'D' ? THEME_BAD : THEME_MARK);
-					break;
-				}
-			}
-		}
-	}
+	if (band && np > 0)
+		draw_phase_band(r, g, panels[0], t0, t1);
 	int axis_y = H - 4;
 	app_printf(g, 10, axis_y, 0, THEME_DIM, "%.3f s", t0 - r->t_first);
 	char rt[32];
@@ -434,54 +439,70 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 	plot_text(g, W - 1 - n, axis_y, 0, rt, THEME_DIM);
 	if (r->n_nodes > REPLAY_PANELS)
 		app_printf(g, W / 2 - 10, axis_y, 0, THEME_DIM, "(%d more nodes)", r->n_nodes - REPLAY_PANELS);
-	/* Timeline of the whole recording with its events. */
+}
+
+/* The timeline of the whole recording: detected swings mark it at their
+ * impacts (with_swings); without any, the events of the file do. */
+static void draw_whole_timeline(struct replay_state *r, plot_grid *g, int with_swings)
+{
+	int W = g->w, H = g->h;
 	double marks[REPLAY_MAX_EVENTS];
 	int n_marks = 0;
-	/* Detected swings mark the timeline at their impacts; without any,
-	 * the events of the file do. */
 	for (int e = 0; e < r->n_ev; e++)
-		if (card_w ? (r->ev[e].swing && strcmp(r->ev[e].name, "impact") == 0) : 1)
+		if (with_swings ? (r->ev[e].swing && strcmp(r->ev[e].name, "impact") == 0) : 1)
 			marks[n_marks++] = r->ev[e].t;
 	plot_text(g, 1, H - 3, 0, "all", THEME_DIM);
 	plot_timeline(g, 5, H - 3, W - 6, r->t_first, r->t_last > r->t_first ? r->t_last : r->t_first + 1,
 		      marks, n_marks, g->style == PLOT_ASCII ? '^' : 0x25b2u, THEME_MARK, r->cur,
 		      THEME_CURSOR, THEME_DIM);
-	/* Readout of one node at the cursor. */
+}
+
+/* The fused orientation (Z-Y'-X'') of node id at the cursor, from x in
+ * row y, if the analysis tracked that node. */
+static void draw_orientation(app *a, struct replay_state *r, plot_grid *g, int x, int y, int id)
+{
+	const swl_node_track *tr = NULL;
+	for (int k = 0; r->an && k < r->an->n_nodes; k++)
+		if (r->an->nodes[k].info.id == id)
+			tr = &r->an->nodes[k];
+	if (!tr || tr->n == 0)
+		return;
+	long i = time_index(tr->t, tr->n, r->cur);
+	static const int zyx[3] = {2, 1, 0};
+	double e[3], as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+	swl_quat_to_euler(tr->q[i > 0 ? i : 0], zyx, e);
+	app_printf(g, x, y, g->w - x - 1, THEME_NORMAL, "roll/pitch/heading %.0f/%.0f/%.0f %s",
+		   e[2] * as, e[1] * as, e[0] * as, a->set.angle_unit == APP_DEG ? "deg" : "rad");
+}
+
+/* The readout row: the raw sample of the readout node at the cursor, its
+ * flags and its fused orientation. */
+static void draw_readout(app *a, struct replay_state *r, plot_grid *g)
+{
+	int H = g->h;
 	const struct node_data *nd = &r->node[r->readout];
 	long i = node_at(nd, r->cur);
-	if (i >= 0) {
-		const swl_sample *s = &rec->samples[nd->idx[i]];
-		double sc = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
-		int rx = app_printf(g, 1, H - 2, 0, THEME_HEADING, "node %d", nd->id) + 2;
-		rx += app_printf(g, rx, H - 2, 0, THEME_NORMAL,
-				 "acc %.1f %.1f %.1f m/s^2  gyro %6.1f %6.1f %6.1f %s", s->acc[0],
-				 s->acc[1], s->acc[2], s->gyro[0] * sc, s->gyro[1] * sc, s->gyro[2] * sc,
-				 unit_name(a, CH_GYRO)) + 2;
-		if (s->flags & SWL_FLAG_SAT_ANY)
-			rx += app_printf(g, rx, H - 2, 0, THEME_WARN, "SATURATED") + 2;
-		if (s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))
-			rx += app_printf(g, rx, H - 2, 0, THEME_WARN, "MISSING") + 2;
-		/* Fused orientation of the node at the cursor (Z-Y'-X''). */
-		const swl_node_track *tr = NULL;
-		for (int k = 0; r->an && k < r->an->n_nodes; k++)
-			if (r->an->nodes[k].info.id == nd->id)
-				tr = &r->an->nodes[k];
-		if (tr && tr->n > 0) {
-			size_t lo = 0, hi = tr->n;
-			while (lo < hi) {
-				size_t mid = lo + (hi - lo) / 2;
-				if (tr->t[mid] <= r->cur)
-					lo = mid + 1;
-				else
-					hi = mid;
-			}
-			static const int zyx[3] = {2, 1, 0};
-			double e[3], as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
-			swl_quat_to_euler(tr->q[lo > 0 ? lo - 1 : 0], zyx, e);
-			app_printf(g, rx, H - 2, W - rx - 1, THEME_NORMAL, "roll/pitch/heading %.0f/%.0f/%.0f %s",
-				   e[2] * as, e[1] * as, e[0] * as, a->set.angle_unit == APP_DEG ? "deg" : "rad");
-		}
-	}
+	if (i < 0)
+		return;
+	const swl_sample *s = &r->rec->samples[nd->idx[i]];
+	double sc = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+	int rx = app_printf(g, 1, H - 2, 0, THEME_HEADING, "node %d", nd->id) + 2;
+	rx += app_printf(g, rx, H - 2, 0, THEME_NORMAL,
+			 "acc %.1f %.1f %.1f m/s^2  gyro %6.1f %6.1f %6.1f %s", s->acc[0],
+			 s->acc[1], s->acc[2], s->gyro[0] * sc, s->gyro[1] * sc, s->gyro[2] * sc,
+			 unit_name(a, CH_GYRO)) + 2;
+	if (s->flags & SWL_FLAG_SAT_ANY)
+		rx += app_printf(g, rx, H - 2, 0, THEME_WARN, "SATURATED") + 2;
+	if (s->flags & (SWL_FLAG_ACC_MISSING | SWL_FLAG_GYRO_MISSING))
+		rx += app_printf(g, rx, H - 2, 0, THEME_WARN, "MISSING") + 2;
+	draw_orientation(a, r, g, rx, H - 2, nd->id);
+}
+
+/* The right column (card_w wide, when swings were found): the card of
+ * the swing at the cursor, the overlay note, and the summary on top. */
+static void draw_swing_side(app *a, struct replay_state *r, plot_grid *g, int card_w)
+{
+	int W = g->w, H = g->h;
 	int k = swing_at(r);
 	if (card_w && k >= 0)
 		draw_card(a, r, g, W - card_w + 1, 3, card_w - 2, H - 4, k);
@@ -491,10 +512,31 @@ static void replay_draw(app *a, void *state, plot_grid *g)
 		app_printf(g, W - card_w, H - 5, card_w - 1, THEME_DIM, "overlay: swing %d at impact", r->ref + 1);
 	if (r->summary && r->an)
 		draw_summary(r, g);
-	app_fill_row(g, H - 1, THEME_STATUS);
+}
+
+static void replay_draw(app *a, void *state, plot_grid *g)
+{
+	struct replay_state *r = state;
+	if (r->an_level != a->set.level ||
+	    (r->rec->session.club_length_m <= 0 && r->an_club != a->set.club_length_m))
+		replay_data_analyse(a, r); /* the level or the club changed in the settings */
+	int card_w = r->an && r->an->n_swings > 0 ? 35 : 0;
+	draw_header(r, g);
+	draw_cursor_line(r, g);
+	/* The plots' window: the cursor three quarters in, inside the file. */
+	double t0 = r->cur - 0.75 * r->window;
+	if (t0 > r->t_last - r->window)
+		t0 = r->t_last - r->window;
+	if (t0 < r->t_first)
+		t0 = r->t_first;
+	draw_panels(a, r, g, card_w, t0, t0 + r->window);
+	draw_whole_timeline(r, g, card_w > 0);
+	draw_readout(a, r, g);
+	draw_swing_side(a, r, g, card_w);
+	app_fill_row(g, g->h - 1, THEME_STATUS);
 	static const char *const hints[] = {"Space", "play", "Left/Right", "step", "n/p", "event", "+/-", "speed",
 					    "z/Z", "zoom", "c", "channel", "q", "back", NULL};
-	app_hints(g, 1, H - 1, hints);
+	app_hints(g, 1, g->h - 1, hints);
 }
 
 static void seek(struct replay_state *r, double t)
@@ -515,132 +557,181 @@ static void set_playing(app *a, struct replay_state *r, int on)
 	app_want_ticks(a, on);
 }
 
+/* ---- keys: one handler per action, dir the direction of the row ---- */
+
+static void key_play(app *a, struct replay_state *r, int dir)
+{
+	(void)dir;
+	set_playing(a, r, !r->playing);
+}
+
+static void key_step(app *a, struct replay_state *r, int dir)
+{
+	set_playing(a, r, 0);
+	seek(r, step_time(r, r->cur, dir));
+}
+
+static void key_jump(app *a, struct replay_state *r, int dir)
+{
+	(void)a;
+	seek(r, r->cur + dir * 1.0);
+}
+
+/* The next speed of the list up or down from the current one. */
+static void key_speed(app *a, struct replay_state *r, int dir)
+{
+	(void)a;
+	int k;
+	for (k = 0; k < N_SPEEDS - 1 && speeds[k] < r->speed - 1e-9; k++)
+		;
+	if (dir > 0)
+		k = speeds[k] > r->speed + 1e-9 ? k : k + 1;
+	else
+		k = k - 1;
+	r->speed = speeds[k < 0 ? 0 : k >= N_SPEEDS ? N_SPEEDS - 1 : k];
+}
+
+static void key_event(app *a, struct replay_state *r, int dir)
+{
+	int found = -1;
+	for (int e = 0; e < r->n_ev; e++) {
+		if (dir > 0 && r->ev[e].t > r->cur + 1e-9) {
+			found = e;
+			break;
+		}
+		if (dir < 0 && r->ev[e].t < r->cur - 1e-9)
+			found = e;
+	}
+	if (found < 0) {
+		app_message(a, r->n_ev ? "no %s event" : "this recording has no events", dir > 0 ? "later" : "earlier");
+		return;
+	}
+	set_playing(a, r, 0);
+	seek(r, r->ev[found].t);
+}
+
+static void key_swing(app *a, struct replay_state *r, int dir)
+{
+	int found = -1, n = r->an ? r->an->n_swings : 0;
+	for (int s = 0; s < n; s++) {
+		double ti = r->an->swings[s].ev.impact;
+		if (dir > 0 && ti > r->cur + 1e-9) {
+			found = s;
+			break;
+		}
+		if (dir < 0 && ti < r->cur - 1e-9)
+			found = s;
+	}
+	if (found < 0) {
+		app_message(a, n ? "no %s swing" : "no swings found in this recording", dir > 0 ? "later" : "earlier");
+		return;
+	}
+	set_playing(a, r, 0);
+	seek(r, r->an->swings[found].ev.impact);
+}
+
+/* Keep the swing at the cursor for the overlay (again: let it go). */
+static void key_compare(app *a, struct replay_state *r, int dir)
+{
+	(void)dir;
+	int cur = swing_at(r);
+	if (cur < 0) {
+		app_message(a, "move to a swing first (>)");
+		return;
+	}
+	r->ref = r->ref == cur ? -1 : cur;
+	if (r->ref >= 0)
+		app_message(a, "swing %d kept: move to another swing to overlay it at impact", cur + 1);
+}
+
+static void key_summary(app *a, struct replay_state *r, int dir)
+{
+	(void)dir;
+	if (!r->an || r->an->n_swings == 0) {
+		app_message(a, "no swings found in this recording");
+		return;
+	}
+	r->summary = !r->summary;
+}
+
+static void key_history_add(app *a, struct replay_state *r, int dir)
+{
+	(void)dir;
+	char msg[HISTORY_MSG_LEN + 64];
+	replay_history_add(r->path, r->rec, r->an, r->an_club, msg, sizeof msg);
+	app_message(a, "%s", msg);
+}
+
+/* To the start (dir < 0) or the end of the recording. */
+static void key_end(app *a, struct replay_state *r, int dir)
+{
+	(void)a;
+	seek(r, dir < 0 ? r->t_first : r->t_last);
+}
+
+/* The next window of the list: longer (dir > 0, zoom out) or shorter. */
+static void key_zoom(app *a, struct replay_state *r, int dir)
+{
+	(void)a;
+	int k;
+	for (k = 0; k < N_WINDOWS - 1 && windows[k] < r->window - 1e-9; k++)
+		;
+	k += dir;
+	if (k < 0)
+		k = 0;
+	if (k >= N_WINDOWS)
+		k = N_WINDOWS - 1;
+	r->window = windows[k];
+}
+
+static void key_channel(app *a, struct replay_state *r, int dir)
+{
+	(void)a;
+	(void)dir;
+	r->channel = (r->channel + 1) % CH_COUNT;
+}
+
+static void key_next_node(app *a, struct replay_state *r, int dir)
+{
+	(void)a;
+	(void)dir;
+	r->readout = (r->readout + 1) % (r->n_nodes > 0 ? r->n_nodes : 1);
+}
+
+/* The replay's actions (the keys that trigger them are tui/keys.c's
+ * KEYS_CTX_REPLAY rows): the handler and its direction. */
+static const struct replay_binding {
+	int action;
+	void (*fn)(app *a, struct replay_state *r, int dir);
+	int dir;
+} replay_bindings[] = {
+	{KEYS_PLAY, key_play, 0},
+	{KEYS_STEP_FWD, key_step, 1}, {KEYS_STEP_BACK, key_step, -1},
+	{KEYS_JUMP_FWD, key_jump, 1}, {KEYS_JUMP_BACK, key_jump, -1},
+	{KEYS_FASTER, key_speed, 1}, {KEYS_SLOWER, key_speed, -1},
+	{KEYS_NEXT_EVENT, key_event, 1}, {KEYS_PREV_EVENT, key_event, -1},
+	{KEYS_NEXT_SWING, key_swing, 1}, {KEYS_PREV_SWING, key_swing, -1},
+	{KEYS_COMPARE, key_compare, 0},
+	{KEYS_SUMMARY, key_summary, 0},
+	{KEYS_HISTORY_ADD, key_history_add, 0},
+	{KEYS_START_OF, key_end, -1}, {KEYS_END_OF, key_end, 1},
+	{KEYS_ZOOM_IN, key_zoom, -1}, {KEYS_ZOOM_OUT, key_zoom, 1},
+	{KEYS_CHANNEL, key_channel, 0},
+	{KEYS_NEXT_NODE, key_next_node, 0},
+};
+
 static int replay_key(app *a, void *state, int action, int ch)
 {
 	(void)ch;
 	struct replay_state *r = state;
-	int k;
-	switch (action) {
-	case KEYS_PLAY:
-		set_playing(a, r, !r->playing);
-		break;
-	case KEYS_STEP_FWD:
-		set_playing(a, r, 0);
-		seek(r, step_time(r, r->cur, 1));
-		break;
-	case KEYS_STEP_BACK:
-		set_playing(a, r, 0);
-		seek(r, step_time(r, r->cur, -1));
-		break;
-	case KEYS_JUMP_FWD:
-		seek(r, r->cur + 1.0);
-		break;
-	case KEYS_JUMP_BACK:
-		seek(r, r->cur - 1.0);
-		break;
-	case KEYS_FASTER:
-	case KEYS_SLOWER:
-		for (k = 0; k < N_SPEEDS - 1 && speeds[k] < r->speed - 1e-9; k++)
-			;
-		if (action == KEYS_FASTER)
-			k = speeds[k] > r->speed + 1e-9 ? k : k + 1;
-		else
-			k = k - 1;
-		r->speed = speeds[k < 0 ? 0 : k >= N_SPEEDS ? N_SPEEDS - 1 : k];
-		break;
-	case KEYS_NEXT_EVENT:
-	case KEYS_PREV_EVENT: {
-		int found = -1;
-		for (int e = 0; e < r->n_ev; e++) {
-			if (action == KEYS_NEXT_EVENT && r->ev[e].t > r->cur + 1e-9) {
-				found = e;
-				break;
-			}
-			if (action == KEYS_PREV_EVENT && r->ev[e].t < r->cur - 1e-9)
-				found = e;
-		}
-		if (found < 0) {
-			app_message(a, r->n_ev ? "no %s event" : "this recording has no events",
-				    action == KEYS_NEXT_EVENT ? "later" : "earlier");
-			break;
-		}
-		set_playing(a, r, 0);
-		seek(r, r->ev[found].t);
-		break;
+	for (size_t i = 0; i < sizeof replay_bindings / sizeof replay_bindings[0]; i++) {
+		if (replay_bindings[i].action != action)
+			continue;
+		replay_bindings[i].fn(a, r, replay_bindings[i].dir);
+		app_dirty(a);
+		return 1;
 	}
-	case KEYS_NEXT_SWING:
-	case KEYS_PREV_SWING: {
-		int found = -1, n = r->an ? r->an->n_swings : 0;
-		for (int s = 0; s < n; s++) {
-			double ti = r->an->swings[s].ev.impact;
-			if (action == KEYS_NEXT_SWING && ti > r->cur + 1e-9) {
-				found = s;
-				break;
-			}
-			if (action == KEYS_PREV_SWING && ti < r->cur - 1e-9)
-				found = s;
-		}
-		if (found < 0) {
-			app_message(a, n ? "no %s swing" : "no swings found in this recording",
-				    action == KEYS_NEXT_SWING ? "later" : "earlier");
-			break;
-		}
-		set_playing(a, r, 0);
-		seek(r, r->an->swings[found].ev.impact);
-		break;
-	}
-	case KEYS_COMPARE: {
-		int cur = swing_at(r);
-		if (cur < 0) {
-			app_message(a, "move to a swing first (>)");
-			break;
-		}
-		r->ref = r->ref == cur ? -1 : cur;
-		if (r->ref >= 0)
-			app_message(a, "swing %d kept: move to another swing to overlay it at impact", cur + 1);
-		break;
-	}
-	case KEYS_SUMMARY:
-		if (!r->an || r->an->n_swings == 0) {
-			app_message(a, "no swings found in this recording");
-			break;
-		}
-		r->summary = !r->summary;
-		break;
-	case KEYS_HISTORY_ADD: {
-		char msg[HISTORY_MSG_LEN + 64];
-		replay_history_add(r->path, r->rec, r->an, r->an_club, msg, sizeof msg);
-		app_message(a, "%s", msg);
-		break;
-	}
-	case KEYS_START_OF:
-		seek(r, r->t_first);
-		break;
-	case KEYS_END_OF:
-		seek(r, r->t_last);
-		break;
-	case KEYS_ZOOM_IN:
-	case KEYS_ZOOM_OUT:
-		for (k = 0; k < N_WINDOWS - 1 && windows[k] < r->window - 1e-9; k++)
-			;
-		k += action == KEYS_ZOOM_OUT ? 1 : -1;
-		if (k < 0)
-			k = 0;
-		if (k >= N_WINDOWS)
-			k = N_WINDOWS - 1;
-		r->window = windows[k];
-		break;
-	case KEYS_CHANNEL:
-		r->channel = (r->channel + 1) % CH_COUNT;
-		break;
-	case KEYS_NEXT_NODE:
-		r->readout = (r->readout + 1) % (r->n_nodes > 0 ? r->n_nodes : 1);
-		break;
-	default:
-		return 0;
-	}
-	app_dirty(a);
-	return 1;
+	return 0;
 }
 
 static void replay_tick(app *a, void *state, double now)
