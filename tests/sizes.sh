@@ -17,7 +17,6 @@ core/synth/synth.c
 core/swing/gait.c
 core/swing/phase.c
 tui/screen_live.c
-tui/screen_simulate.c
 tui/commands/cmd_fuse.c
 # Not split yet and owned by nobody now: swl_study_run (125 lines).
 core/kalman/smooth_study.c
