@@ -13,7 +13,6 @@ max_func=120
 # list when it fits. An entry that no longer violates fails the test too,
 # so the list cannot go stale.
 allow='
-core/synth/synth.c
 core/swing/gait.c
 core/swing/phase.c
 tui/screen_live.c
