@@ -14,7 +14,6 @@ max_func=120
 # so the list cannot go stale.
 allow='
 core/swing/gait.c
-core/swing/phase.c
 tui/screen_live.c
 tui/screen_replay.c
 tui/screen_simulate.c
