@@ -13,7 +13,6 @@ max_func=120
 # list when it fits. An entry that no longer violates fails the test too,
 # so the list cannot go stale.
 allow='
-core/swing/gait.c
 tui/screen_live.c
 tui/screen_replay.c
 tui/screen_simulate.c

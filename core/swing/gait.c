@@ -109,42 +109,62 @@ static double settle_time(const double *t, const double *x, size_t n, size_t i0,
 	return NAN;
 }
 
-int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int n_opposite,
-		     swl_stride *strides, int max_strides, swl_gait_leg *leg)
-{
-	size_t n = sig->n;
-	memset(leg, 0, sizeof *leg);
-	leg->stride_time_s = leg->cadence_spm = leg->stance_pct = NAN;
-	if (!sig->t || !sig->shank || n < 10)
-		return SWL_ERR_ARG;
-	double *ws = malloc(n * sizeof *ws);
-	double *wt = sig->thigh ? malloc(n * sizeof *wt) : NULL;
-	double *wf = sig->foot ? malloc(n * sizeof *wf) : NULL;
-	if (!ws || (sig->thigh && !wt) || (sig->foot && !wf)) {
-		free(ws); free(wt); free(wf);
-		return SWL_ERR_MEM;
-	}
-	swl_gait_sagittal_rate(sig->shank, n, ws);
-	if (wt)
-		swl_gait_sagittal_rate(sig->thigh, n, wt);
-	if (wf)
-		swl_gait_sagittal_rate(sig->foot, n, wf);
+/* The working arrays of one leg's analysis. */
+struct gait_work {
+	const swl_leg_signals *sig;
+	size_t n;
+	double *ws, *wt, *wf;   /* sagittal rates of shank, thigh (or NULL), foot (or NULL) */
+	double peak_max;        /* the shank's largest rate */
+	size_t *peaks;          /* mid-swing peaks of the shank, np of them */
+	int np;
+	double *ic, *to;        /* contact after and toe off before each peak (NAN: none) */
+	size_t *ic_i;           /* the contact's sample */
+	double *st, *stance;    /* stride times and stance shares of the strides */
+};
 
-	/* Mid-swing peaks of the shank: local maxima well above the stance. */
-	double peak_max = 0;
-	for (size_t i = 0; i < n; i++)
-		if (ws[i] > peak_max)
-			peak_max = ws[i];
-	double thr = fmax(1.0, 0.4 * peak_max);
-	int cap = 0;
-	size_t *peaks = malloc((n / 2 + 1) * sizeof *peaks);
-	if (!peaks) {
-		free(ws); free(wt); free(wf);
+static void work_free(struct gait_work *w)
+{
+	free(w->ws); free(w->wt); free(w->wf); free(w->peaks); free(w->ic); free(w->to); free(w->ic_i);
+	free(w->st); free(w->stance);
+}
+
+/* The sagittal rates of the nodes the leg has. */
+static int sagittal_rates(struct gait_work *w)
+{
+	const swl_leg_signals *sig = w->sig;
+	size_t n = w->n;
+	w->ws = malloc(n * sizeof *w->ws);
+	w->wt = sig->thigh ? malloc(n * sizeof *w->wt) : NULL;
+	w->wf = sig->foot ? malloc(n * sizeof *w->wf) : NULL;
+	if (!w->ws || (sig->thigh && !w->wt) || (sig->foot && !w->wf))
 		return SWL_ERR_MEM;
-	}
+	swl_gait_sagittal_rate(sig->shank, n, w->ws);
+	if (w->wt)
+		swl_gait_sagittal_rate(sig->thigh, n, w->wt);
+	if (w->wf)
+		swl_gait_sagittal_rate(sig->foot, n, w->wf);
+	return 0;
+}
+
+/* Mid-swing peaks of the shank: local maxima well above the stance, the
+ * higher of two closer than 0.4 s. */
+static int swing_peaks(struct gait_work *w)
+{
+	const double *ws = w->ws, *t = w->sig->t;
+	size_t n = w->n;
+	w->peak_max = 0;
+	for (size_t i = 0; i < n; i++)
+		if (ws[i] > w->peak_max)
+			w->peak_max = ws[i];
+	double thr = fmax(1.0, 0.4 * w->peak_max);
+	w->peaks = malloc((n / 2 + 1) * sizeof *w->peaks);
+	if (!w->peaks)
+		return SWL_ERR_MEM;
+	size_t *peaks = w->peaks;
+	int cap = 0;
 	for (size_t i = 1; i + 1 < n; i++) {
 		if (ws[i] > thr && ws[i] >= ws[i - 1] && ws[i] > ws[i + 1]) {
-			if (cap > 0 && sig->t[i] - sig->t[peaks[cap - 1]] < 0.4) {
+			if (cap > 0 && t[i] - t[peaks[cap - 1]] < 0.4) {
 				if (ws[i] > ws[peaks[cap - 1]])
 					peaks[cap - 1] = i;
 				continue;
@@ -152,27 +172,33 @@ int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int 
 			peaks[cap++] = i;
 		}
 	}
+	w->np = cap;
+	return 0;
+}
 
-	/* Toe off before each peak and initial contact after it: the shank's
-	 * negative minima on either side of the mid-swing peak (Aminian et al.
-	 * 2002), each at least a third of the peak deep, refined by a
-	 * parabola through the three samples around it. */
-	double *ic = malloc(((size_t)cap + 1) * sizeof *ic);
-	double *to = malloc(((size_t)cap + 1) * sizeof *to);
-	size_t *ic_i = malloc(((size_t)cap + 1) * sizeof *ic_i);
-	if (!ic || !to || !ic_i) {
-		free(ws); free(wt); free(wf); free(peaks); free(ic); free(to); free(ic_i);
+/* Toe off before each peak and initial contact after it: the shank's
+ * negative minima on either side of the mid-swing peak (Aminian et al.
+ * 2002), each at least a third of the peak deep, refined by a parabola
+ * through the three samples around it. */
+static int contacts(struct gait_work *w)
+{
+	const double *ws = w->ws, *t = w->sig->t;
+	size_t n = w->n, *peaks = w->peaks;
+	int cap = w->np;
+	w->ic = malloc(((size_t)cap + 1) * sizeof *w->ic);
+	w->to = malloc(((size_t)cap + 1) * sizeof *w->to);
+	w->ic_i = malloc(((size_t)cap + 1) * sizeof *w->ic_i);
+	if (!w->ic || !w->to || !w->ic_i)
 		return SWL_ERR_MEM;
-	}
-	double deep = -peak_max / 3.0;
+	double deep = -w->peak_max / 3.0;
 	for (int k = 0; k < cap; k++) {
 		size_t p = peaks[k];
-		to[k] = NAN;
-		ic[k] = NAN;
-		ic_i[k] = 0;
+		w->to[k] = NAN;
+		w->ic[k] = NAN;
+		w->ic_i[k] = 0;
 		size_t best = 0;
 		double bv = deep;
-		for (size_t i = p; i > 1 && sig->t[p] - sig->t[i - 1] < 0.6; i--) {
+		for (size_t i = p; i > 1 && t[p] - t[i - 1] < 0.6; i--) {
 			if (k > 0 && i - 1 <= peaks[k - 1])
 				break;
 			if (ws[i - 1] < bv) {
@@ -181,11 +207,11 @@ int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int 
 			}
 		}
 		if (best > 0)
-			to[k] = min_time(sig->t, ws, n, best);
+			w->to[k] = min_time(t, ws, n, best);
 		best = 0;
 		bv = deep;
 		/* The first deep minimum after the peak: contact is the first one. */
-		for (size_t i = p + 1; i + 1 < n && sig->t[i] - sig->t[p] < 0.6; i++) {
+		for (size_t i = p + 1; i + 1 < n && t[i] - t[p] < 0.6; i++) {
 			if (k + 1 < cap && i >= peaks[k + 1])
 				break;
 			if (ws[i] < bv && ws[i] <= ws[i - 1] && ws[i] <= ws[i + 1]) {
@@ -195,96 +221,144 @@ int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int 
 			}
 		}
 		if (best > 0) {
-			ic[k] = min_time(sig->t, ws, n, best);
-			ic_i[k] = best;
+			w->ic[k] = min_time(t, ws, n, best);
+			w->ic_i[k] = best;
 		}
 	}
+	return 0;
+}
 
-	/* A stride runs from one contact to the next; its toe off and swing
-	 * belong to the peak that ends it. */
-	int ns = 0;
-	double *st = malloc(((size_t)cap + 1) * sizeof *st);
-	double *stance = malloc(((size_t)cap + 1) * sizeof *stance);
-	for (int k = 0; st && stance && k + 1 < cap; k++) {
-		if (isnan(ic[k]) || isnan(ic[k + 1]) || isnan(to[k + 1]))
+/* Foot flat: the foot's rate settles after contact; heel off: it leaves
+ * zero again before toe off. Without a foot node (or where it does not
+ * tell) 10 % and 30 % of the stride T. */
+static void foot_events(const struct gait_work *w, int k, double T, swl_stride *s)
+{
+	const double *t = w->sig->t, *wf = w->wf;
+	size_t n = w->n;
+	double eps = 0.15 * w->peak_max;
+	s->ff = s->ho = NAN;
+	if (wf) {
+		s->ff = settle_time(t, wf, n, w->ic_i[k], s->to, eps, 0.04);
+		if (!isnan(s->ff)) {
+			size_t i = w->ic_i[k];
+			while (i < n && t[i] < s->ff)
+				i++;
+			for (; i < n && t[i] < s->to; i++)
+				if (fabs(wf[i]) >= eps) {
+					s->ho = t[i];
+					break;
+				}
+		}
+	}
+	if (isnan(s->ff))
+		s->ff = s->ic + 0.10 * T;
+	if (isnan(s->ho) || s->ho <= s->ff)
+		s->ho = s->ic + 0.30 * T;
+}
+
+/* Opposite initial contact: the other leg's first contact between heel
+ * off and toe off, else half the stride, kept inside (ho, to). */
+static void opposite_contact(const double *opposite_ic, int n_opposite, double T, swl_stride *s)
+{
+	s->oic = NAN;
+	for (int j = 0; opposite_ic && j < n_opposite; j++)
+		if (opposite_ic[j] > s->ho && opposite_ic[j] < s->to) {
+			s->oic = opposite_ic[j];
+			break;
+		}
+	if (isnan(s->oic))
+		s->oic = s->ic + 0.50 * T;
+	if (s->oic <= s->ho || s->oic >= s->to)
+		s->oic = 0.5 * (s->ho + s->to);
+}
+
+/* Maximum knee flexion (the shank's rate passes the thigh's; shank only:
+ * the peak p) and terminal swing (the thigh stops flexing forward;
+ * shank only: half-way from the peak to the next contact). */
+static void swing_events(const struct gait_work *w, size_t p, swl_stride *s)
+{
+	const double *t = w->sig->t, *ws = w->ws, *wt = w->wt;
+	size_t n = w->n;
+	s->mfk = t[p];
+	if (wt) {
+		size_t i0 = p;
+		while (i0 > 1 && t[i0 - 1] > s->to)
+			i0--;
+		for (size_t i = i0; i <= p; i++) {
+			if (ws[i - 1] - wt[i - 1] < 0 && ws[i] - wt[i] >= 0) {
+				s->mfk = t[i];
+				break;
+			}
+		}
+	}
+	s->vt = NAN;
+	if (wt) {
+		for (size_t i = p; i < n && t[i] < s->next_ic; i++)
+			if (wt[i - 1] > 0 && wt[i] <= 0) {
+				s->vt = zero_time(t, wt, i);
+				break;
+			}
+	}
+	if (isnan(s->vt) || s->vt <= s->mfk)
+		s->vt = 0.5 * (t[p] + s->next_ic);
+}
+
+/* A stride runs from one contact to the next; its toe off and swing
+ * belong to the peak that ends it. Writes up to max_strides of them and
+ * keeps every stride's time and stance share; returns how many. */
+static int strides_of(struct gait_work *w, const double *opposite_ic, int n_opposite, swl_stride *strides,
+		      int max_strides)
+{
+	int ns = 0, cap = w->np;
+	w->st = malloc(((size_t)cap + 1) * sizeof *w->st);
+	w->stance = malloc(((size_t)cap + 1) * sizeof *w->stance);
+	for (int k = 0; w->st && w->stance && k + 1 < cap; k++) {
+		if (isnan(w->ic[k]) || isnan(w->ic[k + 1]) || isnan(w->to[k + 1]))
 			continue;
-		double T = ic[k + 1] - ic[k];
+		double T = w->ic[k + 1] - w->ic[k];
 		if (T < 0.5 || T > 3.0)
 			continue;
 		swl_stride s;
-		s.ic = ic[k];
-		s.next_ic = ic[k + 1];
-		s.to = to[k + 1];
-		size_t p = peaks[k + 1];
-		double eps = 0.15 * peak_max;
-		s.ff = s.ho = NAN;
-		if (wf) {
-			/* Foot flat: the foot's rate settles after contact; heel off:
-			 * it leaves zero again before toe off. */
-			s.ff = settle_time(sig->t, wf, n, ic_i[k], s.to, eps, 0.04);
-			if (!isnan(s.ff)) {
-				size_t i = ic_i[k];
-				while (i < n && sig->t[i] < s.ff)
-					i++;
-				for (; i < n && sig->t[i] < s.to; i++)
-					if (fabs(wf[i]) >= eps) {
-						s.ho = sig->t[i];
-						break;
-					}
-			}
-		}
-		if (isnan(s.ff))
-			s.ff = s.ic + 0.10 * T;
-		if (isnan(s.ho) || s.ho <= s.ff)
-			s.ho = s.ic + 0.30 * T;
-		s.oic = NAN;
-		for (int j = 0; opposite_ic && j < n_opposite; j++)
-			if (opposite_ic[j] > s.ho && opposite_ic[j] < s.to) {
-				s.oic = opposite_ic[j];
-				break;
-			}
-		if (isnan(s.oic))
-			s.oic = s.ic + 0.50 * T;
-		if (s.oic <= s.ho || s.oic >= s.to)
-			s.oic = 0.5 * (s.ho + s.to);
-		/* Maximum knee flexion: the shank's rate passes the thigh's. */
-		s.mfk = sig->t[p];
-		if (wt) {
-			size_t i0 = p;
-			while (i0 > 1 && sig->t[i0 - 1] > s.to)
-				i0--;
-			for (size_t i = i0; i <= p; i++) {
-				if (ws[i - 1] - wt[i - 1] < 0 && ws[i] - wt[i] >= 0) {
-					s.mfk = sig->t[i];
-					break;
-				}
-			}
-		}
-		/* Terminal swing: the thigh stops flexing forward. */
-		s.vt = NAN;
-		if (wt) {
-			for (size_t i = p; i < n && sig->t[i] < s.next_ic; i++)
-				if (wt[i - 1] > 0 && wt[i] <= 0) {
-					s.vt = zero_time(sig->t, wt, i);
-					break;
-				}
-		}
-		if (isnan(s.vt) || s.vt <= s.mfk)
-			s.vt = 0.5 * (sig->t[p] + s.next_ic);
+		s.ic = w->ic[k];
+		s.next_ic = w->ic[k + 1];
+		s.to = w->to[k + 1];
+		foot_events(w, k, T, &s);
+		opposite_contact(opposite_ic, n_opposite, T, &s);
+		swing_events(w, w->peaks[k + 1], &s);
 		if (strides && ns < max_strides)
 			strides[ns] = s;
-		st[ns] = T;
-		stance[ns] = 100.0 * (s.to - s.ic) / T;
+		w->st[ns] = T;
+		w->stance[ns] = 100.0 * (s.to - s.ic) / T;
 		ns++;
 	}
+	return ns;
+}
+
+int swl_gait_analyze(const swl_leg_signals *sig, const double *opposite_ic, int n_opposite,
+		     swl_stride *strides, int max_strides, swl_gait_leg *leg)
+{
+	memset(leg, 0, sizeof *leg);
+	leg->stride_time_s = leg->cadence_spm = leg->stance_pct = NAN;
+	if (!sig->t || !sig->shank || sig->n < 10)
+		return SWL_ERR_ARG;
+	struct gait_work w = {.sig = sig, .n = sig->n};
+	int rc = sagittal_rates(&w);
+	if (rc >= 0)
+		rc = swing_peaks(&w);
+	if (rc >= 0)
+		rc = contacts(&w);
+	if (rc < 0) {
+		work_free(&w);
+		return rc;
+	}
+	int ns = strides_of(&w, opposite_ic, n_opposite, strides, max_strides);
 	leg->n_strides = ns;
 	if (ns > 0) {
-		leg->stride_time_s = median(st, ns);
+		leg->stride_time_s = median(w.st, ns);
 		leg->cadence_spm = 120.0 / leg->stride_time_s;
-		leg->stance_pct = median(stance, ns);
+		leg->stance_pct = median(w.stance, ns);
 	}
-	free(ws); free(wt); free(wf); free(peaks); free(ic); free(to); free(ic_i);
-	free(st); free(stance);
+	work_free(&w);
 	return ns;
 }
 
