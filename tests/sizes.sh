@@ -19,8 +19,6 @@ tui/screen_simulate.c
 tui/commands/cmd_fuse.c
 tui/commands/cmd_release.c
 tui/commands/cmd_smooth.c
-# Not split yet and owned by nobody now: swl_study_run (125 lines).
-core/kalman/smooth_study.c
 '
 funcs() { awk -f "$top_srcdir/tests/code.awk" "$@" | awk -f "$top_srcdir/tests/funclen.awk"; }
 allowed() { echo "$allow" | grep -qxF "$1"; }

@@ -185,128 +185,173 @@ static void gom_derivatives(struct study *s)
 		swl_smooth_diff(s->est + j, (size_t)s->J, s->n, s->dt, s->estd + j, s->estdd + j, (size_t)s->J);
 }
 
+static int params_ok(const swl_study_params *p)
+{
+	return p->frames >= 10 && p->rate > 0 && p->sigma_meas > 0 && p->noise >= 0 && p->sta_min >= 0 &&
+	       p->sta_max >= p->sta_min && p->kf_order >= 1 && p->kf_order <= 4 && p->iterations >= 0 &&
+	       p->lowpass_hz > 0 && p->lowpass_hz / 0.802 < p->rate / 2;
+}
+
+/* The arrays of a study of p->frames frames of chain c. */
+static int study_alloc(struct study *s, const swl_chain *c, const swl_study_params *p)
+{
+	memset(s, 0, sizeof *s);
+	s->n = p->frames;
+	s->J = swl_chain_ndof(c);
+	s->M = swl_chain_nmarkers(c);
+	s->dt = 1.0 / p->rate;
+	size_t nJ = (size_t)s->n * s->J, n3M = (size_t)s->n * 3 * s->M;
+	s->q = malloc(sizeof(double) * nJ);
+	s->qd = malloc(sizeof(double) * nJ);
+	s->qdd = malloc(sizeof(double) * nJ);
+	s->tau = malloc(sizeof(double) * nJ);
+	s->est = malloc(sizeof(double) * nJ);
+	s->estd = malloc(sizeof(double) * nJ);
+	s->estdd = malloc(sizeof(double) * nJ);
+	s->etau = malloc(sizeof(double) * nJ);
+	s->xs = malloc(sizeof(double) * nJ * 5);
+	s->z0 = malloc(sizeof(double) * n3M);
+	s->z = malloc(sizeof(double) * n3M);
+	s->valid = malloc((size_t)s->n * s->M);
+	s->work = malloc(sizeof(double) * ((size_t)s->n + 2 * SWL_BUTTER_PAD + (size_t)s->M));
+	s->pos = malloc(sizeof(double) * 3 * (size_t)s->M);
+	if (!s->q || !s->qd || !s->qdd || !s->tau || !s->est || !s->estd || !s->estdd || !s->etau ||
+	    !s->xs || !s->z0 || !s->z || !s->valid || !s->work || !s->pos)
+		return SWL_ERR_MEM;
+	memset(s->valid, 1, (size_t)s->n * s->M);
+	return 0;
+}
+
+/* The truth: the chain's known motion, its joint moments and its ideal
+ * markers at every frame. */
+static int study_truth(struct study *s, swl_chain *truth)
+{
+	for (int i = 0; i < s->n; i++) {
+		double *q = s->q + (size_t)i * s->J;
+		if (swl_chain_motion(truth, i * s->dt, q, s->qd + (size_t)i * s->J, s->qdd + (size_t)i * s->J) != 0)
+			return SWL_ERR_ARG;
+		swl_chain_inverse_dynamics(truth, q, s->qd + (size_t)i * s->J, s->qdd + (size_t)i * s->J,
+					   s->tau + (size_t)i * s->J);
+		swl_chain_markers(truth, q, s->z0 + (size_t)i * 3 * s->M, NULL);
+	}
+	return 0;
+}
+
+/* The GOM estimate of condition cond's markers, plain and low-passed. */
+static int run_gom(struct study *s, swl_eks *e, swl_chain *m, int cond, const swl_study_params *p,
+		   swl_study_result *r)
+{
+	int rc = swl_eks_gom(e, s->z, s->valid, s->n, NULL, s->est);
+	if (rc == 0) {
+		gom_derivatives(s);
+		score(s, m, cond, SWL_STUDY_GOM, r);
+		for (int j = 0; j < s->J && rc == 0; j++)
+			rc = swl_smooth_butter(s->est + j, (size_t)s->J, s->n, p->lowpass_hz, p->rate, s->work);
+		gom_derivatives(s);
+		score(s, m, cond, SWL_STUDY_GOM_LP, r);
+	}
+	return rc;
+}
+
+/* The Kalman filter (K = p->kf_order) and the smoothers K = 2, 3, 4. */
+static int run_kalman(struct study *s, swl_eks *e, swl_chain *m, int cond, const swl_study_params *p,
+		      swl_study_result *r)
+{
+	int rc = 0;
+	for (int meth = SWL_STUDY_KF; meth < SWL_STUDY_NMETH && rc == 0; meth++) {
+		swl_eks_params ep;
+		memset(&ep, 0, sizeof ep);
+		ep.order = meth == SWL_STUDY_KF ? p->kf_order : 2 + (meth - SWL_STUDY_KS2);
+		ep.dt = s->dt;
+		ep.sigma_meas = p->sigma_meas;
+		swl_study_default_sigma(ep.order, &ep.sigma_rot, &ep.sigma_trans);
+		if (p->sigma_rot[ep.order] > 0)
+			ep.sigma_rot = p->sigma_rot[ep.order];
+		if (p->sigma_trans[ep.order] > 0)
+			ep.sigma_trans = p->sigma_trans[ep.order];
+		ep.mode = meth == SWL_STUDY_KF ? SWL_SMOOTH_FILTER : SWL_SMOOTH_RTS;
+		ep.iterations = meth == SWL_STUDY_KF ? 0 : p->iterations;
+		rc = swl_eks_run(e, &ep, s->z, s->valid, s->n, s->xs);
+		if (rc == 0) {
+			take_state(s, ep.order + 1);
+			score(s, m, cond, meth, r);
+		}
+	}
+	return rc;
+}
+
+/* How the study's model is wrong: the segment lengthened by factor and
+ * the joint centre dislocated by disl (swl_chain_study). */
+struct study_faults {
+	int long_seg, disl_seg;
+	double factor, disl[3];
+};
+
+/* One condition: its markers (ideal, noisy, with artefacts) and model
+ * (true, a segment too long, a joint centre dislocated), then every
+ * method on them. */
+static int run_condition(struct study *s, swl_chain *truth, int cond, const struct study_faults *f,
+			 const swl_study_params *p, swl_study_result *r)
+{
+	swl_rng rng;
+	size_t n3M = (size_t)s->n * 3 * s->M;
+	swl_rng_seed(&rng, p->seed * 1000003u + (uint64_t)cond);
+	memcpy(s->z, s->z0, sizeof(double) * n3M);
+	swl_chain *m = swl_chain_copy(truth);
+	if (!m)
+		return SWL_ERR_MEM;
+	int rc = 0;
+	if (cond == SWL_STUDY_NOISE)
+		for (size_t k = 0; k < n3M; k++)
+			s->z[k] += p->noise * swl_rng_normal(&rng);
+	else if (cond == SWL_STUDY_STA)
+		rc = add_sta(s, truth, p->sta_min, p->sta_max, &rng);
+	else if (cond == SWL_STUDY_LONG)
+		rc = swl_chain_lengthen(m, f->long_seg, f->factor);
+	else if (cond == SWL_STUDY_DISLOCATE)
+		rc = swl_chain_dislocate(m, f->disl_seg, f->disl);
+	swl_eks *e = rc == 0 ? swl_eks_new(m, 4, s->n) : NULL;
+	if (rc == 0 && !e)
+		rc = SWL_ERR_MEM;
+	if (rc == 0)
+		rc = run_gom(s, e, m, cond, p, r);
+	if (rc == 0)
+		rc = run_kalman(s, e, m, cond, p, r);
+	swl_eks_free(e);
+	swl_chain_free(m);
+	return rc;
+}
+
 int swl_study_run(const swl_chain *c0, const swl_study_params *p, swl_study_result *r)
 {
-	if (!c0 || !p || !r || p->frames < 10 || !(p->rate > 0) || !(p->sigma_meas > 0) ||
-	    !(p->noise >= 0) || !(p->sta_min >= 0) || !(p->sta_max >= p->sta_min) ||
-	    p->kf_order < 1 || p->kf_order > 4 || p->iterations < 0 || !(p->lowpass_hz > 0) ||
-	    !(p->lowpass_hz / 0.802 < p->rate / 2))
+	if (!c0 || !p || !r || !params_ok(p))
 		return SWL_ERR_ARG;
 	for (int a = 0; a < SWL_STUDY_NCOND; a++)
 		for (int b = 0; b < SWL_STUDY_NMETH; b++)
 			r->d_rms[a][b] = r->eps_pos[a][b] = r->eps_acc[a][b] = r->eps_t[a][b] = NAN;
-	int long_seg, disl_seg;
-	double factor, disl[3];
-	swl_chain_study(c0, &long_seg, &factor, &disl_seg, disl);
+	struct study_faults f;
+	swl_chain_study(c0, &f.long_seg, &f.factor, &f.disl_seg, f.disl);
 	unsigned mask = p->cond_mask ? p->cond_mask : (1u << SWL_STUDY_NCOND) - 1;
-	if (((mask >> SWL_STUDY_LONG) & 1) && long_seg < 0)
+	if (((mask >> SWL_STUDY_LONG) & 1) && f.long_seg < 0)
 		return SWL_ERR_ARG;
-	if (((mask >> SWL_STUDY_DISLOCATE) & 1) && disl_seg < 0)
+	if (((mask >> SWL_STUDY_DISLOCATE) & 1) && f.disl_seg < 0)
 		return SWL_ERR_ARG;
 
 	swl_chain *truth = swl_chain_copy(c0);
 	if (!truth)
 		return SWL_ERR_MEM;
 	struct study s;
-	memset(&s, 0, sizeof s);
-	s.n = p->frames;
-	s.J = swl_chain_ndof(truth);
-	s.M = swl_chain_nmarkers(truth);
-	s.dt = 1.0 / p->rate;
-	size_t nJ = (size_t)s.n * s.J, n3M = (size_t)s.n * 3 * s.M;
-	s.q = malloc(sizeof(double) * nJ);
-	s.qd = malloc(sizeof(double) * nJ);
-	s.qdd = malloc(sizeof(double) * nJ);
-	s.tau = malloc(sizeof(double) * nJ);
-	s.est = malloc(sizeof(double) * nJ);
-	s.estd = malloc(sizeof(double) * nJ);
-	s.estdd = malloc(sizeof(double) * nJ);
-	s.etau = malloc(sizeof(double) * nJ);
-	s.xs = malloc(sizeof(double) * nJ * 5);
-	s.z0 = malloc(sizeof(double) * n3M);
-	s.z = malloc(sizeof(double) * n3M);
-	s.valid = malloc((size_t)s.n * s.M);
-	s.work = malloc(sizeof(double) * ((size_t)s.n + 2 * SWL_BUTTER_PAD + (size_t)s.M));
-	s.pos = malloc(sizeof(double) * 3 * (size_t)s.M);
-	int rc = 0;
-	if (!s.q || !s.qd || !s.qdd || !s.tau || !s.est || !s.estd || !s.estdd || !s.etau ||
-	    !s.xs || !s.z0 || !s.z || !s.valid || !s.work || !s.pos) {
-		rc = SWL_ERR_MEM;
-		goto out;
+	int rc = study_alloc(&s, truth, p);
+	if (rc == 0)
+		rc = study_truth(&s, truth);
+	if (rc == 0) {
+		r->n_joint_dofs = 0;
+		for (int j = 0; j < s.J; j++)
+			r->n_joint_dofs += swl_chain_dof_is_joint(truth, j);
 	}
-	memset(s.valid, 1, (size_t)s.n * s.M);
-	for (int i = 0; i < s.n; i++) {
-		double *q = s.q + (size_t)i * s.J;
-		if (swl_chain_motion(truth, i * s.dt, q, s.qd + (size_t)i * s.J, s.qdd + (size_t)i * s.J) != 0) {
-			rc = SWL_ERR_ARG;
-			goto out;
-		}
-		swl_chain_inverse_dynamics(truth, q, s.qd + (size_t)i * s.J, s.qdd + (size_t)i * s.J,
-					   s.tau + (size_t)i * s.J);
-		swl_chain_markers(truth, q, s.z0 + (size_t)i * 3 * s.M, NULL);
-	}
-	r->n_joint_dofs = 0;
-	for (int j = 0; j < s.J; j++)
-		r->n_joint_dofs += swl_chain_dof_is_joint(truth, j);
-
-	swl_rng rng;
-	for (int cond = 0; cond < SWL_STUDY_NCOND && rc == 0; cond++) {
-		if (!((mask >> cond) & 1))
-			continue;
-		swl_rng_seed(&rng, p->seed * 1000003u + (uint64_t)cond);
-		memcpy(s.z, s.z0, sizeof(double) * n3M);
-		swl_chain *m = swl_chain_copy(truth);
-		if (!m) {
-			rc = SWL_ERR_MEM;
-			break;
-		}
-		if (cond == SWL_STUDY_NOISE)
-			for (size_t k = 0; k < n3M; k++)
-				s.z[k] += p->noise * swl_rng_normal(&rng);
-		else if (cond == SWL_STUDY_STA)
-			rc = add_sta(&s, truth, p->sta_min, p->sta_max, &rng);
-		else if (cond == SWL_STUDY_LONG)
-			rc = swl_chain_lengthen(m, long_seg, factor);
-		else if (cond == SWL_STUDY_DISLOCATE)
-			rc = swl_chain_dislocate(m, disl_seg, disl);
-		swl_eks *e = rc == 0 ? swl_eks_new(m, 4, s.n) : NULL;
-		if (rc == 0 && !e)
-			rc = SWL_ERR_MEM;
-		/* GOM, then GOM + low-pass */
-		if (rc == 0)
-			rc = swl_eks_gom(e, s.z, s.valid, s.n, NULL, s.est);
-		if (rc == 0) {
-			gom_derivatives(&s);
-			score(&s, m, cond, SWL_STUDY_GOM, r);
-			for (int j = 0; j < s.J && rc == 0; j++)
-				rc = swl_smooth_butter(s.est + j, (size_t)s.J, s.n, p->lowpass_hz, p->rate, s.work);
-			gom_derivatives(&s);
-			score(&s, m, cond, SWL_STUDY_GOM_LP, r);
-		}
-		/* KF and KS */
-		for (int meth = SWL_STUDY_KF; meth < SWL_STUDY_NMETH && rc == 0; meth++) {
-			swl_eks_params ep;
-			memset(&ep, 0, sizeof ep);
-			ep.order = meth == SWL_STUDY_KF ? p->kf_order : 2 + (meth - SWL_STUDY_KS2);
-			ep.dt = s.dt;
-			ep.sigma_meas = p->sigma_meas;
-			swl_study_default_sigma(ep.order, &ep.sigma_rot, &ep.sigma_trans);
-			if (p->sigma_rot[ep.order] > 0)
-				ep.sigma_rot = p->sigma_rot[ep.order];
-			if (p->sigma_trans[ep.order] > 0)
-				ep.sigma_trans = p->sigma_trans[ep.order];
-			ep.mode = meth == SWL_STUDY_KF ? SWL_SMOOTH_FILTER : SWL_SMOOTH_RTS;
-			ep.iterations = meth == SWL_STUDY_KF ? 0 : p->iterations;
-			rc = swl_eks_run(e, &ep, s.z, s.valid, s.n, s.xs);
-			if (rc == 0) {
-				take_state(&s, ep.order + 1);
-				score(&s, m, cond, meth, r);
-			}
-		}
-		swl_eks_free(e);
-		swl_chain_free(m);
-	}
-out:
+	for (int cond = 0; cond < SWL_STUDY_NCOND && rc == 0; cond++)
+		if ((mask >> cond) & 1)
+			rc = run_condition(&s, truth, cond, &f, p, r);
 	study_free(&s);
 	swl_chain_free(truth);
 	return rc;
