@@ -21,19 +21,17 @@ void swl_study_default_sigma(int order, double *sigma_rot, double *sigma_trans)
 	*sigma_trans = trans[k];
 }
 
+/* The defaults as data: the struct's other fields (no condition mask, no
+ * per-order sigma overrides) are zero. */
+static const swl_study_params study_default = {
+	.frames = 220, .rate = 100, .seed = 1,               /* two strides at 100 Hz */
+	.noise = 0.001, .sta_min = 0.005, .sta_max = 0.025,  /* the conditions' errors, m */
+	.sigma_meas = 0.001, .kf_order = 3, .iterations = 2, .lowpass_hz = 6, /* the methods */
+};
+
 void swl_study_defaults(swl_study_params *p)
 {
-	memset(p, 0, sizeof *p);
-	p->frames = 220;
-	p->rate = 100;
-	p->seed = 1;
-	p->noise = 0.001;
-	p->sta_min = 0.005;
-	p->sta_max = 0.025;
-	p->sigma_meas = 0.001;
-	p->kf_order = 3;
-	p->iterations = 2;
-	p->lowpass_hz = 6;
+	*p = study_default;
 }
 
 const char *swl_study_method_name(int m)

@@ -14,40 +14,32 @@
 
 /* ---- parameters ---------------------------------------------------------- */
 
+/* Table 3.1 of the thesis as data; the struct's other fields are zero. */
+static const swl_pend_params pend_default = {
+	.m1 = 7.312, .l1 = 0.615, .r1 = 0.326, .j1 = 1.150, .j1_about_com = 0, /* the arm */
+	.m2 = 0.394, .l2 = 1.105, .r2 = 0.753, .j2 = 0.077,                    /* the club */
+	.g = 9.81, .plane_deg = 60.0, .gravity = 1,
+};
+
 void swl_pend_params_default(swl_pend_params *p)
 {
-	memset(p, 0, sizeof *p);
-	p->m1 = 7.312;
-	p->m2 = 0.394;
-	p->l1 = 0.615;
-	p->l2 = 1.105;
-	p->r1 = 0.326;
-	p->r2 = 0.753;
-	p->j1 = 1.150;
-	p->j2 = 0.077;
-	p->j1_about_com = 0;
-	p->g = 9.81;
-	p->plane_deg = 60.0;
-	p->gravity = 1;
+	*p = pend_default;
 }
+
+/* The downswing's defaults as data (the model's parameters are
+ * pend_default); the struct's other fields are zero. */
+static const swl_pend_config pend_config_default = {
+	.q1 = 100.0, .shoulder = SWL_PEND_SHOULDER_CONSTANT, .shoulder_slope = 300.0,
+	.cock_deg = 90.0, .top_deg = 135.0,
+	.wrist = SWL_PEND_WRIST_NATURAL, .hold_limit = -30.0, .wrist_torque = 30.0,
+	.release_deg = NAN, .onset_deg = NAN, .offset_deg = NAN, /* none: the angle options */
+	.criterion = SWL_PEND_IMPACT_VERTICAL, .t_max = 3.0,
+};
 
 void swl_pend_config_default(swl_pend_config *c)
 {
-	memset(c, 0, sizeof *c);
-	swl_pend_params_default(&c->p);
-	c->q1 = 100.0;
-	c->shoulder = SWL_PEND_SHOULDER_CONSTANT;
-	c->shoulder_slope = 300.0;
-	c->cock_deg = 90.0;
-	c->top_deg = 135.0;
-	c->wrist = SWL_PEND_WRIST_NATURAL;
-	c->hold_limit = -30.0;
-	c->wrist_torque = 30.0;
-	c->release_deg = NAN;
-	c->onset_deg = NAN;
-	c->offset_deg = NAN;
-	c->criterion = SWL_PEND_IMPACT_VERTICAL;
-	c->t_max = 3.0;
+	*c = pend_config_default;
+	c->p = pend_default;
 }
 
 

@@ -43,45 +43,24 @@ enum { R_IMPACT, R_TOP, R_SAT_HI, R_SAT_LO, R_STOP_LO, R_STOP_HI, R_SING, NROOT 
  * The wrist stops at -150 deg (cocking) and +150 deg (the club folding
  * the other way) are chosen as well: the thesis gives no numbers.
  */
+static const swl_robot_params robot_default = {
+	.l1 = 0.4, .m1 = 1.5, .r1 = 0.18, .i1 = 0.02,      /* link 1, the arm */
+	.l2 = 0.5, .m2 = 0.57, .r2 = 0.40, .i2 = 0.005,    /* link 2, the club */
+	.motor_inertia = 88e-7 * 51.0 * 51.0, .gear_ratio = 51.0, .tau1_cont = 120.0, .tau1_max = 180.0,
+	.plane_deg = 90.0, .g = 9.81,
+	.wrist_stop_deg = -150.0, .wrist_stop_hi_deg = 150.0, .stop_k = 2000.0, .stop_c = 5.0,
+	/* the energy controller, then the braking controller's gains */
+	.omega = 4.6862, .ke = 0.04275, .kh = 0.44152,
+	.kp1 = 11.8511, .kd1 = 3.148, .kp2 = 1.146, .kd2 = 4.8353,
+	.finish1_deg = 215.0, .finish2_deg = 125.0,
+	.theta1_0_deg = 0.0, .theta2_0_deg = 0.0, .wrist_speed0 = -0.01, .duration = 2.5, .passive_wrist = 0,
+	.rtol = 1e-10, .atol = 1e-12, .sample_dt = 1e-3,
+	.energy_target = SWL_ROBOT_THESIS_ENERGY,
+};
+
 void swl_robot_params_default(swl_robot_params *p)
 {
-	memset(p, 0, sizeof *p);
-	p->l1 = 0.4;
-	p->l2 = 0.5;
-	p->m1 = 1.5;
-	p->m2 = 0.57;
-	p->r1 = 0.18;
-	p->r2 = 0.40;
-	p->i1 = 0.02;
-	p->i2 = 0.005;
-	p->motor_inertia = 88e-7 * 51.0 * 51.0;
-	p->gear_ratio = 51.0;
-	p->tau1_cont = 120.0;
-	p->tau1_max = 180.0;
-	p->plane_deg = 90.0;
-	p->g = 9.81;
-	p->wrist_stop_deg = -150.0;
-	p->wrist_stop_hi_deg = 150.0;
-	p->stop_k = 2000.0;
-	p->stop_c = 5.0;
-	p->omega = 4.6862;
-	p->ke = 0.04275;
-	p->kh = 0.44152;
-	p->kp1 = 11.8511;
-	p->kd1 = 3.148;
-	p->kp2 = 1.146;
-	p->kd2 = 4.8353;
-	p->finish1_deg = 215.0;
-	p->finish2_deg = 125.0;
-	p->theta1_0_deg = 0.0;
-	p->theta2_0_deg = 0.0;
-	p->wrist_speed0 = -0.01;
-	p->duration = 2.5;
-	p->passive_wrist = 0;
-	p->rtol = 1e-10;
-	p->atol = 1e-12;
-	p->sample_dt = 1e-3;
-	p->energy_target = SWL_ROBOT_THESIS_ENERGY;
+	*p = robot_default;
 }
 
 double swl_robot_energy_for_speed(const swl_robot_params *p, double v)

@@ -23,20 +23,18 @@
 
 #include "core/swing/phase_internal.h"
 
+/* The defaults as data (phase.h gives each one's meaning). */
+static const swl_phase_params phase_default = {
+	.still_speed = 0.35, .still_time = 0.3, .move_speed = 1.0,     /* address, takeaway */
+	.min_backswing = 1.9, .min_peak_speed = 10.0,                  /* what makes a swing */
+	.max_backswing_s = 3.0, .max_downswing_s = 0.8,
+	.finish_speed = 0.6, .finish_time = 0.3, .max_follow_s = 4.0,  /* the finish */
+	.sample_delay = 0.5, .hands_lead_rad = 0.14,
+};
+
 void swl_phase_params_default(swl_phase_params *p)
 {
-	p->still_speed = 0.35;
-	p->still_time = 0.3;
-	p->move_speed = 1.0;
-	p->min_backswing = 1.9;
-	p->min_peak_speed = 10.0;
-	p->max_backswing_s = 3.0;
-	p->max_downswing_s = 0.8;
-	p->finish_speed = 0.6;
-	p->finish_time = 0.3;
-	p->max_follow_s = 4.0;
-	p->sample_delay = 0.5;
-	p->hands_lead_rad = 0.14;
+	*p = phase_default;
 }
 
 void swl_phase_set_placement(swl_phase *ph, int placement)
