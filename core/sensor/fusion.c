@@ -95,38 +95,59 @@ static double gain_from_tau(double tau, double ts)
 	return 1.0 - exp(-ts / tau);
 }
 
-void swl_fusion_reset(swl_fusion *f)
+/* The parts of swl_fusion_reset, one per part of the filter's state; each
+ * sets the fields it names only. */
+
+/* Orientation, heading offset and gyroscope bias with its covariance. */
+static void reset_attitude(swl_fusion *f)
 {
-	const swl_fusion_params *p = &f->p;
 	f->q_gyr = SWL_QUAT_IDENTITY;
 	f->q_head = SWL_QUAT_IDENTITY;
-	memset(f->w_last, 0, sizeof f->w_last);
 	f->q_inc = SWL_QUAT_IDENTITY;
 	f->delta = 0.0;
+	memset(f->w_last, 0, sizeof f->w_last);
 	memset(f->bias, 0, sizeof f->bias);
 	memset(f->bias_p, 0, sizeof f->bias_p);
 	f->bias_p[0] = f->bias_p[4] = f->bias_p[8] = f->bias_p0;
+}
+
+/* The low-pass filters, and the block of samples that feeds them: the
+ * first sample closes a block, so the start uses it at once. */
+static void reset_blocks(swl_fusion *f)
+{
+	const swl_fusion_params *p = &f->p;
 	fusion_lp2_init(&f->acc_lp, 3, p->tau_acc, f->ts_blk);
 	fusion_lp2_init(&f->rest_gyr_lp, 3, p->rest_tau, f->ts_blk);
 	fusion_lp2_init(&f->rest_acc_lp, 3, p->rest_tau, f->ts_blk);
 	fusion_lp2_init(&f->mag_lp, 2, p->mag_current_tau > 0 ? p->mag_current_tau : 1.0, f->ts_blk);
 	fusion_lp2_init(&f->mbias_r_lp, 9, p->tau_acc, f->ts_blk);
 	fusion_lp2_init(&f->mbias_b_lp, 2, p->tau_acc, f->ts_blk);
-	/* The first sample closes a block: the start uses it at once. */
 	f->blk_k = f->blk_m - 1;
 	f->blk_n = 0;
+	f->blk_moved = 0;
 	memset(f->blk_ai, 0, sizeof f->blk_ai);
 	memset(f->blk_gyr, 0, sizeof f->blk_gyr);
 	memset(f->blk_acc, 0, sizeof f->blk_acc);
-	f->blk_moved = 0;
-	f->rest_init = 0;
-	f->mag_have = 0;
 	memset(f->acc_i_lp, 0, sizeof f->acc_i_lp);
-	memset(f->rest_gyr, 0, sizeof f->rest_gyr);
-	memset(f->rest_acc, 0, sizeof f->rest_acc);
+}
+
+/* Rest detection. */
+static void reset_rest(swl_fusion *f)
+{
+	f->rest_init = 0;
 	f->rest_t = 0.0;
 	f->rest = 0;
 	f->moved = 0;
+	memset(f->rest_gyr, 0, sizeof f->rest_gyr);
+	memset(f->rest_acc, 0, sizeof f->rest_acc);
+}
+
+/* The magnetometer: reference field, disturbance and the heading model.
+ * Until a reference field is learnt the field counts as disturbed but is
+ * used with reduced gain (the full-rejection time is used up). */
+static void reset_mag(swl_fusion *f)
+{
+	f->mag_have = 0;
 	f->mag_norm_dip[0] = f->mag_norm_dip[1] = 0.0;
 	f->mag_ref_norm = f->mag_ref_dip = 0.0;
 	f->mag_cand_norm = -1.0;
@@ -134,12 +155,18 @@ void swl_fusion_reset(swl_fusion *f)
 	f->mag_cand_t = f->mag_undist_t = f->mag_cand_steady_t = 0.0;
 	f->off_cal_t = 0.0;
 	f->hm_on = 0;
-	/* Until a reference field is learnt the field counts as disturbed but
-	 * is used with reduced gain (the full-rejection time is used up). */
-	f->mag_reject_t = p->mag_max_reject_s;
+	f->mag_reject_t = f->p.mag_max_reject_s;
 	f->mag_dist = 1;
 	f->k_mag_init = 1.0;
 	f->used_mag = 0;
+	memset(&f->hi, 0, sizeof f->hi);
+	memset(f->hi_sens, 0, sizeof f->hi_sens);
+	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
+}
+
+/* Gyroscope clipping: the unclipped history and the bridges. */
+static void reset_saturation(swl_fusion *f)
+{
 	memset(f->hist, 0, sizeof f->hist);
 	f->hist_head = 0;
 	memset(f->hist_n, 0, sizeof f->hist_n);
@@ -147,14 +174,26 @@ void swl_fusion_reset(swl_fusion *f)
 	memset(f->sat_pending, 0, sizeof f->sat_pending);
 	f->since_sat = 1e30;
 	f->recovering = 0;
+}
+
+/* The accelerometer hold and the quiet-block references. */
+static void reset_quiet(swl_fusion *f)
+{
 	f->acc_hold = 0;
 	f->acc_hold_t = f->acc_quiet_t = 0.0;
 	f->inc_sd = f->inc_quiet_t = f->head_sd = f->inc_quiet_d2 = 0.0;
 	f->mq_lp = f->mq_anchor = f->mq_t = 0.0;
 	f->inc_ref = f->head_ref = SWL_QUAT_IDENTITY;
-	memset(&f->hi, 0, sizeof f->hi);
-	memset(f->hi_sens, 0, sizeof f->hi_sens);
-	f->hi_q = (swl_quat){0.0, 0.0, 0.0, 0.0};
+}
+
+void swl_fusion_reset(swl_fusion *f)
+{
+	reset_attitude(f);
+	reset_blocks(f);
+	reset_rest(f);
+	reset_mag(f);
+	reset_saturation(f);
+	reset_quiet(f);
 	memset(&f->stats, 0, sizeof f->stats);
 }
 
