@@ -13,13 +13,8 @@ max_func=120
 # list when it fits. An entry that no longer violates fails the test too,
 # so the list cannot go stale.
 allow='
-core/synth/synth.c
-core/swing/gait.c
-core/swing/phase.c
 tui/screen_live.c
 tui/commands/cmd_fuse.c
-# Not split yet and owned by nobody now: swl_study_run (125 lines).
-core/kalman/smooth_study.c
 '
 funcs() { awk -f "$top_srcdir/tests/code.awk" "$@" | awk -f "$top_srcdir/tests/funclen.awk"; }
 allowed() { echo "$allow" | grep -qxF "$1"; }
