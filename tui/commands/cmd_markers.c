@@ -4,6 +4,7 @@
  * frame,t_s,label,x,y,z,valid (file units; coordinates empty when valid 0). */
 #include <config.h>
 
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -11,18 +12,25 @@
 #include "io/c3d.h"
 #include "tui/cmdtable.h"
 #include "tui/commands/commands.h"
+#include "tui/commands/markers_imu.h"
 
 static const cmdtable_opt markers_opts[] = {
 	{CT_FLAG("--csv", "print the trajectories instead, one row per frame and point: "
 			  "frame,t_s,label,x,y,z,valid (file units; x,y,z empty when valid is 0: a negative C3D "
 			  "residual or an empty TRC field)")},
+	{CT_FILE("--imu", "OUT.swrec", "instead, build an IMU recording of the golf capture's swing "
+				       "(pelvis, thorax, lead upper arm, lead wrist, lead hand on the grip) and its "
+				       "truth OUT.truth, events from the markers (core/synth/from_markers.h)")},
+	{CT_DOUBLE("--rate", "HZ", 50, 2000, "200", "Hz", "with --imu: the nodes' output rate")},
+	{CT_INT("--seed", "N", 0, 2147483647L, "1", "", "with --imu: seed of the sensor errors")},
+	{CT_FLAG("--ideal", "with --imu: no bias, noise, clipping or counts (the anti-alias filter stays)")},
 };
 
 static int markers_exec(const cmdtable_args *a);
 
 const cmdtable_command cmd_markers_table = {
 	.name = "markers",
-	.synopsis = "FILE [--csv]",
+	.synopsis = "FILE [--csv | --imu OUT.swrec [--rate HZ] [--seed N] [--ideal]]",
 	.about = "Describe a C3D or TRC marker file: points, frames, rate, units, labels.\n",
 	.opts = markers_opts,
 	.n_opts = CT_COUNT(markers_opts),
@@ -38,6 +46,8 @@ int cmd_markers(int argc, char **argv)
 
 static int markers_exec(const cmdtable_args *a)
 {
+	if (cmdtable_given(a, "--csv") && cmdtable_given(a, "--imu"))
+		return cmdtable_usage_error(a, "--csv and --imu: one or the other");
 	const char *path = a->argv[0];
 	int csv = cmdtable_given(a, "--csv");
 	swl_markers m;
@@ -52,6 +62,12 @@ static int markers_exec(const cmdtable_args *a)
 	if (m.truncated > 0)
 		fprintf(stderr, "swinglab markers: %s: truncated: %d of %d frames missing\n", path, m.truncated,
 			m.n_frames + m.truncated);
+	if (cmdtable_given(a, "--imu")) {
+		int rc = markers_imu_write(&m, path, cmdtable_string(a, "--imu"), cmdtable_double(a, "--rate"),
+					   (uint64_t)cmdtable_long(a, "--seed"), cmdtable_given(a, "--ideal") > 0);
+		swl_markers_free(&m);
+		return rc;
+	}
 	if (csv) {
 		printf("frame,t_s,label,x,y,z,valid\n");
 		for (int f = 0; f < m.n_frames; f++)
