@@ -48,6 +48,8 @@ static int markers_exec(const cmdtable_args *a)
 {
 	if (cmdtable_given(a, "--csv") && cmdtable_given(a, "--imu"))
 		return cmdtable_usage_error(a, "--csv and --imu: one or the other");
+	if (cmdtable_given(a, "--imu") && markers_imu_check_name(cmdtable_string(a, "--imu")) != 0)
+		return 1;
 	const char *path = a->argv[0];
 	int csv = cmdtable_given(a, "--csv");
 	swl_markers m;

@@ -61,6 +61,8 @@ static const struct {
 };
 #define CT_NODES ((int)(sizeof node_map / sizeof node_map[0]))
 #define HEAD_LABELS "Marker_2:2:1+Marker_2:2:2+Marker_2:2:3"
+#define PELVIS_NODE 0
+#define THORAX_NODE 1
 #define CLUB_NODE 4
 
 static swl_vec3 file_point(const swl_markers *m, const swl_fm_point *pt, int f)
@@ -105,7 +107,18 @@ static int markers_world(const swl_markers *m, const char *path, double W[9])
 	return 0;
 }
 
-static int write_truth(const swl_session *ses, const swl_fm_events *ev, const char *tpath, recording_writer **tw)
+/* Node i's turn about world Z from takeaway to top, deg (recordings/
+ * README.md: the truth metrics' definition, as analyze measures it). */
+static double turn_deg(const swl_fm *fm, int i, const swl_fm_events *ev)
+{
+	swl_quat qa, qt;
+	swl_fm_truth(fm, i, ev->takeaway, &qa, NULL, NULL, NULL);
+	swl_fm_truth(fm, i, ev->top, &qt, NULL, NULL, NULL);
+	return fabs(swl_quat_twist_angle(swl_quat_mul(qt, swl_quat_conj(qa)), swl_vec3_make(0, 0, 1))) * 180.0 / M_PI;
+}
+
+static int write_truth(const swl_fm *fm, const swl_session *ses, const swl_fm_events *ev, const char *tpath,
+		       recording_writer **tw)
 {
 	char err[RECORDING_MSG_LEN];
 	if (recording_writer_open_truth(tpath, ses, tw, err, sizeof err) < 0) {
@@ -123,6 +136,15 @@ static int write_truth(const swl_session *ses, const swl_fm_events *ev, const ch
 		rc = recording_writer_metric(*tw, "swing1.downswing_s", ev->impact - ev->top);
 	if (rc >= 0)
 		rc = recording_writer_metric(*tw, "swing1.tempo_ratio", (ev->top - ev->takeaway) / (ev->impact - ev->top));
+	double hip = turn_deg(fm, PELVIS_NODE, ev), shoulder = turn_deg(fm, THORAX_NODE, ev);
+	if (rc >= 0)
+		rc = recording_writer_metric(*tw, "swing1.shoulder_turn_deg", shoulder);
+	if (rc >= 0)
+		rc = recording_writer_metric(*tw, "swing1.hip_turn_deg", hip);
+	if (rc >= 0)
+		rc = recording_writer_metric(*tw, "swing1.turn_ratio", hip / shoulder);
+	if (rc >= 0)
+		rc = recording_writer_metric(*tw, "swing1.x_factor_deg", shoulder - hip);
 	if (rc >= 0)
 		rc = recording_writer_metric(*tw, "session.swings", 1);
 	return rc;
@@ -145,7 +167,7 @@ static int write_files(swl_fm *fm, const swl_fm_events *ev, swl_vec3 head0, cons
 		fprintf(stderr, "%s: %s\n", ME, err);
 		return 1;
 	}
-	int rc = write_truth(&ses, ev, tpath, &tw);
+	int rc = write_truth(fm, &ses, ev, tpath, &tw);
 	recording_writer *bad = tw;
 	swl_sample s;
 	swl_quat q;
@@ -167,8 +189,7 @@ static int write_files(swl_fm *fm, const swl_fm_events *ev, swl_vec3 head0, cons
 	return rc < 0 ? 1 : 0;
 }
 
-int markers_imu_write(const swl_markers *m, const char *path, const char *out, double rate_hz, uint64_t seed,
-		      int ideal)
+int markers_imu_check_name(const char *out)
 {
 	size_t n = strlen(out);
 	if (n <= strlen(".swrec") || strcmp(out + n - strlen(".swrec"), ".swrec") != 0) {
@@ -176,6 +197,14 @@ int markers_imu_write(const swl_markers *m, const char *path, const char *out, d
 			"it as .truth)\n", ME, out);
 		return 1;
 	}
+	return 0;
+}
+
+int markers_imu_write(const swl_markers *m, const char *path, const char *out, double rate_hz, uint64_t seed,
+		      int ideal)
+{
+	if (markers_imu_check_name(out) != 0)
+		return 1;
 	swl_fm_params p;
 	swl_fm_params_default(&p, rate_hz);
 	p.seed = seed;

@@ -10,6 +10,9 @@
 
 #include "core/kalman/chain.h"
 
+/* 0 if out ends in .swrec, else 1 with a message naming --imu. */
+int markers_imu_check_name(const char *out);
+
 /* Convert m (read from path) at rate_hz; ideal: no sensor errors but the
  * anti-alias filter. Messages go to stderr as "swinglab markers: ...".
  * Returns the exit code (0, or 1 on bad input or a failed write). */
