@@ -7,10 +7,14 @@
  * over the swings, how many impacts are within one sample, and which cue
  * decided. Fresh seeds (no bundled recording or test uses them).
  *
- * Recordings built from real captures (the C3D swing) are not made yet:
- * their row says so.
+ * And on recordings built from a real capture: the tour-average iron
+ * swing of shared/data/c3d/golf-iron-tour-average.c3d converted by
+ * `swinglab markers --imu` (core/synth/from_markers.h) at 100, 200 and
+ * 359 Hz, against the truth its markers give. Without --swinglab or
+ * without the shared data those rows say they were not run.
  *
- * usage: bench_events [--swings N] (swings per session, default 3)
+ * usage: bench_events [--swings N] [--swinglab PATH]
+ *        (swings per synthesized session, default 3)
  */
 #include <config.h>
 
@@ -18,15 +22,28 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/swing/analysis.h"
 #include "core/synth/synth.h"
+#include "io/recording.h"
 #include "tests/synth_events.h"
 
 struct errs {
 	int swings, found, within, cue[3];
 	double imp, top, take, tempo; /* largest |error| */
 };
+
+static void score(const struct truth_swing *tr, int nt, const swl_analysis *a, double rate, struct errs *e);
+
+static void print_row(const char *what, double rate, const char *ball, const struct errs *e)
+{
+	printf("| %s %.0f Hz, %s | %.1f | %d/%d (%d found) | %.1f | %.1f | %.3f | "
+	       "shock %d, return %d, speed peak %d | impact 1 sample, top 20 ms, "
+	       "takeaway 30 ms, tempo 0.1 |\n",
+	       what, rate, ball, 1e3 * e->imp, e->within, e->swings, e->found, 1e3 * e->top, 1e3 * e->take,
+	       e->tempo, e->cue[SWL_IMPACT_SHOCK], e->cue[SWL_IMPACT_RETURN], e->cue[SWL_IMPACT_SPEED_PEAK]);
+}
 
 static void run_one(int preset, double rate, int ball, int swings, uint64_t seed, struct errs *e)
 {
@@ -39,6 +56,12 @@ static void run_one(int preset, double rate, int ball, int swings, uint64_t seed
 	memset(e, 0, sizeof *e);
 	if (synth_and_analyze(&p, tr, 32, &nt, &a) < 0)
 		return;
+	score(tr, nt, a, rate, e);
+	swl_analysis_free(a);
+}
+
+static void score(const struct truth_swing *tr, int nt, const swl_analysis *a, double rate, struct errs *e)
+{
 	e->swings = nt;
 	e->found = a->n_swings;
 	for (int i = 0; i < nt && i < a->n_swings; i++) {
@@ -55,17 +78,88 @@ static void run_one(int preset, double rate, int ball, int swings, uint64_t seed
 		if (s->impact_from >= 0 && s->impact_from < 3)
 			e->cue[s->impact_from]++;
 	}
+}
+
+/* One recording and its truth, analyzed as `swinglab analyze` does. */
+static int run_file(const char *swrec, struct errs *e, double rate)
+{
+	char tpath[4200], err[RECORDING_MSG_LEN];
+	snprintf(tpath, sizeof tpath, "%.*s.truth", (int)strlen(swrec) - 6, swrec);
+	recording *rec;
+	recording_reader *tr;
+	if (recording_load(swrec, &rec, err, sizeof err) < 0)
+		return fprintf(stderr, "bench_events: %s\n", err), -1;
+	if (recording_open(tpath, 1, &tr, err, sizeof err) < 0) {
+		recording_free(rec);
+		return fprintf(stderr, "bench_events: %s\n", err), -1;
+	}
+	struct truth_swing t[8];
+	int nt = 0;
+	const recording_event *ev;
+	int ne = recording_events(tr, &ev);
+	for (int i = 0; i < ne; i++) {
+		if (strcmp(ev[i].name, "takeaway") == 0 && nt < 8)
+			t[nt++].takeaway = ev[i].t;
+		else if (nt > 0 && strcmp(ev[i].name, "top") == 0)
+			t[nt - 1].top = ev[i].t;
+		else if (nt > 0 && strcmp(ev[i].name, "impact") == 0)
+			t[nt - 1].impact = ev[i].t;
+	}
+	recording_close(tr);
+	swl_analysis *a;
+	int rc = swl_analysis_run(&rec->session, rec->samples, rec->n_samples, NULL, &a);
+	recording_free(rec);
+	if (rc < 0)
+		return rc;
+	score(t, nt, a, rate, e);
 	swl_analysis_free(a);
+	return 0;
+}
+
+/* The capture's rows: convert, analyze, print. */
+static void capture_rows(const char *swinglab)
+{
+	char cap[4096];
+	snprintf(cap, sizeof cap, "%s/c3d/golf-iron-tour-average.c3d", SHARED_DATA);
+	FILE *f = swinglab ? fopen(cap, "rb") : NULL;
+	if (!f) {
+		printf("| real capture (golf-iron-tour-average.c3d) 100/200/359 Hz | not run: %s | | | | | | |\n",
+		       swinglab ? "no shared data" : "no --swinglab");
+		return;
+	}
+	fclose(f);
+	static const double rates[] = {100, 200, 359};
+	for (int ri = 0; ri < 3; ri++) {
+		char out[4200], cmd[9000];
+		const char *tmp = getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+		snprintf(out, sizeof out, "%s/bench-events-capture-%ld-%.0f.swrec", tmp, (long)getpid(), rates[ri]);
+		snprintf(cmd, sizeof cmd, "'%s' markers '%s' --imu '%s' --rate %.0f >/dev/null", swinglab, cap, out,
+			 rates[ri]);
+		struct errs e;
+		memset(&e, 0, sizeof e);
+		if (system(cmd) != 0 || run_file(out, &e, rates[ri]) < 0) {
+			printf("| real capture %.0f Hz | failed: %s | | | | | | |\n", rates[ri], cmd);
+			continue;
+		}
+		print_row("real capture (iron, markers)", rates[ri], "no ball", &e);
+		remove(out);
+		memcpy(out + strlen(out) - 6, ".truth", 6);
+		remove(out);
+	}
 }
 
 int main(int argc, char **argv)
 {
 	int swings = 3;
+	const char *swinglab = NULL;
 	for (int i = 1; i < argc; i++) {
 		if (strcmp(argv[i], "--swings") == 0 && i + 1 < argc) {
 			swings = atoi(argv[++i]);
+		} else if (strcmp(argv[i], "--swinglab") == 0 && i + 1 < argc) {
+			swinglab = argv[++i];
 		} else {
-			fprintf(stderr, "bench_events: unknown option %s (usage: bench_events [--swings N])\n", argv[i]);
+			fprintf(stderr, "bench_events: unknown option %s (usage: bench_events [--swings N] "
+				"[--swinglab PATH])\n", argv[i]);
 			return 2;
 		}
 	}
@@ -84,14 +178,10 @@ int main(int argc, char **argv)
 				struct errs e;
 				uint64_t seed = 9000 + (uint64_t)(100 * b + 10 * pi + ri);
 				run_one(presets[pi], rates[ri], b, swings, seed, &e);
-				printf("| synth %s %.0f Hz, %s | %.1f | %d/%d (%d found) | %.1f | %.1f | %.3f | "
-				       "shock %d, return %d, speed peak %d | impact 1 sample, top 20 ms, "
-				       "takeaway 30 ms, tempo 0.1 |\n",
-				       swl_synth_preset_name(presets[pi]), rates[ri], b ? "ball" : "no ball",
-				       1e3 * e.imp, e.within, e.swings, e.found, 1e3 * e.top, 1e3 * e.take, e.tempo,
-				       e.cue[SWL_IMPACT_SHOCK], e.cue[SWL_IMPACT_RETURN], e.cue[SWL_IMPACT_SPEED_PEAK]);
+				char what[64];
+				snprintf(what, sizeof what, "synth %s", swl_synth_preset_name(presets[pi]));
+				print_row(what, rates[ri], b ? "ball" : "no ball", &e);
 			}
-	printf("| real capture (golf-iron-tour-average.c3d) 100/200 Hz | not run: recordings from the "
-	       "capture not built yet | | | | | | |\n");
+	capture_rows(swinglab);
 	return 0;
 }
