@@ -253,8 +253,16 @@ static swl_quat frame_capture(const swl_fm *fm, const swl_fm_segment *sg, double
 {
 	*o = point_capture(fm, &sg->origin, tc);
 	swl_vec3 x = swl_vec3_normalize(swl_vec3_sub(point_capture(fm, &sg->axis, tc), *o));
-	swl_vec3 b = swl_vec3_sub(point_capture(fm, &sg->plane, tc), *o);
-	swl_vec3 z = swl_vec3_normalize(swl_vec3_cross(x, b));
+	swl_vec3 z;
+	if (sg->roll_from > 0) {
+		swl_vec3 ro;
+		swl_quat rq = frame_capture(fm, &fm->node[sg->roll_from - 1].seg, tc, &ro);
+		swl_vec3 rz = swl_quat_rotate(rq, swl_vec3_make(0, 0, 1));
+		z = swl_vec3_normalize(swl_vec3_sub(rz, swl_vec3_scale(x, swl_vec3_dot(rz, x))));
+	} else {
+		swl_vec3 b = swl_vec3_sub(point_capture(fm, &sg->plane, tc), *o);
+		z = swl_vec3_normalize(swl_vec3_cross(x, b));
+	}
 	swl_vec3 y = swl_vec3_cross(z, x);
 	double m[9] = {x.x, y.x, z.x, x.y, y.y, z.y, x.z, y.z, z.z};
 	return swl_quat_normalize(swl_quat_from_matrix(m));
@@ -439,9 +447,11 @@ int swl_fm_new(const swl_markers *m, const swl_fm_segment *segs, int n_segs, con
 	for (int i = 0; i < n_segs; i++)
 		if (!point_ok(&segs[i].origin, m->n_points) || !point_ok(&segs[i].axis, m->n_points) ||
 		    !point_ok(&segs[i].plane, m->n_points) ||
-		    (segs[i].has_anchor && !point_ok(&segs[i].anchor, m->n_points))) {
-			snprintf(err, errlen, "marker model: segment %d: a point needs 1..4 markers of the %d",
-				 i + 1, m->n_points);
+		    (segs[i].has_anchor && !point_ok(&segs[i].anchor, m->n_points)) || segs[i].roll_from < 0 ||
+		    segs[i].roll_from > n_segs || segs[i].roll_from == i + 1 ||
+		    (segs[i].roll_from > 0 && segs[segs[i].roll_from - 1].roll_from > 0)) {
+			snprintf(err, errlen, "marker model: segment %d: a point needs 1..4 markers of the %d, "
+				 "its roll another segment's that has its own", i + 1, m->n_points);
 			return SWL_ERR_ARG;
 		}
 	swl_fm *fm = calloc(1, sizeof *fm);
@@ -465,6 +475,8 @@ int swl_fm_new(const swl_markers *m, const swl_fm_segment *segs, int n_segs, con
 	swl_session_init(&fm->session);
 	fm->session.rate_hz = p->rate_hz;
 	fm->n_nodes = n_segs;
+	for (int i = 0; i < n_segs; i++)
+		fm->node[i].seg = segs[i]; /* all first: a segment may take its roll from a later one */
 	for (int i = 0; rc == 0 && i < n_segs; i++)
 		rc = node_init(fm, i, &segs[i]);
 	if (rc == 0) {

@@ -24,7 +24,9 @@
  *     instant (the node's internal kHz rate);
  *  3. each segment's frame comes from three points (each the centroid of
  *     up to four markers): x from the origin to the axis point, z normal
- *     to the plane of the three, y = z x x; the node's sensor frame is that
+ *     to the plane of the three (or, for a segment whose roll another
+ *     segment carries, normal to x along that one's z), y = z x x; the
+ *     node's sensor frame is that
  *     frame, its position the origin or the point on the x axis nearest
  *     an anchor (a node on the grip, below the lead hand);
  *  4. the timeline: a still address of lead_s held at the first frame's
@@ -75,6 +77,12 @@ typedef struct swl_fm_segment {
 	swl_fm_point origin, axis, plane;
 	int has_anchor;         /* sensor at the x-axis point nearest anchor (first frame) */
 	swl_fm_point anchor;
+	/* 0, or segment number k (1-based): z is the part of segment k's z
+	 * normal to x, and plane is not used. For a segment whose third
+	 * point would come close to its axis: the forearm, whose only other
+	 * marker is on the club, nearly in line with it at impact; the
+	 * club's face normal, the wrist's hinge axis, stays across it. */
+	int roll_from;
 } swl_fm_segment;
 
 typedef struct swl_fm_params {

@@ -41,23 +41,28 @@ static int point_from(const swl_markers *m, const char *path, const char *labels
 }
 
 /* The nodes. The lead side is the left (a right-handed swing: the club
- * head travels towards +L through impact, checked in markers_world). The
- * capture has one marker at the wrist, so the forearm's roll is taken
- * from the plane of the forearm and the shaft (the hand holds the club;
- * the wrist's flexion is ignored). The club is one rigid body of six
+ * head travels towards +L through impact). The capture has one marker at
+ * the wrist, so the forearm's roll is taken from the club's face normal
+ * (the normal of the shaft and toe markers' plane: the hand holds the
+ * club, and the wrist's hinge axis is along that normal, across the
+ * forearm; the wrist's flexion is ignored). The plane of the forearm and
+ * the head would do at the top but not at impact, where the shaft comes
+ * within 20 deg of the forearm's line and the head's speed turns that
+ * plane by 1000 deg/s that the forearm never turns. The club is one rigid body of six
  * markers: three on the head, three half-way up the shaft; its node sits
  * on the shaft below the lead wrist (the hand node on the grip). */
 static const struct {
 	int placement;
 	const char *origin, *axis, *plane, *anchor;
+	int roll_from;
 } node_map[] = {
 	{SWL_PLACE_PELVIS, "WaistLeft+WaistRight+WaistLBack+WaistRBack", "WaistLeft+WaistLBack",
-	 "WaistLeft+WaistRight", NULL},
-	{SWL_PLACE_THORAX, "BackLeft+BackRight", "BackLeft", "BackTop", NULL},
-	{SWL_PLACE_LEAD_UPPER_ARM, "LUArmHigh", "LElbowOut", "LShoulderBack", NULL},
-	{SWL_PLACE_LEAD_WRIST, "LWristTop", "LElbowOut", "Marker_2:2:1+Marker_2:2:2+Marker_2:2:3", NULL},
+	 "WaistLeft+WaistRight", NULL, 0},
+	{SWL_PLACE_THORAX, "BackLeft+BackRight", "BackLeft", "BackTop", NULL, 0},
+	{SWL_PLACE_LEAD_UPPER_ARM, "LUArmHigh", "LElbowOut", "LShoulderBack", NULL, 0},
+	{SWL_PLACE_LEAD_WRIST, "LWristTop", "LElbowOut", "LElbowOut", NULL, 5},
 	{SWL_PLACE_LEAD_HAND, "Marker_3:3:1+Marker_3:3:2+Marker_3:3:3", "Marker_2:2:1+Marker_2:2:2+Marker_2:2:3",
-	 "Marker_2:2:2", "LWristTop"},
+	 "Marker_2:2:2", "LWristTop", 0},
 };
 #define CT_NODES ((int)(sizeof node_map / sizeof node_map[0]))
 #define HEAD_LABELS "Marker_2:2:1+Marker_2:2:2+Marker_2:2:3"
@@ -221,6 +226,7 @@ int markers_imu_write(const swl_markers *m, const char *path, const char *out, d
 		    point_from(m, path, node_map[i].plane, &segs[i].plane))
 			return 1;
 		segs[i].has_anchor = node_map[i].anchor != NULL;
+		segs[i].roll_from = node_map[i].roll_from;
 		if (segs[i].has_anchor && point_from(m, path, node_map[i].anchor, &segs[i].anchor))
 			return 1;
 	}
