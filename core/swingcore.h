@@ -20,6 +20,7 @@
 #include "core/physics/robot.h"
 #include "core/physics/pendulum.h"
 #include "core/synth/synth.h"
+#include "core/synth/from_markers.h"
 #include "core/swing/phase.h"
 #include "core/swing/metrics.h"
 #include "core/swing/metric_table.h"
