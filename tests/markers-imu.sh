@@ -6,7 +6,7 @@
 # the converted recordings at 100, 200 and 359 Hz are complete sessions
 # that analyze finds one swing in; bad input gets a message.
 . "$top_srcdir/tests/lib.sh"
-plan 13
+plan 14
 
 CAP="$SHARED_DATA/c3d/golf-iron-tour-average.c3d"
 have=0
@@ -68,3 +68,6 @@ fi
 	fail "--csv with --imu: $(cat "$scratch/e3")"
 "$SWINGLAB" markers x.c3d --imu "$scratch/x.swrec" --rate 20 >/dev/null 2>"$scratch/e4"
 [ $? = 2 ] && ok "--rate 20: out of range, usage error" || fail "--rate 20: $(cat "$scratch/e4")"
+"$SWINGLAB" markers x.c3d --rate 100 >/dev/null 2>"$scratch/e5"
+[ $? = 2 ] && grep -q -- 'go with --imu' "$scratch/e5" && ok "--rate without --imu: usage error" ||
+	fail "--rate without --imu: $(cat "$scratch/e5")"

@@ -48,6 +48,9 @@ static int markers_exec(const cmdtable_args *a)
 {
 	if (cmdtable_given(a, "--csv") && cmdtable_given(a, "--imu"))
 		return cmdtable_usage_error(a, "--csv and --imu: one or the other");
+	if (!cmdtable_given(a, "--imu") &&
+	    (cmdtable_given(a, "--rate") || cmdtable_given(a, "--seed") || cmdtable_given(a, "--ideal")))
+		return cmdtable_usage_error(a, "--rate, --seed and --ideal go with --imu");
 	if (cmdtable_given(a, "--imu") && markers_imu_check_name(cmdtable_string(a, "--imu")) != 0)
 		return 1;
 	const char *path = a->argv[0];
