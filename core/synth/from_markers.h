@@ -10,9 +10,13 @@
  *
  *  1. every marker used is taken into the ENU world frame (the caller's
  *     rotation, the file's units), short gaps are filled with a cubic
- *     through the gap's ends and their velocities (at most max_gap_s: a
- *     longer gap in a fast swing cannot be bridged by a curve, the marker
- *     is unusable and the model refuses it), and the trajectory is
+ *     through the gap's ends and their velocities (at most max_gap_s,
+ *     60 ms: the iron capture's club head is lost for 17 frames, 47 ms,
+ *     in the follow-through; the same cubic over the same frames of the
+ *     shaft and wrist markers, which were seen, misses them by 0.6-4.4 mm
+ *     at most. A longer gap in a fast swing cannot be bridged by a
+ *     curve: the marker is unusable and the model refuses it), and the
+ *     trajectory is
  *     smoothed by a local cubic fit (Savitzky-Golay) of half width
  *     smooth_half_s: the swing's segment motion lies below about 10 Hz
  *     and passes it almost untouched (98 % at 10 Hz for the default 22 ms
