@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "core/base/error.h"
+#include "io/numfmt.h"
 #include "io/recording.h"
 #include "io/hostclock.h"
 
@@ -300,43 +301,11 @@ int recording_writer_open_truth(const char *path, const swl_session *s, recordin
 	return 0;
 }
 
-/* Append v as printf("%.*f", dec, v) would in the C locale, without
- * printf in the common case: scale to an integer and print its digits.
- * The double product v * 10^dec is within 2 ulp of the exact value; when
- * its fraction is not close to one half, rounding it gives the same digits
- * as printf's exact rounding. Near a tie, and for large values, printf
- * itself decides. */
+/* Append v with dec decimals: printf's bytes (io/numfmt.h), without
+ * printf in the common case. wr_room left WLINE_MAX bytes free. */
 static void put_fixed(recording_writer *w, double v, int dec)
 {
-	static const double p10[8] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
-	double x = fabs(v) * p10[dec];
-	if (!(x < 1099511627776.0)) { /* 2^40, and nan */
-		put(w, "%.*f", dec, v);
-		return;
-	}
-	double fl = floor(x), fr = x - fl;
-	if (fabs(fr - 0.5) < 1e-3) {
-		put(w, "%.*f", dec, v);
-		return;
-	}
-	uint64_t r = (uint64_t)fl + (fr > 0.5);
-	char tmp[32];
-	int n = 0;
-	for (int d = 0; d < dec; d++) {
-		tmp[n++] = (char)('0' + r % 10);
-		r /= 10;
-	}
-	tmp[n++] = '.';
-	do {
-		tmp[n++] = (char)('0' + r % 10);
-		r /= 10;
-	} while (r);
-	if (signbit(v))
-		tmp[n++] = '-';
-	char *o = w->buf + w->len;
-	for (int i = 0; i < n; i++)
-		o[i] = tmp[n - 1 - i];
-	w->len += (size_t)n;
+	w->len += numfmt_fixed(w->buf + w->len, WBUF_SIZE - 1 - w->len, v, dec, 0);
 }
 
 /* Acc/gyro value: ",", fixed decimals, "nan" when missing. */

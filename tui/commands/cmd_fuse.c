@@ -30,6 +30,7 @@
 #include "core/swing/analysis.h"
 #include "core/base/quat.h"
 #include "core/base/sample.h"
+#include "io/numfmt.h"
 #include "io/recording.h"
 #include "tui/commands/commands.h"
 #include "tui/cmdtable.h"
@@ -94,38 +95,11 @@ static char *put_uint(char *p, uint64_t v)
 	return p;
 }
 
-/* v with exactly `dec` decimals (dec <= 9); nan/inf as "nan". */
+/* v with exactly `dec` decimals, printf's rounding, "nan" when not
+ * finite, no sign on a zero (io/numfmt.h). */
 static char *put_fixed(char *p, double v, int dec)
 {
-	static const double scale[10] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-	if (!isfinite(v) || fabs(v) > 9e9) {
-		if (isfinite(v))
-			return p + sprintf(p, "%.*f", dec, v);
-		memcpy(p, "nan", 3);
-		return p + 3;
-	}
-	double s = v * scale[dec];
-	int neg = s < 0.0;
-	/* llround(fabs(s)) without the call: the integer part, plus one from
-	 * a fraction of at least one half (exact: |s| < 2^63, and below 2^52
-	 * the fraction is computed exactly). */
-	double a = fabs(s);
-	uint64_t u = (uint64_t)a;
-	if (a - (double)u >= 0.5)
-		u++;
-	if (neg && u != 0)
-		*p++ = '-';
-	uint64_t ip = u / (uint64_t)scale[dec], fp = u % (uint64_t)scale[dec];
-	p = put_uint(p, ip);
-	if (dec > 0) {
-		*p++ = '.';
-		for (int i = dec - 1; i >= 0; i--) {
-			p[i] = (char)('0' + fp % 10);
-			fp /= 10;
-		}
-		p += dec;
-	}
-	return p;
+	return p + numfmt_fixed(p, NUMFMT_SHORT, v, dec, NUMFMT_NO_NEG_ZERO);
 }
 
 /* ---- fusion per node ------------------------------------------------------ */

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "io/numfmt.h"
 #include "tui/commands/json.h"
 
 void json_init(json_out *j, FILE *fp, int pretty)
@@ -94,8 +95,9 @@ void json_fixed(json_out *j, const char *key, double v, int decimals)
 		fputs("null", j->fp);
 		return;
 	}
+	/* printf's rounding (io/numfmt.h), no sign on a zero */
 	char buf[64];
-	snprintf(buf, sizeof buf, "%.*f", decimals, v);
+	buf[numfmt_fixed(buf, sizeof buf - 1, v, decimals, NUMFMT_NO_NEG_ZERO)] = '\0';
 	/* Trim trailing zeros (and a bare point) so 3.10 prints as 3.1. */
 	char *dot = strchr(buf, '.');
 	if (dot) {
@@ -105,8 +107,6 @@ void json_fixed(json_out *j, const char *key, double v, int decimals)
 		if (e == dot)
 			*e = '\0';
 	}
-	if (strcmp(buf, "-0") == 0)
-		strcpy(buf, "0");
 	fputs(buf, j->fp);
 }
 
