@@ -19,7 +19,6 @@ core/swing/phase.c
 tui/screen_live.c
 tui/screen_replay.c
 tui/screen_simulate.c
-tui/commands/cmd_fuse.c
 tui/commands/cmd_release.c
 tui/commands/cmd_smooth.c
 # Not split yet and owned by nobody now: swl_study_run (125 lines).
