@@ -449,7 +449,8 @@ int c3d_slurp(const char *path, unsigned char **buf, size_t *len)
 	return 0;
 }
 
-int c3d_read(const char *path, swl_markers *m, c3d_info *info, char *err, size_t errlen)
+int c3d_read_as(const char *path, int kind, swl_markers *m, c3d_info *info, const char **format, char *err,
+		size_t errlen)
 {
 	unsigned char *b = NULL;
 	size_t n = 0;
@@ -460,30 +461,12 @@ int c3d_read(const char *path, swl_markers *m, c3d_info *info, char *err, size_t
 		return rc;
 	}
 	char msg[200];
-	rc = c3d_parse(b, n, m, info, msg, sizeof msg);
-	free(b);
-	if (rc != 0 && errlen)
-		snprintf(err, errlen, "%s: %s", path, msg);
-	return rc;
-}
-
-int c3d_read_any(const char *path, swl_markers *m, c3d_info *info, const char **format,
-		 char *err, size_t errlen)
-{
-	unsigned char *b = NULL;
-	size_t n = 0;
-	int rc = c3d_slurp(path, &b, &n);
-	if (rc != 0) {
-		if (errlen)
-			snprintf(err, errlen, "%s: %s", path, rc == SWL_ERR_IO ? strerror(errno) : swl_strerror(rc));
-		return rc;
-	}
-	char msg[200];
-	int is_trc = n >= 12 && memcmp(b, "PathFileType", 12) == 0;
+	int is_trc = kind == C3D_KIND_ANY ? n >= 12 && memcmp(b, "PathFileType", 12) == 0 : kind == C3D_KIND_TRC;
 	if (format)
 		*format = is_trc ? "TRC" : "C3D";
 	if (is_trc) {
 		rc = trc_parse((const char *)b, n, m, msg, sizeof msg);
+		/* "FILE:LINE: cause", as the recordings' messages */
 		if (rc != 0 && errlen)
 			snprintf(err, errlen, "%s:%s", path, msg + (strncmp(msg, "line ", 5) == 0 ? 5 : 0));
 	} else {
@@ -493,4 +476,15 @@ int c3d_read_any(const char *path, swl_markers *m, c3d_info *info, const char **
 	}
 	free(b);
 	return rc;
+}
+
+int c3d_read(const char *path, swl_markers *m, c3d_info *info, char *err, size_t errlen)
+{
+	return c3d_read_as(path, C3D_KIND_C3D, m, info, NULL, err, errlen);
+}
+
+int c3d_read_any(const char *path, swl_markers *m, c3d_info *info, const char **format,
+		 char *err, size_t errlen)
+{
+	return c3d_read_as(path, C3D_KIND_ANY, m, info, format, err, errlen);
 }

@@ -56,6 +56,13 @@ int c3d_read(const char *path, swl_markers *m, c3d_info *info, char *err, size_t
 int c3d_read_any(const char *path, swl_markers *m, c3d_info *info, const char **format,
 		 char *err, size_t errlen);
 
+/* Read a marker file as kind: C3D_KIND_C3D or C3D_KIND_TRC whatever its
+ * content, C3D_KIND_ANY told apart as c3d_read_any does (format and info
+ * as there). The one reader behind c3d_read, c3d_read_any and trc_read. */
+enum c3d_kind { C3D_KIND_ANY, C3D_KIND_C3D, C3D_KIND_TRC };
+int c3d_read_as(const char *path, int kind, swl_markers *m, c3d_info *info, const char **format, char *err,
+		size_t errlen);
+
 /* Read a whole file into a new buffer (caller frees). Returns 0 or
  * SWL_ERR_IO / SWL_ERR_MEM. Shared with the TRC reader. */
 int c3d_slurp(const char *path, unsigned char **buf, size_t *len);

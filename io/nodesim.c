@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <poll.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,6 +47,9 @@ struct nodesim {
 	swl_rng lat_rng; /* the link latency's own, so faults stay as they were */
 	atomic_int *stop; /* of the running nodesim_run() */
 	int sock;         /* master is a socket (nodesim_new_fd): send() */
+	pthread_t bg;     /* nodesim_start's thread, when bg_started */
+	int bg_started;
+	atomic_int bg_stop;
 };
 
 void nodesim_opts_default(nodesim_opts *o)
@@ -86,7 +90,11 @@ static void setup_nodes(nodesim *ns)
 	}
 }
 
-int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char *err, size_t errlen)
+/* What both constructors share: a recording with samples, the options
+ * (speed 0: real time), the noise and latency generators seeded. *out
+ * is cleared first, so that it is NULL on every failure. */
+static int nodesim_alloc(const recording *rec, const nodesim_opts *o, nodesim **ns_out, nodesim **out, char *err,
+			 size_t errlen)
 {
 	*out = NULL;
 	if (!rec || rec->n_samples == 0) {
@@ -104,6 +112,16 @@ int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char
 		ns->o.speed = 1;
 	swl_rng_seed(&ns->rng, o->seed);
 	swl_rng_seed(&ns->lat_rng, o->seed ^ 0x6c6174656e6379ull);
+	*ns_out = ns;
+	return 0;
+}
+
+int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char *err, size_t errlen)
+{
+	nodesim *ns;
+	int rc = nodesim_alloc(rec, o, &ns, out, err, errlen);
+	if (rc < 0)
+		return rc;
 	ns->master = posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
 	if (ns->master < 0 || grantpt(ns->master) != 0 || unlockpt(ns->master) != 0) {
 		snprintf(err, errlen, "node-sim: cannot open a pseudo-terminal: %s", strerror(errno));
@@ -155,30 +173,37 @@ int nodesim_new(const recording *rec, const nodesim_opts *o, nodesim **out, char
 int nodesim_new_fd(const recording *rec, const nodesim_opts *o, int fd, nodesim **out, char *err,
 		   size_t errlen)
 {
-	*out = NULL;
-	if (!rec || rec->n_samples == 0) {
-		snprintf(err, errlen, "node-sim: the recording has no samples");
-		return SWL_ERR_DATA;
-	}
-	nodesim *ns = calloc(1, sizeof *ns);
-	if (!ns) {
-		snprintf(err, errlen, "node-sim: out of memory");
-		return SWL_ERR_MEM;
-	}
-	ns->rec = rec;
-	ns->o = *o;
+	nodesim *ns;
+	int rc = nodesim_alloc(rec, o, &ns, out, err, errlen);
+	if (rc < 0)
+		return rc;
 	ns->o.no_wait = 1;
 	ns->o.link = NULL;
-	if (!(ns->o.speed > 0))
-		ns->o.speed = 1;
-	swl_rng_seed(&ns->rng, o->seed);
-	swl_rng_seed(&ns->lat_rng, o->seed ^ 0x6c6174656e6379ull);
 	ns->master = fd;
 	ns->sock = 1;
 	int fl = fcntl(fd, F_GETFL);
 	fcntl(fd, F_SETFL, fl | O_NONBLOCK);
 	setup_nodes(ns);
 	*out = ns;
+	return 0;
+}
+
+static void *nodesim_serve(void *arg)
+{
+	nodesim *ns = arg;
+	nodesim_run(ns, &ns->bg_stop);
+	shutdown(ns->master, SHUT_WR); /* the reader sees end of file */
+	return NULL;
+}
+
+int nodesim_start(nodesim *ns)
+{
+	if (!ns->sock || ns->bg_started)
+		return SWL_ERR_ARG;
+	atomic_init(&ns->bg_stop, 0);
+	if (pthread_create(&ns->bg, NULL, nodesim_serve, ns) != 0)
+		return SWL_ERR_IO;
+	ns->bg_started = 1;
 	return 0;
 }
 
@@ -189,6 +214,10 @@ void nodesim_free(nodesim *ns)
 {
 	if (!ns)
 		return;
+	if (ns->bg_started) {
+		atomic_store(&ns->bg_stop, 1);
+		pthread_join(ns->bg, NULL);
+	}
 	if (ns->link[0]) {
 		/* Remove the link only if it is still ours: a successor may
 		 * already have taken the path over. */

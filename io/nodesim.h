@@ -133,9 +133,17 @@ const char *nodesim_path(const nodesim *ns);
  * stop), negative on a write error other than "no reader". */
 int nodesim_run(nodesim *ns, atomic_int *stop);
 
+/* Stream from a thread of the nodesim's own (a nodesim_new_fd one): as
+ * nodesim_run, then the socket is shut for writing so that its reader
+ * sees end of file. nodesim_free stops and joins the thread. Returns 0,
+ * SWL_ERR_ARG (not a socket's, or started already) or SWL_ERR_IO (no
+ * thread). Does not block. */
+int nodesim_start(nodesim *ns);
+
 const nodesim_stats *nodesim_get_stats(const nodesim *ns);
 
-/* Close the terminal (readers see end of file / EIO), remove the link. */
+/* Stop and join nodesim_start's thread, close the terminal (readers see
+ * end of file / EIO), remove the link. */
 void nodesim_free(nodesim *ns);
 
 #endif

@@ -9,8 +9,6 @@
 
 #include <errno.h>
 #include <fcntl.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,34 +20,20 @@
 #include "io/recording.h"
 #include "io/transport_backend.h"
 
+/* The simulator plays from its own thread (nodesim_start), which
+ * nodesim_free stops and joins. */
 typedef struct file_state {
 	recording *rec;
 	nodesim *ns;
-	int fd;  /* our end */
-	int out; /* the simulator's end (owned by ns) */
-	pthread_t thread;
-	int started;
-	atomic_int stop;
+	int fd;  /* our end; the simulator owns the other */
 	char path[TRANSPORT_MSG_LEN];
 } file_state;
-
-static void *file_serve(void *arg)
-{
-	file_state *s = arg;
-	nodesim_run(s->ns, &s->stop);
-	shutdown(s->out, SHUT_WR); /* the reader sees end of file */
-	return NULL;
-}
 
 static void file_close(void *state)
 {
 	file_state *s = state;
 	if (!s)
 		return;
-	if (s->started) {
-		atomic_store(&s->stop, 1);
-		pthread_join(s->thread, NULL);
-	}
 	nodesim_free(s->ns);
 	if (s->fd >= 0)
 		close(s->fd);
@@ -66,7 +50,6 @@ static int file_open(const char *path, int baud, void **state, int *fd, char *er
 		return SWL_ERR_MEM;
 	}
 	s->fd = -1;
-	atomic_init(&s->stop, 0);
 	snprintf(s->path, sizeof s->path, "%s", path);
 	char rerr[RECORDING_MSG_LEN + 64];
 	int r = recording_load(path, &s->rec, rerr, sizeof rerr);
@@ -82,7 +65,6 @@ static int file_open(const char *path, int baud, void **state, int *fd, char *er
 		return SWL_ERR_IO;
 	}
 	s->fd = sv[0];
-	s->out = sv[1];
 	fcntl(s->fd, F_SETFL, fcntl(s->fd, F_GETFL) | O_NONBLOCK);
 	nodesim_opts o;
 	nodesim_opts_default(&o);
@@ -91,12 +73,11 @@ static int file_open(const char *path, int baud, void **state, int *fd, char *er
 		file_close(s);
 		return r;
 	}
-	if (pthread_create(&s->thread, NULL, file_serve, s) != 0) {
+	if (nodesim_start(s->ns) != 0) {
 		snprintf(err, errlen, "file:%s: cannot start the player thread", path);
 		file_close(s);
 		return SWL_ERR_IO;
 	}
-	s->started = 1;
 	*state = s;
 	*fd = s->fd;
 	return 0;

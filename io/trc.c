@@ -191,20 +191,7 @@ bad:
 
 int trc_read(const char *path, swl_markers *m, char *err, size_t errlen)
 {
-	unsigned char *b = NULL;
-	size_t n = 0;
-	int rc = c3d_slurp(path, &b, &n);
-	if (rc != 0) {
-		if (errlen)
-			snprintf(err, errlen, "%s: %s", path, rc == SWL_ERR_IO ? strerror(errno) : swl_strerror(rc));
-		return rc;
-	}
-	char msg[200];
-	rc = trc_parse((const char *)b, n, m, msg, sizeof msg);
-	free(b);
-	if (rc != 0 && errlen)
-		snprintf(err, errlen, "%s:%s", path, msg + (strncmp(msg, "line ", 5) == 0 ? 5 : 0));
-	return rc;
+	return c3d_read_as(path, C3D_KIND_TRC, m, NULL, NULL, err, errlen);
 }
 
 int trc_write(FILE *fp, const swl_markers *m, const char *name)
