@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "core/base/error.h"
+#include "core/base/grow.h"
 #include "io/liverec.h"
 #include "io/recording.h"
 #include "io/hostclock.h"
@@ -37,7 +38,7 @@ struct liverec {
 	long samples;
 	swl_sample *pending;  /* before the header: grows, then freed */
 	int64_t *pending_us;  /* their node clocks */
-	size_t n_pending, cap_pending;
+	size_t n_pending, cap_pending, cap_pending_us;
 	swl_node_info declared[256];
 	double rate[256];     /* node rates written in the header (0: the session's) */
 	int is_declared[256];
@@ -327,7 +328,7 @@ static int write_header(liverec *lr, double now, char *err, size_t errlen)
 	free(lr->pending_us);
 	lr->pending = NULL;
 	lr->pending_us = NULL;
-	lr->n_pending = lr->cap_pending = 0;
+	lr->n_pending = lr->cap_pending = lr->cap_pending_us = 0;
 	return 0;
 }
 
@@ -340,19 +341,11 @@ static int take(liverec *lr, const swl_sample *s, int64_t node_us, double now, c
 	}
 	if (lr->header)
 		return write_sample(lr, *s, err, errlen);
-	if (lr->n_pending == lr->cap_pending) {
-		size_t cap = lr->cap_pending ? lr->cap_pending * 2 : 4096;
-		swl_sample *p = realloc(lr->pending, cap * sizeof *p);
-		if (p)
-			lr->pending = p;
-		int64_t *pu = realloc(lr->pending_us, cap * sizeof *pu);
-		if (pu)
-			lr->pending_us = pu;
-		if (!p || !pu) {
-			snprintf(err, errlen, "%s: out of memory", lr->path);
-			return SWL_ERR_MEM;
-		}
-		lr->cap_pending = cap;
+	size_t need = lr->n_pending + 1;
+	if (swl_grow((void **)&lr->pending, &lr->cap_pending, need, sizeof *lr->pending, 4096) < 0 ||
+	    swl_grow((void **)&lr->pending_us, &lr->cap_pending_us, need, sizeof *lr->pending_us, 4096) < 0) {
+		snprintf(err, errlen, "%s: out of memory", lr->path);
+		return SWL_ERR_MEM;
 	}
 	lr->pending_us[lr->n_pending] = node_us;
 	lr->pending[lr->n_pending++] = *s;

@@ -70,3 +70,16 @@ size_t numfmt_fixed(char *out, size_t room, double v, int dec, unsigned flags)
 		out[i] = tmp[n - 1 - (int)i];
 	return w;
 }
+
+size_t numfmt_uint(char *out, unsigned long long v)
+{
+	char tmp[24];
+	size_t n = 0;
+	do {
+		tmp[n++] = (char)('0' + v % 10);
+		v /= 10;
+	} while (v);
+	for (size_t i = 0; i < n; i++)
+		out[i] = tmp[n - 1 - i];
+	return n;
+}

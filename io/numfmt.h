@@ -36,4 +36,8 @@ enum numfmt_flags {
  * |v| < 1e15, else up to room of its bytes (a longer one is cut). */
 size_t numfmt_fixed(char *out, size_t room, double v, int dec, unsigned flags);
 
+/* Write the decimal digits of v to out (room for 20 bytes needed).
+ * Returns the bytes written. */
+size_t numfmt_uint(char *out, unsigned long long v);
+
 #endif

@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include "core/base/error.h"
+#include "core/base/grow.h"
 #include "core/base/numparse.h"
 #include "core/base/series.h"
 #include "io/recording.h"
@@ -482,32 +483,17 @@ int truth_load(const char *path, truth **out, char *err, size_t errlen)
 		return SWL_ERR_MEM;
 	}
 	int mi = recording_extra_index(r, "movement");
-	size_t cap = 0;
+	size_t cap_t = 0, cap_node = 0, cap_q = 0, cap_mv = 0; /* each array's own */
 	double t, q[4];
 	int node;
 	while ((rc = recording_next_truth(r, &t, &node, q)) == 1) {
-		if (tr->n == cap) {
-			size_t nc = cap ? 2 * cap : 4096;
-			double *nt = realloc(tr->t, nc * sizeof *nt);
-			if (nt)
-				tr->t = nt;
-			int *nn = realloc(tr->node, nc * sizeof *nn);
-			if (nn)
-				tr->node = nn;
-			double(*nq)[4] = realloc(tr->q, nc * sizeof *nq);
-			if (nq)
-				tr->q = nq;
-			double *nm = NULL;
-			if (mi >= 0) {
-				nm = realloc(tr->movement, nc * sizeof *nm);
-				if (nm)
-					tr->movement = nm;
-			}
-			if (!nt || !nn || !nq || (mi >= 0 && !nm)) {
-				rc = SWL_ERR_MEM;
-				break;
-			}
-			cap = nc;
+		size_t need = tr->n + 1;
+		if (swl_grow((void **)&tr->t, &cap_t, need, sizeof *tr->t, 4096) < 0 ||
+		    swl_grow((void **)&tr->node, &cap_node, need, sizeof *tr->node, 4096) < 0 ||
+		    swl_grow((void **)&tr->q, &cap_q, need, sizeof *tr->q, 4096) < 0 ||
+		    (mi >= 0 && swl_grow((void **)&tr->movement, &cap_mv, need, sizeof *tr->movement, 4096) < 0)) {
+			rc = SWL_ERR_MEM;
+			break;
 		}
 		tr->t[tr->n] = t;
 		tr->node[tr->n] = node;

@@ -25,6 +25,7 @@
 #include "core/base/error.h"
 #include "io/numfmt.h"
 #include "io/recording.h"
+#include "io/recording_internal.h"
 #include "io/hostclock.h"
 
 #define WBUF_SIZE (256u * 1024)
@@ -178,17 +179,6 @@ static void put_session(recording_writer *w, const swl_session *s)
 			put_node(w, &s->nodes[i]);
 }
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-	if (!err || !errlen)
-		return;
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(err, errlen, fmt, ap);
-	va_end(ap);
-}
-
 static void writer_free(recording_writer *w)
 {
 	if (w->fd >= 0)
@@ -207,7 +197,7 @@ static int writer_new(const char *path, int is_truth, recording_writer **out, ch
 		return SWL_ERR_ARG;
 	recording_writer *w = calloc(1, sizeof *w);
 	if (!w) {
-		set_err(err, errlen, "%s: out of memory", path);
+		recording_set_err(err, errlen, "%s: out of memory", path);
 		return SWL_ERR_MEM;
 	}
 	w->fd = -1;
@@ -217,12 +207,12 @@ static int writer_new(const char *path, int is_truth, recording_writer **out, ch
 	w->cloc = newlocale(LC_ALL_MASK, "C", (locale_t)0);
 	if (!w->path || !w->buf || !w->cloc) {
 		writer_free(w);
-		set_err(err, errlen, "%s: out of memory", path);
+		recording_set_err(err, errlen, "%s: out of memory", path);
 		return SWL_ERR_MEM;
 	}
 	w->fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
 	if (w->fd < 0) {
-		set_err(err, errlen, "%s: cannot create: %s", path, strerror(errno));
+		recording_set_err(err, errlen, "%s: cannot create: %s", path, strerror(errno));
 		writer_free(w);
 		return SWL_ERR_IO;
 	}
@@ -247,6 +237,20 @@ static void put_free_text(recording_writer *w, const char *key, const char *text
 	put(w, "\n");
 }
 
+/* The header reaches the file at once; then the writer is the caller's
+ * (*out), or freed on a failure. */
+static int writer_publish(recording_writer *w, recording_writer **out, char *err, size_t errlen)
+{
+	int rc = wr_flush(w);
+	if (rc < 0) {
+		recording_set_err(err, errlen, "%s", w->err);
+		writer_free(w);
+		return rc;
+	}
+	*out = w;
+	return 0;
+}
+
 int recording_writer_open_extra(const char *path, const swl_session *s, const char *note,
 				const recording_header_extra *extra, recording_writer **out, char *err,
 				size_t errlen)
@@ -263,22 +267,10 @@ int recording_writer_open_extra(const char *path, const swl_session *s, const ch
 		put_free_text(w, "golfer", extra->golfer);
 		put_free_text(w, "note", extra->note);
 	}
-	if (note && *note) {
-		put(w, "# note ");
-		put_text(w, note, 512, ' ');
-		put(w, "\n");
-	}
+	put_free_text(w, "note", note);
 	put(w, "%s\n", RECORDING_COLUMNS);
 	w->cols_written = 1;
-	/* The header reaches the file at once. */
-	rc = wr_flush(w);
-	if (rc < 0) {
-		set_err(err, errlen, "%s", w->err);
-		writer_free(w);
-		return rc;
-	}
-	*out = w;
-	return 0;
+	return writer_publish(w, out, err, errlen);
 }
 
 int recording_writer_open_truth(const char *path, const swl_session *s, recording_writer **out, char *err,
@@ -291,14 +283,7 @@ int recording_writer_open_truth(const char *path, const swl_session *s, recordin
 		return rc;
 	put(w, "%s\n", TRUTH_MAGIC);
 	put_session(w, s);
-	rc = wr_flush(w);
-	if (rc < 0) {
-		set_err(err, errlen, "%s", w->err);
-		writer_free(w);
-		return rc;
-	}
-	*out = w;
-	return 0;
+	return writer_publish(w, out, err, errlen);
 }
 
 /* Append v with dec decimals: printf's bytes (io/numfmt.h), without
@@ -320,14 +305,7 @@ static void put_num(recording_writer *w, double v, int dec)
 
 static void put_uint(recording_writer *w, unsigned v)
 {
-	char tmp[16];
-	int n = 0;
-	do {
-		tmp[n++] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v);
-	while (n)
-		w->buf[w->len++] = tmp[--n];
+	w->len += numfmt_uint(w->buf + w->len, v);
 }
 
 int recording_writer_add(recording_writer *w, const swl_sample *s)
@@ -502,7 +480,7 @@ int recording_writer_close_err(recording_writer *w, char *err, size_t errlen)
 	}
 	w->fd = -1;
 	if (rc < 0)
-		set_err(err, errlen, "%s", w->err);
+		recording_set_err(err, errlen, "%s", w->err);
 	writer_free(w);
 	return rc;
 }

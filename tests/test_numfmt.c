@@ -2,7 +2,8 @@
 /* Unit tests of io/numfmt: the one fixed-point formatter prints the bytes
  * of printf("%.*f") for every decimal count, on random values of every
  * magnitude the outputs see, on exact binary ties (to even) and on the
- * doubles next to them; the sign of a zero per flag; nan; a short room. */
+ * doubles next to them; the sign of a zero per flag; nan; a short room;
+ * unsigned digits. */
 #include <config.h>
 
 #include <math.h>
@@ -98,6 +99,18 @@ START_TEST(negative_zero)
 }
 END_TEST
 
+START_TEST(unsigned_digits)
+{
+	unsigned long long v[] = {0, 7, 10, 255, 1234567890ull, 18446744073709551615ull};
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+		char want[32], got[32];
+		snprintf(want, sizeof want, "%llu", v[i]);
+		got[numfmt_uint(got, v[i])] = '\0';
+		ck_assert_str_eq(got, want);
+	}
+}
+END_TEST
+
 Suite *numfmt_suite(void);
 Suite *numfmt_suite(void)
 {
@@ -108,6 +121,7 @@ Suite *numfmt_suite(void)
 	tcase_add_test(tc, ties_to_even);
 	tcase_add_test(tc, large_and_special);
 	tcase_add_test(tc, negative_zero);
+	tcase_add_test(tc, unsigned_digits);
 	suite_add_tcase(s, tc);
 	return s;
 }

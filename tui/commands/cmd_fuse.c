@@ -64,24 +64,11 @@ double cmd_fuse_now(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static char *put_uint(char *p, uint64_t v)
-{
-	char tmp[24];
-	int n = 0;
-	do {
-		tmp[n++] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v);
-	while (n)
-		*p++ = tmp[--n];
-	return p;
-}
-
 char *cmd_fuse_put_row(char *p, const swl_sample *s, const swl_quat *q)
 {
 	p = cmd_fuse_put_fixed(p, s->t, 6);
 	*p++ = ',';
-	p = put_uint(p, s->node);
+	p += numfmt_uint(p, s->node);
 	if (q) {
 		double v[4] = {q->w, q->x, q->y, q->z};
 		if (v[0] < 0.0)
