@@ -21,12 +21,15 @@ static size_t numfmt_copy(char *out, size_t room, const char *s, size_t n)
 
 /* |v| * 10^dec rounded to an integer as printf rounds it; x is that
  * product in double arithmetic, below 2^52 so that floor(x) and x - floor(x)
- * are exact. Only near a tie is the product's error e (x + e is the
- * exact product: 10^dec <= 1e9 is exact, so fma gives e exactly) needed. */
+ * are exact. Below 2^52 every n + 0.5 is a double and rounding is
+ * monotonic, so x lies on the same side of each tie as the exact product,
+ * or on the tie itself: only then (d == 0) does the product's error e
+ * decide (x + e is the exact product: 10^dec <= 1e9 is exact, so fma
+ * gives e exactly). */
 static uint64_t numfmt_round(double a, double scale, double x)
 {
-	double fl = floor(x), d = (x - fl) - 0.5; /* exact: Sterbenz */
-	if (fabs(d) > 1e-3)
+	double fl = floor(x), d = (x - fl) - 0.5; /* 0 on the tie alone (x - fl is exact) */
+	if (d != 0)
 		return (uint64_t)fl + (d > 0);
 	double e = fma(a, scale, -x);
 	double s = d + e; /* its sign is exact: rounding keeps signs and zero */

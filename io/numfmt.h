@@ -7,9 +7,9 @@
  * that is the exact binary value of v rounded to dec decimals, to nearest,
  * an exact tie to the even last digit (0.125 with 2 decimals: "0.12",
  * 0.375: "0.38"). Printing v * 10^dec rounded in double arithmetic, as
- * fast formatters do, differs from that near a tie and on exact ties; this
- * one computes the product's rounding error (fma) where the fraction is
- * near one half and decides exactly. Only values of 2^52 / 10^dec and
+ * fast formatters do, differs from that on the products that land exactly
+ * on a tie; this one then computes the product's rounding error (fma) and
+ * decides exactly. Only values of 2^52 / 10^dec and
  * above go through snprintf (the program keeps LC_NUMERIC "C", STYLE.md).
  *
  * Ownership: the caller's buffer; nothing allocated. Never blocks;

@@ -54,6 +54,18 @@ START_TEST(ties_to_even)
 	ck_assert(n == 4 && memcmp(b, "0.12", 4) == 0);
 	n = numfmt_fixed(b, sizeof b, 2.5, 0, 0);
 	ck_assert(n == 1 && b[0] == '2');
+	/* near ties where the double product's error is large (x between
+	 * 2^40 and 2^52: up to half a unit of x's last place) */
+	swl_rng r;
+	swl_rng_seed(&r, 7u);
+	for (int k = 0; k < 100000; k++) {
+		int dec = 1 + k % 9;
+		double m = ldexp(1.0, 40) + floor(swl_rng_uniform(&r) * (ldexp(1.0, 52) - ldexp(1.0, 41)));
+		double v = (m + 0.5) / pow(10.0, dec);
+		same_as_printf(v, dec);
+		same_as_printf(nextafter(v, 0.0), dec);
+		same_as_printf(nextafter(v, INFINITY), dec);
+	}
 	/* decimal-looking ties that are not exact in binary */
 	for (int k = 0; k < 100000; k++) {
 		double v = (k + 0.5) / 1000.0;
