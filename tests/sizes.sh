@@ -14,7 +14,6 @@ max_func=120
 # so the list cannot go stale.
 allow='
 tui/screen_live.c
-tui/commands/cmd_fuse.c
 '
 funcs() { awk -f "$top_srcdir/tests/code.awk" "$@" | awk -f "$top_srcdir/tests/funclen.awk"; }
 allowed() { echo "$allow" | grep -qxF "$1"; }
