@@ -16,7 +16,6 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include "tui/cmdtable.h"
 #include "tui/commands/cmd_fuse.h"
@@ -56,13 +55,6 @@ const cmdtable_command cmd_fuse_table = {
 	.max_args = 1,
 	.exec = fuse_exec,
 };
-
-double cmd_fuse_now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 char *cmd_fuse_put_row(char *p, const swl_sample *s, const swl_quat *q)
 {

@@ -35,9 +35,6 @@ typedef struct cmd_fuse_opts {
 #define CMD_FUSE_ANG_MAX 12
 #define CMD_FUSE_MAX_JOINTS 8
 
-/* Monotonic wall time in s, for --timing. */
-double cmd_fuse_now(void);
-
 /* v with exactly dec decimals at p, printf's rounding, "nan" when not
  * finite, no sign on a zero (io/numfmt.h); at most NUMFMT_SHORT bytes for
  * |v| < 1e15. Returns the end. */

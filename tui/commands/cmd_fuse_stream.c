@@ -13,6 +13,7 @@
 
 #include "core/base/error.h"
 #include "core/swing/analysis.h"
+#include "io/hostclock.h"
 #include "tui/commands/cmd_fuse.h"
 
 /* Per part of a block in the ring: the fused orientation of each node's
@@ -179,7 +180,7 @@ static int stream_finish(fuse_stream *fs, const recording *rec, const cmd_fuse_o
 	cmd_fuse_say_missing(o->path, missing, saturated);
 	if (o->timing)
 		fprintf(stderr, "swinglab fuse: %zu samples: read, fuse, format and write pipelined in %.3f s\n",
-			rec->n_samples, cmd_fuse_now() - t0);
+			rec->n_samples, hostclock_mono() - t0);
 	return 0;
 }
 
@@ -200,7 +201,7 @@ static void stream_free(fuse_stream *fs)
 
 int cmd_fuse_stream_run(const cmd_fuse_opts *o)
 {
-	double t0 = cmd_fuse_now();
+	double t0 = hostclock_mono();
 	fuse_stream *fs = calloc(1, sizeof *fs);
 	if (!fs) {
 		fprintf(stderr, "swinglab fuse: %s: out of memory\n", o->path);

@@ -15,6 +15,7 @@
 
 #include "core/base/error.h"
 #include "core/swing/analysis.h"
+#include "io/hostclock.h"
 #include "tui/commands/cmd_fuse.h"
 #include "tui/commands/workpool.h"
 
@@ -310,7 +311,7 @@ static int whole_write(whole *w)
 
 static void whole_timing(const whole *w)
 {
-	double t_end = cmd_fuse_now();
+	double t_end = hostclock_mono();
 	size_t n = w->rec->n_samples;
 	fprintf(stderr, "swinglab fuse: %zu samples: read %.3f s, fuse %.3f s (%.0f ns/sample), "
 		"joints %.3f s, format+write %.3f s, total %.3f s\n", n, w->t_read - w->t_start,
@@ -320,19 +321,19 @@ static void whole_timing(const whole *w)
 
 int cmd_fuse_whole_run(const cmd_fuse_opts *o)
 {
-	whole w = {.o = o, .t_start = cmd_fuse_now()};
+	whole w = {.o = o, .t_start = hostclock_mono()};
 	char err[RECORDING_MSG_LEN];
 	if (recording_load_threads(o->path, o->threads, &w.rec, err, sizeof err) < 0) {
 		fprintf(stderr, "swinglab fuse: %s\n", err);
 		return 1;
 	}
 	cmd_fuse_say_bad_lines(w.rec);
-	w.t_read = cmd_fuse_now();
+	w.t_read = hostclock_mono();
 	int ret = 1;
 	if (whole_fuse(&w) == 0) {
-		w.t_fuse = cmd_fuse_now();
+		w.t_fuse = hostclock_mono();
 		if (whole_joints(&w) == 0) {
-			w.t_joint = cmd_fuse_now();
+			w.t_joint = hostclock_mono();
 			if (whole_write(&w) == 0) {
 				cmd_fuse_say_missing(o->path, w.missing, w.saturated);
 				if (o->timing)
