@@ -9,7 +9,6 @@
 #include "core/base/error.h"
 #include "core/synth/synth_internal.h"
 
-
 /* Two-link leg: hip H, ankle A, knee pointing along hint f. Returns the
  * thigh and shank orientations (bone = local +Z up, local +Y the knee's
  * forward direction) and the knee. */
