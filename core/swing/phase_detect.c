@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/base/linalg.h"
 #include "core/swing/phase_internal.h"
 
 /* Linear interpolation of the time where f crosses level between (t0,f0)
@@ -112,41 +113,24 @@ double phase_refine_finish(swl_phase *ph, double settle_since)
 static int polyfit(const double *u, const double *y, int n, double c[TOP_DEG + 1])
 {
 	enum { M = TOP_DEG + 1 };
-	double a[M][M + 1];
+	/* The normal equations of the least-squares fit, solved by the one
+	 * dense solver of core/base (LU with partial pivoting). */
+	double a[M * M], p[2 * M - 1];
+	int piv[M];
 	memset(a, 0, sizeof a);
+	for (int r = 0; r < M; r++)
+		c[r] = 0.0;
 	for (int i = 0; i < n; i++) {
-		double p[2 * M - 1];
 		p[0] = 1.0;
 		for (int k = 1; k < 2 * M - 1; k++)
 			p[k] = p[k - 1] * u[i];
 		for (int r = 0; r < M; r++) {
 			for (int k = 0; k < M; k++)
-				a[r][k] += p[r + k];
-			a[r][M] += p[r] * y[i];
+				a[r * M + k] += p[r + k];
+			c[r] += p[r] * y[i];
 		}
 	}
-	for (int col = 0; col < M; col++) { /* Gauss-Jordan, partial pivoting */
-		int piv = col;
-		for (int r = col + 1; r < M; r++)
-			if (fabs(a[r][col]) > fabs(a[piv][col]))
-				piv = r;
-		if (!(fabs(a[piv][col]) > 1e-300))
-			return -1;
-		if (piv != col)
-			for (int k = 0; k <= M; k++) {
-				double t = a[col][k]; a[col][k] = a[piv][k]; a[piv][k] = t;
-			}
-		for (int r = 0; r < M; r++) {
-			if (r == col)
-				continue;
-			double f = a[r][col] / a[col][col];
-			for (int k = col; k <= M; k++)
-				a[r][k] -= f * a[col][k];
-		}
-	}
-	for (int r = 0; r < M; r++)
-		c[r] = a[r][M] / a[r][r];
-	return 0;
+	return swl_linalg_solve(a, M, piv, c, 0.0) == 0 ? 0 : -1;
 }
 
 static double polyval(const double c[TOP_DEG + 1], double u)
