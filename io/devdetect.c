@@ -58,12 +58,16 @@ static int scan(const uint8_t *buf, size_t n, scan_step step, int kind, devdetec
 	size_t off = 0;
 	while (off < n) {
 		size_t used = 0;
-		int res = step(buf + off, n - off, &used, &flags);
+		int f = 0;
+		int res = step(buf + off, n - off, &used, &f);
+		flags |= f;
 		if (res < 0 || used == 0)
 			break;
 		if (res > 0) {
 			r->messages[kind]++;
 			r->valid_bytes[kind] += used;
+			if (kind == DEVDETECT_SWINGLAB && (f & 2))
+				r->crc_frames++;
 		}
 		off += used;
 	}
@@ -89,7 +93,13 @@ int devdetect_guess(const uint8_t *buf, size_t n, devdetect_result *r)
 		}
 	}
 	double cover = n ? (double)r->valid_bytes[best] / (double)n : 0;
-	if (r->messages[best] >= DEVDETECT_MIN_MESSAGES && cover >= MIN_COVER &&
+	/* A CRC-16 holds for one garbage frame in 65536, an 8-bit sum or a
+	 * CSV line for far more: protocol v1 binary frames are evidence
+	 * sooner (a node that has sent its INFO and a first sample). */
+	long need = best == DEVDETECT_SWINGLAB && r->crc_frames >= DEVDETECT_MIN_CRC_FRAMES
+			    ? DEVDETECT_MIN_CRC_FRAMES
+			    : DEVDETECT_MIN_MESSAGES;
+	if (r->messages[best] >= need && cover >= MIN_COVER &&
 	    r->messages[best] >= MARGIN * second) {
 		r->status = DEVDETECT_FOUND;
 		r->kind = best;

@@ -10,7 +10,8 @@
  * least DEVDETECT_MIN_MESSAGES messages and covers most of the bytes, and
  * no other parser comes close: every parser accepts a little by chance
  * (an 8-bit WitMotion checksum holds for one garbage packet in 256), none
- * decodes a stream of another device.
+ * decodes a stream of another device. Protocol v1 binary frames carry a
+ * CRC-16, so DEVDETECT_MIN_CRC_FRAMES of them are enough.
  *
  * Pure: one call over one buffer, no state, no allocation; never reads
  * past n. The caller keeps the bytes of the first 0.5 s (or more) and
@@ -23,6 +24,7 @@
 #include <stdint.h>
 
 #define DEVDETECT_MIN_MESSAGES 4
+#define DEVDETECT_MIN_CRC_FRAMES 2 /* protocol v1 binary frames: CRC-16 checked */
 #define DEVDETECT_ENOUGH_BYTES 4096 /* this much and nothing known: UNKNOWN */
 
 enum devdetect_kind {
@@ -47,6 +49,7 @@ typedef struct devdetect_result {
 	size_t valid_bytes[DEVDETECT_KINDS];
 	int ascii;                        /* SWINGLAB/XIMU3: text lines seen */
 	int binary;                       /* SWINGLAB/XIMU3: binary messages seen */
+	long crc_frames;                  /* protocol v1 binary frames (CRC-16) */
 } devdetect_result;
 
 /* Look at [buf, buf + n) and fill *r. Returns r->status. */

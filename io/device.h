@@ -8,17 +8,21 @@
  * one such table, so a new device family is a new table here, not a new
  * live path.
  *
- * Protocol v1 (io/protocol.h) is the first implementation
- * (io/device_swinglab.c). The tables are found by the name of --device
- * and the recording's node key `device` ("swinglab", later "witmotion",
- * "ximu3").
+ * Three implementations: protocol v1 (io/protocol.h,
+ * io/device_swinglab.c), the WitMotion serial protocol (io/witmotion.h,
+ * io/device_witmotion.c) and x-IMU3 (io/ximu3.h, io/device_ximu3.c). The
+ * tables are found by the name of --device and the recording's node key
+ * `device` ("swinglab", "witmotion", "ximu3"), or by the family that
+ * io/devdetect.h recognised from a port's bytes (device_by_name() of
+ * devdetect_kind_name()).
  *
  * Node ids: a device with ids of its own (protocol v1: a hub of many
  * nodes) reports them; a one-sensor device (one_sensor = 1) reports node
  * 1 for its sensor and the multi-port session (io/livesession.h) gives it
  * a session id. Time: an event's node_t_us is the device's own clock
  * (unwrapped, microseconds) where it has one; a device without a clock
- * reports smoothed arrival times on the same scale (has_clock = 0).
+ * reports smoothed arrival times on the same scale (has_clock = 0): it
+ * needs the host time of the bytes it is fed (device_ops.arrival).
  *
  * Ownership: the state is created by create() and freed by destroy().
  * Nothing here blocks or prints; a table is a constant.
@@ -60,6 +64,10 @@ typedef struct device_counters {
 	uint64_t garbage_bytes;   /* bytes that delivered nothing */
 	uint64_t lost_samples;    /* samples known to be lost (seq gaps, lost packets) */
 	uint64_t skipped;         /* valid messages of kinds not used */
+	/* Messages dropped by a device's own rules where it has no checksum
+	 * (x-IMU3: did not parse, wrong field count, not finite, time back,
+	 * too long): its whole error detection. */
+	uint64_t dropped;
 } device_counters;
 
 /* What the device knows of one node. */
@@ -68,6 +76,7 @@ typedef struct device_node {
 	int info_seen;        /* the node has described itself (INFO, $INF, ...) */
 	long samples, lost;
 	char model[DEVICE_MODEL_LEN]; /* as the device names itself, "" if unknown */
+	double rate_hz;       /* the output rate received, Hz (0: not measured yet) */
 } device_node;
 
 typedef struct device_ops {
@@ -81,6 +90,11 @@ typedef struct device_ops {
 	size_t (*room)(const void *st);
 	/* Take up to n bytes; returns how many were taken. */
 	size_t (*feed)(void *st, const uint8_t *p, size_t n);
+	/* The host time (s, io/live.h live_now) at which the bytes fed next
+	 * arrived, for a device whose time is its arrival times (WitMotion
+	 * without its time packet); NULL for devices with a clock of their
+	 * own. */
+	void (*arrival)(void *st, double now_s);
 	/* The next event from the bytes fed so far: 1 and *ev, or 0. */
 	int (*next)(void *st, device_event *ev);
 	/* The port went away: what is buffered is complete or never will be
@@ -101,13 +115,28 @@ typedef struct device_ops {
 /* Protocol v1 (io/device_swinglab.c). Its state is a protocol_stream
  * (io/protocol.h), for callers that show v1's own counters. */
 extern const device_ops device_swinglab;
+/* The WitMotion serial protocol (io/device_witmotion.c): one sensor, its
+ * state a witmotion_stream. Open bytes: unlock, the fastest rate the baud
+ * carries (200 Hz at 115200 and above), time + acceleration + rate +
+ * field; never a save to flash. */
+extern const device_ops device_witmotion;
+/* x-IMU3 (io/device_ximu3.c): one sensor, its state an ximu3_stream.
+ * Open bytes: a ping, which identifies the device and changes nothing. */
+extern const device_ops device_ximu3;
 
-/* The table for a --device name ("swinglab"), or NULL if none. "auto"
- * gives NULL too: recognition from the bytes is the caller's (until a
- * recogniser exists, live.c reads such a port as protocol v1). */
+/* The node state of a one-sensor device's only node (id 1) with the
+ * fixed full scales of its make and what it delivered so far: the rest
+ * (magnetometer, rate, model) is the caller's to fill. */
+void device_node_one_sensor(device_node *out, double acc_range_g, double gyro_range_dps, uint64_t samples,
+			    uint64_t lost);
+
+/* The table for a --device name ("swinglab", "witmotion", "ximu3"), or
+ * NULL if none. "auto" gives NULL too: recognition from the bytes is the
+ * caller's (io/live.c with io/devdetect.h). */
 const device_ops *device_by_name(const char *name);
 
-/* The names device_by_name() knows, for messages: "swinglab". */
+/* The names device_by_name() knows, for messages: "swinglab, witmotion,
+ * ximu3". */
 const char *device_names(void);
 
 #endif

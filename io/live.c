@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "core/base/error.h"
+#include "io/devdetect.h"
 #include "io/device.h"
 #include "io/live.h"
 #include "io/transport.h"
@@ -19,6 +20,27 @@
 /* Bytes per live_service(): a flooding port yields to the others of a
  * session after this much (0.18 s of a 921600-baud line). */
 #define LIVE_READ_MAX 16384
+/* Recognition (a port of device auto): the bytes kept until the port's
+ * device is known, all fed to its parser then, so that nothing that
+ * arrived valid is lost to the wait. 64 KiB is 0.7 s of a 921600-baud
+ * line, more than the 0.5 s devices.md gives recognition; beyond it the
+ * oldest half is dropped (counted as garbage) and recognition goes on. */
+#define LIVE_DETECT_MAX 65536
+/* Read boundaries remembered in that buffer, with their arrival times,
+ * for devices whose time is their arrival times (device.h arrival). */
+#define LIVE_DETECT_MARKS 256
+
+/* The bytes of a port whose device is not recognised yet. */
+typedef struct live_detect {
+	uint8_t *buf;            /* LIVE_DETECT_MAX bytes */
+	size_t n;                /* bytes held */
+	size_t n_guessed;        /* n at the last devdetect_guess() */
+	uint64_t bytes;          /* bytes read in all */
+	uint64_t dropped;        /* bytes dropped unrecognised (garbage) */
+	size_t mark_end[LIVE_DETECT_MARKS]; /* end of each read in buf */
+	double mark_t[LIVE_DETECT_MARKS];   /* its arrival time */
+	int n_marks;
+} live_detect;
 
 typedef struct live_map {
 	int anchored;
@@ -30,7 +52,8 @@ struct live {
 	char port[TRANSPORT_MSG_LEN]; /* as given */
 	char name[TRANSPORT_MSG_LEN]; /* canonical, from the first open */
 	int baud;
-	const device_ops *dev; /* what the port speaks */
+	const device_ops *dev; /* what the port speaks (NULL: not recognised yet) */
+	live_detect det;       /* while dev is NULL */
 	int configure;         /* send the device's open bytes */
 	transport *t;
 	int state;
@@ -60,6 +83,8 @@ double live_now(void)
  * the sensor may already stream as wanted. */
 static void send_open_bytes(live *l)
 {
+	if (!l->dev)
+		return; /* devices.md: nothing to a port not recognised */
 	uint8_t b[DEVICE_OPEN_BYTES_MAX];
 	size_t n = l->dev->open_bytes(l->configure, l->baud, b, sizeof b);
 	if (n == 0)
@@ -73,7 +98,7 @@ static void send_open_bytes(live *l)
 
 int live_open(const char *port, int baud, size_t queue, live **out, char *err, size_t errlen)
 {
-	return live_open_device(port, baud, NULL, 1, queue, out, err, errlen);
+	return live_open_device(port, baud, &device_swinglab, 1, queue, out, err, errlen);
 }
 
 int live_open_device(const char *port, int baud, const device_ops *dev, int configure, size_t queue,
@@ -89,10 +114,13 @@ int live_open_device(const char *port, int baud, const device_ops *dev, int conf
 	l->last_out = -INFINITY;
 	l->q = malloc(l->cap * sizeof *l->q);
 	l->qn = malloc(l->cap * sizeof *l->qn);
-	l->dev = dev ? dev : &device_swinglab;
+	l->dev = dev;
 	l->configure = configure;
-	l->ds = l->dev->create();
-	if (!l->q || !l->qn || !l->ds) {
+	if (dev)
+		l->ds = dev->create();
+	else
+		l->det.buf = malloc(LIVE_DETECT_MAX);
+	if (!l->q || !l->qn || (dev ? !l->ds : !l->det.buf)) {
 		live_free(l);
 		snprintf(err, errlen, "%s: out of memory", port);
 		return SWL_ERR_MEM;
@@ -121,6 +149,7 @@ void live_free(live *l)
 	transport_close(l->t);
 	if (l->ds)
 		l->dev->destroy(l->ds);
+	free(l->det.buf);
 	free(l->q);
 	free(l->qn);
 	free(l);
@@ -134,8 +163,23 @@ long live_reconnects(const live *l) { return l->reconnects; }
 const device_ops *live_device(const live *l) { return l->dev; }
 double live_last_byte(const live *l) { return l->last_byte; }
 double live_opened(const live *l) { return l->opened; }
-void live_device_counters(const live *l, device_counters *c) { l->dev->counters(l->ds, c); }
-int live_device_node(const live *l, uint8_t id, device_node *out) { return l->dev->node(l->ds, id, out); }
+
+void live_device_counters(const live *l, device_counters *c)
+{
+	if (l->dev) {
+		l->dev->counters(l->ds, c);
+		return;
+	}
+	/* Not recognised yet: what came is held, or was dropped as garbage. */
+	memset(c, 0, sizeof *c);
+	c->bytes = l->det.bytes;
+	c->garbage_bytes = l->det.dropped;
+}
+
+int live_device_node(const live *l, uint8_t id, device_node *out)
+{
+	return l->dev ? l->dev->node(l->ds, id, out) : 0;
+}
 
 /* Protocol v1's own counters and node state: its parser state is a
  * protocol_stream (device.h). */
@@ -216,6 +260,8 @@ static void note_node(live *l, uint8_t id)
 static void drain_parser(live *l, double now)
 {
 	device_event ev;
+	if (!l->dev)
+		return;
 	while (l->count < l->cap && l->dev->next(l->ds, &ev)) {
 		note_node(l, ev.node);
 		if (ev.kind != DEVICE_EV_SAMPLE)
@@ -225,15 +271,106 @@ static void drain_parser(live *l, double now)
 	}
 }
 
+/* Bytes that arrived at now into the device's parser, as it takes them,
+ * parsing between so that a full ring never drops any. */
+static void feed_device(live *l, const uint8_t *p, size_t n, double now)
+{
+	if (l->dev->arrival)
+		l->dev->arrival(l->ds, now);
+	size_t at = 0;
+	while (at < n) {
+		size_t took = l->dev->feed(l->ds, p + at, n - at);
+		at += took;
+		drain_parser(l, now);
+		if (took == 0 && l->dev->room(l->ds) == 0)
+			break; /* the queue is full: the rest is lost (counted by no one) */
+	}
+}
+
+static size_t detect_room(live *l)
+{
+	live_detect *d = &l->det;
+	if (d->n == LIVE_DETECT_MAX) {
+		/* Nothing known in a full buffer: drop its older half. */
+		size_t drop = LIVE_DETECT_MAX / 2;
+		memmove(d->buf, d->buf + drop, d->n - drop);
+		d->n -= drop;
+		d->dropped += drop;
+		d->n_guessed = 0;
+		int k = 0;
+		for (int i = 0; i < d->n_marks; i++)
+			if (d->mark_end[i] > drop) {
+				d->mark_end[k] = d->mark_end[i] - drop;
+				d->mark_t[k++] = d->mark_t[i];
+			}
+		d->n_marks = k;
+	}
+	return LIVE_DETECT_MAX - d->n;
+}
+
+/* The port's device was recognised: its parser gets every byte held,
+ * each read with its own arrival time, and its open bytes go out. */
+static void detect_found(live *l, const device_ops *dev)
+{
+	live_detect *d = &l->det;
+	l->ds = dev->create();
+	if (!l->ds)
+		return; /* out of memory: try again on the next read */
+	l->dev = dev;
+	snprintf(l->msg, sizeof l->msg, "%s: speaks %s (recognised)", l->t ? transport_name(l->t) : l->name,
+		 dev->name);
+	size_t from = 0;
+	for (int i = 0; i < d->n_marks; i++) {
+		feed_device(l, d->buf + from, d->mark_end[i] - from, d->mark_t[i]);
+		from = d->mark_end[i];
+	}
+	free(d->buf);
+	d->buf = NULL;
+	d->n = 0;
+	send_open_bytes(l);
+}
+
+/* Keep n bytes read at now and look again at what the port speaks. The
+ * recogniser runs over everything held, so it runs again only after the
+ * buffer grew by a quarter (or 32 bytes at the start). */
+static void detect_take(live *l, const uint8_t *p, size_t n, double now)
+{
+	live_detect *d = &l->det;
+	memcpy(d->buf + d->n, p, n);
+	d->n += n;
+	d->bytes += n;
+	if (d->n_marks == LIVE_DETECT_MARKS)
+		d->n_marks--; /* merge the last two reads: one arrival time */
+	d->mark_end[d->n_marks] = d->n;
+	d->mark_t[d->n_marks++] = now;
+	if (d->n < d->n_guessed + 32 || d->n < d->n_guessed + d->n_guessed / 4)
+		return;
+	d->n_guessed = d->n;
+	devdetect_result r;
+	if (devdetect_guess(d->buf, d->n, &r) == DEVDETECT_FOUND) {
+		const device_ops *dev = device_by_name(devdetect_kind_name(r.kind));
+		if (dev)
+			detect_found(l, dev);
+	}
+}
+
 static void went_away(live *l, const char *why, double now)
 {
 	snprintf(l->msg, sizeof l->msg, "%s, reopening every %.0f ms", why, LIVE_RETRY_S * 1000);
 	transport_close(l->t);
 	l->t = NULL;
-	/* What the port sent last is complete or never will be. */
-	l->dev->end(l->ds);
-	drain_parser(l, now);
-	l->dev->reset(l->ds);
+	if (!l->dev) {
+		/* Unrecognised bytes of the old connection: garbage; the new
+		 * one is recognised afresh. */
+		l->det.dropped += l->det.n;
+		l->det.n = l->det.n_guessed = 0;
+		l->det.n_marks = 0;
+	} else {
+		/* What the port sent last is complete or never will be. */
+		l->dev->end(l->ds);
+		drain_parser(l, now);
+		l->dev->reset(l->ds);
+	}
 	l->state = LIVE_GONE;
 	l->next_try = now + LIVE_RETRY_S;
 }
@@ -262,7 +399,7 @@ unsigned live_service(live *l, double now)
 	/* Read only what the parser can take: when the sample queue is full
 	 * the bytes wait in the port, nothing is dropped here. */
 	while (total < LIVE_READ_MAX) {
-		size_t room = l->dev->room(l->ds);
+		size_t room = l->dev ? l->dev->room(l->ds) : detect_room(l);
 		if (room == 0)
 			break;
 		ssize_t n = transport_read(l->t, buf, room < sizeof buf ? room : sizeof buf, err, sizeof err);
@@ -278,8 +415,13 @@ unsigned live_service(live *l, double now)
 		 * arrived later than the caller's now. */
 		now = live_now();
 		l->last_byte = now;
-		l->dev->feed(l->ds, buf, (size_t)n);
-		drain_parser(l, now);
+		if (l->dev) {
+			feed_device(l, buf, (size_t)n, now);
+		} else {
+			detect_take(l, buf, (size_t)n, now);
+			if (l->dev)
+				ev |= LIVE_EV_KNOWN;
+		}
 		ev |= LIVE_EV_DATA;
 	}
 	return ev;

@@ -13,6 +13,14 @@
  * Samples leave in host-time order after a short hold (LIVE_HOLD_S), so
  * samples of different nodes interleave in non-decreasing time.
  *
+ * Devices: a port is read through the device table it is opened with
+ * (io/device.h), or, opened with none, recognised from its first bytes
+ * (io/devdetect.h): they are held (nothing is sent to the port) until one
+ * device's parser explains them, then all fed to that parser, so nothing
+ * that arrived valid is lost to the wait, and the device's open bytes
+ * (a WitMotion's configuration) go out. A port that speaks nothing known
+ * stays open and unrecognised; its bytes count as garbage.
+ *
  * Disconnects: a read error, end of file or hang-up closes the port; it
  * is reopened every LIVE_RETRY_S until it returns. Counters, node state and
  * sequence numbers carry over (a seq gap across the outage is lost samples).
@@ -41,6 +49,7 @@ enum live_state { LIVE_CONNECTED = 1, LIVE_GONE = 2 };
 #define LIVE_EV_DATA 1u  /* samples may be ready */
 #define LIVE_EV_GONE 2u  /* the port went away (message says why) */
 #define LIVE_EV_BACK 4u  /* the port was reopened */
+#define LIVE_EV_KNOWN 16u /* its device was recognised (message says which) */
 
 typedef struct live live;
 
@@ -50,9 +59,10 @@ typedef struct live live;
  * (the port must exist at the start). */
 int live_open(const char *port, int baud, size_t queue, live **out, char *err, size_t errlen);
 
-/* The same for a port that speaks dev (NULL: protocol v1, the only
- * device recognised from its bytes so far); configure = 0 sends nothing
- * on open, else the device's open bytes (device.h) go out at every open. */
+/* live_open() reads protocol v1. live_open_device() reads a port that
+ * speaks dev (NULL: recognised from its bytes, see the top); configure =
+ * 0 sends nothing on open, else the device's open bytes (device.h) go out
+ * at every open (after recognition for dev NULL). */
 int live_open_device(const char *port, int baud, const device_ops *dev, int configure, size_t queue,
 		     live **out, char *err, size_t errlen);
 
@@ -94,8 +104,9 @@ long live_reconnects(const live *l);
 const protocol_counters *live_counters(const live *l);
 const protocol_node *live_node(const live *l, uint8_t id);
 
-/* Any device: what the port speaks, its common counters and node state
- * (live_device_node: 1 and *out, 0 if unseen). */
+/* Any device: what the port speaks (NULL while not recognised), its
+ * common counters (while not recognised: bytes read and those dropped)
+ * and node state (live_device_node: 1 and *out, 0 if unseen). */
 const device_ops *live_device(const live *l);
 void live_device_counters(const live *l, device_counters *c);
 int live_device_node(const live *l, uint8_t id, device_node *out);

@@ -144,11 +144,15 @@ static unsigned check_silent(session_port *p, double now)
 			 "%s: nothing heard in %.0f s; is the sensor on? (a sensor whose output is off "
 			 "speaks once configured: name its device with device=)",
 			 live_port(p->l), LIVESESSION_SILENT_S);
-	else
+	else if (live_device(p->l))
 		snprintf(p->msg, sizeof p->msg,
 			 "%s: %llu bytes in %.0f s but nothing it knows (%s); name its device with device=",
 			 live_port(p->l), (unsigned long long)c.bytes, LIVESESSION_SILENT_S,
 			 live_device(p->l)->name);
+	else
+		snprintf(p->msg, sizeof p->msg,
+			 "%s: %llu bytes in %.0f s but none that %s speaks; name its device with device=",
+			 live_port(p->l), (unsigned long long)c.bytes, LIVESESSION_SILENT_S, device_names());
 	return LIVESESSION_EV_SILENT;
 }
 
@@ -158,7 +162,7 @@ unsigned livesession_service(livesession *s, double now)
 	for (int i = 0; i < s->n_ports; i++) {
 		session_port *p = &s->port[i];
 		p->events = live_service(p->l, now);
-		if (p->events & (LIVE_EV_GONE | LIVE_EV_BACK))
+		if (p->events & (LIVE_EV_GONE | LIVE_EV_BACK | LIVE_EV_KNOWN))
 			snprintf(p->msg, sizeof p->msg, "%s", live_message(p->l));
 		assign_ids(s, i);
 		p->events |= check_silent(p, now);
@@ -232,6 +236,11 @@ int livesession_node(const livesession *s, uint8_t id, livesession_node_state *o
 	out->samples = dn.samples;
 	out->lost = dn.lost;
 	out->dev = live_device(p->l);
+	out->rate_hz = dn.rate_hz;
+	snprintf(out->model, sizeof out->model, "%s", dn.model);
+	/* The recording's node keys device and model (recording-format.md). */
+	snprintf(out->info.device, sizeof out->info.device, "%s", out->dev->name);
+	snprintf(out->info.model, sizeof out->info.model, "%s", dn.model);
 	return 1;
 }
 

@@ -26,6 +26,10 @@
  * port's node gets its port's =PLACEMENT; a protocol v1 node its INFO's,
  * unless its port names one, which places the port's first node.
  *
+ * Devices: each port's own (portspec.dev), or recognised from its first
+ * bytes (live.h); the port's message says which once it is known
+ * (LIVE_EV_KNOWN).
+ *
  * A port silent (or speaking nothing known) LIVESESSION_SILENT_S after
  * it opened is named once in its message (LIVESESSION_EV_SILENT), not
  * fatal. Each port reconnects on its own (live.h).
@@ -57,6 +61,8 @@ typedef struct livesession_node_state {
 	uint8_t device_id;     /* its id on its port */
 	long samples, lost;
 	const device_ops *dev; /* what its port speaks */
+	double rate_hz;        /* the rate its device receives, Hz (0: not yet) */
+	char model[DEVICE_MODEL_LEN]; /* as the device names itself, "" if unknown */
 } livesession_node_state;
 
 /* Open every port of ports[0..n-1] (checked with portspec_check). Returns

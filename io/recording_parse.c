@@ -193,6 +193,20 @@ static void all_or_none(double v3[3], int *have)
 	}
 }
 
+/* A one-word key (device, model): 1 when tb[i] is key, its value (cut to
+ * len - 1) in out. */
+static int word_key(const char **tb, const char **te, int i, const char *key, char *out, size_t len)
+{
+	if (!recording_parse_tok_is(tb[i], te[i], key))
+		return 0;
+	size_t n = (size_t)(te[i + 1] - tb[i + 1]);
+	if (n >= len)
+		n = len - 1;
+	memcpy(out, tb[i + 1], n);
+	out[n] = '\0';
+	return 1;
+}
+
 /* A "# node ID PLACEMENT [key value]..." line. Returns 0, or 1 if bad
  * (cause in why). */
 static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, char *why, size_t wlen)
@@ -220,6 +234,9 @@ static int node_line(parse_ctx *c, const char **tb, const char **te, int nt, cha
 	 * ignored (the format may grow). */
 	for (int i = 3; i + 1 < nt; i += 2) {
 		double v;
+		if (word_key(tb, te, i, "device", ni.device, sizeof ni.device) ||
+		    word_key(tb, te, i, "model", ni.model, sizeof ni.model))
+			continue;
 		if (swl_parse_double(tb[i + 1], te[i + 1], &v) < 0 || !isfinite(v))
 			continue;
 		if (recording_parse_tok_is(tb[i], te[i], "acc_range_g") && v > 0)

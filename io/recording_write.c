@@ -130,12 +130,27 @@ static int wr_room(recording_writer *w)
 	return 0;
 }
 
+/* " KEY VALUE" for a one-word value (device, model); a blank inside is
+ * written as '_' so the line stays key-value pairs; nothing when "". */
+static void put_word(recording_writer *w, const char *key, const char *v)
+{
+	char word[64];
+	size_t n = 0;
+	for (; v[n] && n + 1 < sizeof word; n++)
+		word[n] = (v[n] == ' ' || v[n] == '\t') ? '_' : v[n];
+	word[n] = '\0';
+	if (n)
+		put(w, " %s %s", key, word);
+}
+
 static void put_node(recording_writer *w, const swl_node_info *ni)
 {
 	put(w, "# node %u %s acc_range_g %.10g gyro_range_dps %.10g mag %d", (unsigned)ni->id,
 	    swl_placement_name(ni->placement), ni->acc_range_g, ni->gyro_range_dps, ni->has_mag ? 1 : 0);
 	if (ni->rate_hz > 0 && isfinite(ni->rate_hz))
 		put(w, " rate_hz %.10g", ni->rate_hz);
+	put_word(w, "device", ni->device);
+	put_word(w, "model", ni->model);
 	char cal[160];
 	recording_calibration_keys(ni, cal, sizeof cal);
 	put(w, "%s\n", cal);

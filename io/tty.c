@@ -50,9 +50,15 @@ static int tty_open(const char *path, int baud, void **state, int *fd, char *err
 		return errno == ENOENT ? SWL_ERR_GONE : SWL_ERR_IO;
 	}
 	/* A FIFO is opened read-write so that it never reads end-of-file
-	 * between writers (and open does not wait for one). */
-	int flags = (S_ISFIFO(st.st_mode) ? O_RDWR : O_RDONLY) | O_NOCTTY | O_NONBLOCK | O_CLOEXEC;
-	int f = open(path, flags);
+	 * between writers (and open does not wait for one); a terminal too,
+	 * so that a sensor's configuration can go out (transport_write). A
+	 * terminal this user may only read is opened read-only: it still
+	 * streams, and its writes fail with a message. A regular file has
+	 * nothing to take writes. */
+	int base = O_NOCTTY | O_NONBLOCK | O_CLOEXEC;
+	int f = open(path, (S_ISREG(st.st_mode) ? O_RDONLY : O_RDWR) | base);
+	if (f < 0 && errno == EACCES && !S_ISFIFO(st.st_mode))
+		f = open(path, O_RDONLY | base);
 	if (f < 0) {
 		snprintf(err, errlen, "tty:%s: %s", path, strerror(errno));
 		return errno == ENOENT || errno == ENXIO || errno == EIO ? SWL_ERR_GONE : SWL_ERR_IO;

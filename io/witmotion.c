@@ -389,6 +389,8 @@ size_t witmotion_stream_feed(witmotion_stream *ws, const uint8_t *p, size_t n, d
 	return took;
 }
 
+size_t witmotion_stream_room(const witmotion_stream *ws) { return bytering_room(&ws->ring); }
+
 void witmotion_stream_end(witmotion_stream *ws) { ws->ended = 1; }
 
 void witmotion_stream_reset_bytes(witmotion_stream *ws)

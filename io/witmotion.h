@@ -225,6 +225,9 @@ void witmotion_stream_free(witmotion_stream *ws);
  * allocates. */
 size_t witmotion_stream_feed(witmotion_stream *ws, const uint8_t *p, size_t n, double arrival_s);
 
+/* How many bytes witmotion_stream_feed would take now. */
+size_t witmotion_stream_room(const witmotion_stream *ws);
+
 /* Parse what the ring holds. Returns 1 with *ev filled for each sample
  * assembled, 0 when it needs more bytes. Everything else is counted. */
 int witmotion_stream_next(witmotion_stream *ws, witmotion_event *ev);

@@ -393,6 +393,8 @@ size_t ximu3_stream_feed(ximu3_stream *xs, const uint8_t *p, size_t n)
 	return took;
 }
 
+size_t ximu3_stream_room(const ximu3_stream *xs) { return bytering_room(&xs->ring); }
+
 void ximu3_stream_end(ximu3_stream *xs) { xs->ended = 1; }
 
 void ximu3_stream_reset_bytes(ximu3_stream *xs)
@@ -406,6 +408,11 @@ const ximu3_ping *ximu3_stream_identity(const ximu3_stream *xs)
 	return xs->have_identity ? &xs->identity : NULL;
 }
 double ximu3_stream_mag_period_us(const ximu3_stream *xs) { return xs->mag_period_us; }
+
+double ximu3_stream_rate_hz(const ximu3_stream *xs)
+{
+	return xs->inertial_period_us > 0 ? 1e6 / xs->inertial_period_us : 0;
+}
 
 /* A running estimate of a message period; gaps (lost messages, a link
  * that dropped) do not stretch it. */

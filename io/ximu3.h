@@ -171,6 +171,9 @@ void ximu3_stream_free(ximu3_stream *xs);
  * call ximu3_stream_next until it returns 0, then feed the rest). */
 size_t ximu3_stream_feed(ximu3_stream *xs, const uint8_t *p, size_t n);
 
+/* How many bytes ximu3_stream_feed would take now. */
+size_t ximu3_stream_room(const ximu3_stream *xs);
+
 /* Parse what the ring holds. Returns 1 with *ev filled for each sample,
  * 0 when it needs more bytes. An inertial sample with a saturated axis
  * waits for the high-g message of its instant (or the next inertial one)
@@ -191,5 +194,9 @@ const ximu3_ping *ximu3_stream_identity(const ximu3_stream *xs);
 
 /* The magnetometer's period as measured, us (0 until two messages). */
 double ximu3_stream_mag_period_us(const ximu3_stream *xs);
+
+/* The inertial messages' rate as measured from their timestamps, Hz (0
+ * until two). */
+double ximu3_stream_rate_hz(const ximu3_stream *xs);
 
 #endif

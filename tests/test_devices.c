@@ -111,6 +111,7 @@ static Suite *devices_suite(void)
 	Suite *s = suite_create("devices");
 	suite_add_tcase(s, devices_witmotion_tcase());
 	suite_add_tcase(s, devices_ximu3_tcase());
+	suite_add_tcase(s, devices_tables_tcase());
 	TCase *d = tcase_create("devdetect");
 	tcase_add_test(d, test_detect_each_device);
 	tcase_add_test(d, test_detect_garbage_and_short);

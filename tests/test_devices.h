@@ -103,5 +103,6 @@ static inline void drive(const driver *d, const bytes *b, size_t chunk, int end)
 /* The test cases of each file, for the one suite of test_devices.c. */
 TCase *devices_witmotion_tcase(void);
 TCase *devices_ximu3_tcase(void);
+TCase *devices_tables_tcase(void);
 
 #endif

@@ -59,6 +59,7 @@ void swl_node_info_default(swl_node_info *info, uint8_t id)
 	for (int i = 0; i < 3; i++)
 		info->mag_offset[i] = info->acc_offset[i] = 0.0;
 	info->mag_field_ut = 0.0;
+	info->device[0] = info->model[0] = '\0';
 	info->rate_hz = 0.0;
 }
 

@@ -91,6 +91,11 @@ typedef struct swl_node_info {
 	double acc_offset[3];   /* m/s^2, from ax ay az */
 	double rate_hz;         /* this node's own rate where the nodes of a
 				 * session differ; 0: the session's */
+	/* What the node is (recording node keys `device`, `model`): the
+	 * device family ("swinglab", "witmotion", "ximu3") and the model as
+	 * the device names itself; "" where unknown. One word each. */
+	char device[16];
+	char model[32];
 } swl_node_info;
 
 /* Defaults a host assumes until it knows better (node protocol, INFO). */

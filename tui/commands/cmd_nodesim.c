@@ -15,6 +15,7 @@
 #include "io/recording.h"
 #include "tui/stopsig.h"
 #include "tui/commands/commands.h"
+#include "tui/commands/counters_out.h"
 #include "tui/cmdtable.h"
 #include "tui/opts.h"
 
@@ -116,6 +117,23 @@ int cmd_nodesim(int argc, char **argv)
 	return cmdtable_run(&cmd_nodesim_table, argc, argv);
 }
 
+/* The summary on stderr: what was sent, every fault injected. */
+static void print_stats(const nodesim_stats *st)
+{
+	const counters_out_row rows[] = {
+		{"frames", st->frames}, {"samples", st->samples}, {"info", st->info_frames},
+		{"bytes", st->bytes}, {"fault_bytes", st->fault_bytes}, {"lost", st->lost},
+		{"garbage", st->garbage}, {"garbage_bytes", st->garbage_bytes}, {"flipped", st->flipped},
+		{"dropped", st->dropped}, {"ascii", st->ascii}, {"ascii_nosum", st->nosum},
+		{"ascii_badsum", st->badsum}, {"truncated", st->truncated}, {"oversized", st->oversized},
+		{"long_lines", st->long_lines}, {"write_dropped", st->write_dropped},
+		{"loops", (uint64_t)st->loops},
+	};
+	fprintf(stderr, "node-sim:");
+	counters_out_print(stderr, rows, COUNTERS_OUT_COUNT(rows));
+	fprintf(stderr, "\n");
+}
+
 static int nodesim_exec(const cmdtable_args *a)
 {
 	const char *file = a->argv[0];
@@ -182,19 +200,7 @@ static int nodesim_exec(const cmdtable_args *a)
 	fflush(stdout);
 	int r = nodesim_run(ns, &nodesim_stop);
 	const nodesim_stats *st = nodesim_get_stats(ns);
-	fprintf(stderr,
-		"node-sim: frames=%llu samples=%llu info=%llu bytes=%llu fault_bytes=%llu lost=%llu "
-		"garbage=%llu garbage_bytes=%llu flipped=%llu dropped=%llu ascii=%llu ascii_nosum=%llu "
-		"ascii_badsum=%llu truncated=%llu oversized=%llu long_lines=%llu write_dropped=%llu loops=%ld\n",
-		(unsigned long long)st->frames, (unsigned long long)st->samples,
-		(unsigned long long)st->info_frames, (unsigned long long)st->bytes,
-		(unsigned long long)st->fault_bytes, (unsigned long long)st->lost,
-		(unsigned long long)st->garbage, (unsigned long long)st->garbage_bytes,
-		(unsigned long long)st->flipped, (unsigned long long)st->dropped,
-		(unsigned long long)st->ascii, (unsigned long long)st->nosum,
-		(unsigned long long)st->badsum, (unsigned long long)st->truncated,
-		(unsigned long long)st->oversized, (unsigned long long)st->long_lines,
-		(unsigned long long)st->write_dropped, st->loops);
+	print_stats(st);
 	if (o.device != NODESIM_SWINGLAB)
 		fprintf(stderr, "node-sim: device rate_hz=%d commands=%llu commands_ignored=%llu\n", st->rate_hz,
 			(unsigned long long)st->commands, (unsigned long long)st->commands_ignored);

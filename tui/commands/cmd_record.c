@@ -17,6 +17,7 @@
 #include "io/transport.h"
 #include "tui/stopsig.h"
 #include "tui/commands/commands.h"
+#include "tui/commands/counters_out.h"
 #include "tui/cmdtable.h"
 #include "tui/opts.h"
 
@@ -78,12 +79,41 @@ int cmd_record(int argc, char **argv)
 	return cmdtable_run(&cmd_record_table, argc, argv);
 }
 
+/* Protocol v1's own counters (io/protocol.h), the keys tests read. */
+static void v1_counters(const protocol_counters *c)
+{
+	const counters_out_row rows[] = {
+		{"frames_ok", c->frames_ok}, {"crc_errors", c->crc_errors},
+		{"garbage_bytes", c->garbage_bytes}, {"lost_samples", c->lost_samples},
+		{"ascii_ok", c->ascii_ok}, {"ascii_unchecked", c->ascii_unchecked},
+		{"ascii_bad_checksum", c->ascii_bad_checksum}, {"ascii_bad", c->ascii_bad},
+		{"ascii_long", c->ascii_long}, {"bad_len", c->bad_len},
+		{"bad_frames", c->bad_frames}, {"unknown_types", c->unknown_types},
+		{"info", c->info_frames}, {"status", c->status_frames},
+	};
+	counters_out_print(stderr, rows, COUNTERS_OUT_COUNT(rows));
+}
+
+/* The counters every device keeps (io/device.h). */
+static void device_counters_out(const live *l)
+{
+	device_counters dc;
+	live_device_counters(l, &dc);
+	const counters_out_row rows[] = {
+		{"bytes", dc.bytes}, {"packets", dc.packets}, {"checksum_errors", dc.checksum_errors},
+		{"garbage_bytes", dc.garbage_bytes}, {"lost_samples", dc.lost_samples},
+		{"dropped", dc.dropped}, {"skipped", dc.skipped},
+	};
+	counters_out_print(stderr, rows, COUNTERS_OUT_COUNT(rows));
+}
+
 static void port_summary(const liverec *lr, int pi)
 {
 	const livesession *ses = liverec_session(lr);
 	const live *l = livesession_port(ses, pi);
 	const protocol_counters *c = live_counters(l);
-	fprintf(stderr, "record: %s -> %s: device=%s", live_port(l), liverec_path(lr), live_device(l)->name);
+	const device_ops *dev = live_device(l);
+	fprintf(stderr, "record: %s -> %s: device=%s", live_port(l), liverec_path(lr), dev ? dev->name : "unknown");
 	if (pi == 0)
 		fprintf(stderr, " samples=%ld", liverec_samples(lr));
 	uint8_t ids[SWL_MAX_NODES];
@@ -93,29 +123,19 @@ static void port_summary(const liverec *lr, int pi)
 		mine += livesession_node(ses, ids[i], &nd) && nd.port == pi;
 	fprintf(stderr, " nodes=%d", mine);
 	if (c)
-		fprintf(stderr,
-			" frames_ok=%llu crc_errors=%llu garbage_bytes=%llu lost_samples=%llu ascii_ok=%llu "
-			"ascii_unchecked=%llu ascii_bad_checksum=%llu ascii_bad=%llu ascii_long=%llu bad_len=%llu "
-			"bad_frames=%llu unknown_types=%llu info=%llu status=%llu",
-			(unsigned long long)c->frames_ok, (unsigned long long)c->crc_errors,
-			(unsigned long long)c->garbage_bytes, (unsigned long long)c->lost_samples,
-			(unsigned long long)c->ascii_ok, (unsigned long long)c->ascii_unchecked,
-			(unsigned long long)c->ascii_bad_checksum, (unsigned long long)c->ascii_bad,
-			(unsigned long long)c->ascii_long, (unsigned long long)c->bad_len,
-			(unsigned long long)c->bad_frames, (unsigned long long)c->unknown_types,
-			(unsigned long long)c->info_frames, (unsigned long long)c->status_frames);
-	else {
-		device_counters dc;
-		live_device_counters(l, &dc);
-		fprintf(stderr, " packets=%llu checksum_errors=%llu garbage_bytes=%llu lost_samples=%llu",
-			(unsigned long long)dc.packets, (unsigned long long)dc.checksum_errors,
-			(unsigned long long)dc.garbage_bytes, (unsigned long long)dc.lost_samples);
-	}
+		v1_counters(c);
+	else
+		device_counters_out(l);
 	fprintf(stderr, " reconnects=%ld", live_reconnects(l));
-	for (int i = 0; i < n; i++)
-		if (livesession_node(ses, ids[i], &nd) && nd.port == pi)
-			fprintf(stderr, " node%u_lost=%ld node%u_placement=%s", ids[i], nd.lost, ids[i],
-				swl_placement_name(nd.info.placement));
+	for (int i = 0; i < n; i++) {
+		if (!livesession_node(ses, ids[i], &nd) || nd.port != pi)
+			continue;
+		fprintf(stderr, " node%u_lost=%ld node%u_placement=%s", ids[i], nd.lost, ids[i],
+			swl_placement_name(nd.info.placement));
+		/* devices.md: the rate a bought sensor is received at. */
+		if (nd.dev->one_sensor)
+			fprintf(stderr, " node%u_rate_hz=%.1f", ids[i], nd.rate_hz);
+	}
 	fprintf(stderr, "\n");
 }
 
