@@ -461,9 +461,17 @@ static void take_host_bytes(nodesim *ns, witmotion_sim_config *cfg, double now)
 {
 	uint8_t b[256];
 	ssize_t r;
-	while ((r = read(ns->master, b, sizeof b)) > 0)
+	while ((r = read(ns->master, b, sizeof b)) > 0) {
+		/* Kept for the summary, so a test sees what a host sent. */
+		size_t keep = sizeof ns->st.host_bytes - ns->st.n_host_bytes;
+		if (keep > (size_t)r)
+			keep = (size_t)r;
+		memcpy(ns->st.host_bytes + ns->st.n_host_bytes, b, keep);
+		ns->st.n_host_bytes += keep;
+		ns->st.host_bytes_total += (uint64_t)r;
 		if (cfg)
 			witmotion_sim_config_take(cfg, b, (size_t)r, now);
+	}
 	if (cfg) {
 		ns->st.commands = (uint64_t)cfg->applied;
 		ns->st.commands_ignored = (uint64_t)(cfg->ignored_locked + cfg->ignored_other);
@@ -473,8 +481,12 @@ static void take_host_bytes(nodesim *ns, witmotion_sim_config *cfg, double now)
 static int send_witmotion(nodesim *ns, const witmotion_sim_config *cfg, const swl_sample *s, double el)
 {
 	uint8_t out[5 * WITMOTION_PACKET_LEN];
-	/* The sensor's clock: 12:00:00.000 at the start of the stream. */
-	size_t n = witmotion_encode_period(out, s, cfg->content, 43200000L + lround(el * 1000.0));
+	/* The sensor's clock: 12:00:00.000 at the start of the stream, plus
+	 * the clock offset and drift asked for (a day wraps, as it does). */
+	const long day_ms = 86400000L;
+	double node_s = el * (1.0 + ns->o.clock_drift_ppm * 1e-6) + ns->o.clock_offset_s;
+	long t_ms = (43200000L + lround(node_s * 1000.0)) % day_ms;
+	size_t n = witmotion_encode_period(out, s, cfg->content, t_ms < 0 ? t_ms + day_ms : t_ms);
 	ns->st.frames += n / WITMOTION_PACKET_LEN;
 	ns->st.samples++;
 	return emit(ns, out, n);
@@ -497,7 +509,7 @@ static double clampv(double v, double lim) { return v < -lim ? -lim : v > lim ? 
  * accelerometer clips; every DEVICE_MAG_DIVIDER-th period a field. */
 static int send_ximu3(nodesim *ns, const swl_sample *s, double el, uint64_t k)
 {
-	uint64_t t = (uint64_t)ns->clock0[s->node] + (uint64_t)llround(el * 1e6);
+	uint64_t t = node_clock(ns, s->node, el);
 	double v[6], h[3];
 	int clips = 0;
 	for (int i = 0; i < 3; i++) {
@@ -540,9 +552,11 @@ static int run_device(nodesim *ns, atomic_int *stop)
 	for (size_t j = i; j < rec->n_samples; j = next_of_node(rec, j + 1, id))
 		last = j;
 	const double span = rec->samples[last].t - first;
+	const double src_period = rec->session.rate_hz > 0 ? 1.0 / rec->session.rate_hz : 1.0 / rate;
 	double loop_off = 0;
 	const double h0 = hostclock_mono();
 	double next = h0;
+	double late = 0; /* this period's link latency, s */
 	uint64_t k = 0;
 	int r = 0;
 	while (!(stop && atomic_load(stop))) {
@@ -550,10 +564,11 @@ static int run_device(nodesim *ns, atomic_int *stop)
 		take_host_bytes(ns, wit ? &cfg : NULL, now - h0);
 		if (wit)
 			rate = cfg.rate_hz;
-		if (now < next) {
+		if (now < next + late) {
 			if ((r = flush_out(ns)) < 0)
 				break;
-			nap(next - now < 0.005 ? next - now : 0.005); /* commands are read this often */
+			double wait = next + late - now;
+			nap(wait < 0.005 ? wait : 0.005); /* commands are read this often */
 			continue;
 		}
 		double el = next - h0;
@@ -561,16 +576,23 @@ static int run_device(nodesim *ns, atomic_int *stop)
 		size_t j;
 		while ((j = next_of_node(rec, i + 1, id)) < rec->n_samples && rec->samples[j].t <= rt)
 			i = j;
-		if (rt > rec->samples[last].t + 1.0 / rate) { /* the end */
+		if (rt > rec->samples[last].t + src_period) { /* the end */
 			if (!ns->o.loop)
 				break;
-			loop_off += span + 1.0 / rate;
+			/* One loop is the file's length (plus its own period,
+			 * as protocol v1 loops), whatever the output rate, so
+			 * that looping devices keep time with each other. */
+			loop_off += span + src_period;
 			ns->st.loops++;
 			i = next_of_node(rec, 0, id);
 		}
 		r = wit ? send_witmotion(ns, &cfg, &rec->samples[i], el) : send_ximu3(ns, &rec->samples[i], el, ++k);
 		if (r < 0)
 			break;
+		/* The link's latency, as for protocol v1: the next period
+		 * leaves 0..latency_ms after its time, in order. */
+		if (ns->o.latency_ms > 0)
+			late = swl_rng_uniform(&ns->lat_rng) * ns->o.latency_ms * 1e-3;
 		next += 1.0 / rate;
 		if (next < now - 1.0)
 			next = now; /* fell a second behind: do not burst to catch up */

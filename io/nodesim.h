@@ -85,7 +85,10 @@ typedef struct nodesim_opts {
 	 * x-IMU3: inertial messages, the magnetometer at a twentieth of the
 	 * rate, high-g messages (200 g) where the main accelerometer (24 g)
 	 * clips; ASCII, or binary with ximu3_binary. The faults above are
-	 * protocol v1's only. */
+	 * protocol v1's only; the clock offset and drift apply to the
+	 * device's clock (WitMotion time packet, x-IMU3 timestamps), the
+	 * latency to each output period. What the host writes is kept in
+	 * the stats (host_bytes). */
 	int device;            /* enum nodesim_device */
 	uint8_t device_node;
 	int device_rate_hz;
@@ -111,6 +114,9 @@ typedef struct nodesim_stats {
 	uint64_t commands;      /* configuration commands obeyed (WitMotion) */
 	uint64_t commands_ignored; /* sent while locked, or unknown */
 	int rate_hz;            /* the output rate at the end */
+	uint8_t host_bytes[64]; /* the first bytes the host wrote to the terminal */
+	size_t n_host_bytes;
+	uint64_t host_bytes_total; /* all it wrote */
 } nodesim_stats;
 
 typedef struct nodesim nodesim;

@@ -46,12 +46,15 @@ static const cmdtable_opt nodesim_rows[] = {
 	{CT_STRING("--nodes", "LIST", NULL, "serve only these nodes of FILE (ids, comma-separated)")},
 	{CT_DOUBLE("--start-at", "T", 0, 1e11, NULL, "s",
 		   "begin streaming at the unix time T, so that several simulators start together")},
-	{CT_DOUBLE("--clock-offset", "S", -1e6, 1e6, "0", "s", "add S seconds to every node clock (clock skew)")},
+	{CT_DOUBLE("--clock-offset", "S", -1e6, 1e6, "0", "s",
+		   "add S seconds to every node clock (clock skew; a device's too: WitMotion time packet, x-IMU3 "
+		   "timestamps)")},
 	{CT_DOUBLE("--clock-drift", "PPM", -1e4, 1e4, "0", "ppm",
 		   "node clocks run 1 + PPM/1e6 times as fast as real time")},
 	{CT_DOUBLE("--latency", "MS", 0, 10000, "0", "ms",
-		   "each SAMPLE frame leaves a random 0..MS ms late, in order (a Bluetooth link's buffering; a "
-		   "constant delay is invisible to any host, so only the varying part is simulated)")},
+		   "each SAMPLE frame (a device's output period) leaves a random 0..MS ms late, in order (a "
+		   "Bluetooth link's buffering; a constant delay is invisible to any host, so only the varying part "
+		   "is simulated)")},
 	{CT_INT("--seed", "N", 0, 2147483647L, "1", "", "seed of the fault injection")},
 	{CT_SECTION("\na bought sensor instead (one node of FILE; the faults are protocol v1's):")},
 	{CT_CHOICE("--device", "D", nodesim_devices, "swinglab",
@@ -201,9 +204,17 @@ static int nodesim_exec(const cmdtable_args *a)
 	int r = nodesim_run(ns, &nodesim_stop);
 	const nodesim_stats *st = nodesim_get_stats(ns);
 	print_stats(st);
-	if (o.device != NODESIM_SWINGLAB)
-		fprintf(stderr, "node-sim: device rate_hz=%d commands=%llu commands_ignored=%llu\n", st->rate_hz,
-			(unsigned long long)st->commands, (unsigned long long)st->commands_ignored);
+	if (o.device != NODESIM_SWINGLAB) {
+		fprintf(stderr, "node-sim: device rate_hz=%d commands=%llu commands_ignored=%llu host_bytes=%llu",
+			st->rate_hz, (unsigned long long)st->commands, (unsigned long long)st->commands_ignored,
+			(unsigned long long)st->host_bytes_total);
+		/* What the host wrote, in hex (the first 64 bytes): a test
+		 * checks a configuration byte for byte. */
+		fprintf(stderr, " host_hex=");
+		for (size_t i = 0; i < st->n_host_bytes; i++)
+			fprintf(stderr, "%02x", st->host_bytes[i]);
+		fprintf(stderr, "%s\n", st->n_host_bytes ? "" : "-");
+	}
 	if (r < 0)
 		fprintf(stderr, "swinglab node-sim: %s: write failed: %s\n", nodesim_path(ns), swl_strerror(r));
 	nodesim_free(ns);
