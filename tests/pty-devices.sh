@@ -4,10 +4,11 @@
 # as a WitMotion or an x-IMU3, tests/devread reads it through the tty:
 # transport, the recogniser and the device parsers. The simulated
 # WitMotion changes its rate after the host's unlock + rate command and
-# keeps it without one.
+# keeps it without one. `ports --probe` says what each port speaks and
+# sends nothing.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 13
+plan 15
 DEVREAD=$top_builddir/tests/devread
 src=$scratch/src.swrec
 make_source "$src" 4
@@ -57,3 +58,23 @@ for form in ascii binary; do
 	check "ximu3 $form: most samples carry the 20 Hz field" sh -c \
 		"[ '$(kv "$scratch/r3" mag)' -gt \$(( $(kv "$scratch/r3" samples) * 8 / 10 )) ]"
 done
+
+# 4. ports --probe: three simulators, a port that is none of them
+start_nodesim "$scratch/p1.out" "$scratch/p1.err" "$src" --device witmotion --node 1 --loop || { fail "p1"; exit 0; }
+P1_PID=$NS_PID P1=$NS_PTY
+start_nodesim "$scratch/p2.out" "$scratch/p2.err" "$src" --device ximu3 --node 1 --loop --binary || { fail "p2"; exit 0; }
+P2_PID=$NS_PID P2=$NS_PTY
+start_nodesim "$scratch/p3.out" "$scratch/p3.err" "$src" --nodes 2 --loop || { fail "p3"; exit 0; }
+P3_PID=$NS_PID P3=$NS_PTY
+"$SWINGLAB" ports --probe -p "tty:$P1" -p "tty:$P2" -p "tty:$P3" -p tty:/nonexistent > "$scratch/probe" 2>&1
+st=$?
+kill -TERM $P1_PID $P2_PID $P3_PID
+wait $P1_PID $P2_PID $P3_PID
+sed 's/^/# /' "$scratch/probe"
+check "ports --probe names what each port speaks, and a port it cannot open" sh -c "
+	test $st -eq 0 &&
+	grep -q '^tty:$P1	-	-	witmotion\$' '$scratch/probe' && grep -q '^tty:$P2	-	-	ximu3\$' '$scratch/probe' &&
+	grep -q '^tty:$P3	-	-	swinglab\$' '$scratch/probe' &&
+	grep -q '^tty:/nonexistent	-	-	tty:/nonexistent: No such file or directory\$' '$scratch/probe'"
+check "ports --probe sends nothing to a sensor" sh -c "
+	test '$(kv "$scratch/p1.err" host_bytes)' = 0 && test '$(kv "$scratch/p2.err" host_bytes)' = 0"
