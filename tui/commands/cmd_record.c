@@ -60,8 +60,12 @@ const cmdtable_command cmd_record_table = {
 	.name = "record",
 	.synopsis = "-p PORT[=PLACEMENT][,device=D][,baud=N][,configure=no] [-p ...]... -o FILE [OPTIONS]",
 	.about = "Record every node of every PORT into the recording FILE (.swrec) until\n"
-		 "Ctrl-C, SIGTERM or S seconds. Binary frames and ASCII lines (protocol v1)\n"
-		 "are both accepted. All ports are read at once, on one time axis (each\n"
+		 "Ctrl-C, SIGTERM or S seconds. A port speaks protocol v1 (binary frames\n"
+		 "and ASCII lines), the WitMotion serial protocol or x-IMU3, recognised\n"
+		 "from its first bytes unless named with device=; nothing is sent to a\n"
+		 "port before it is recognised, then a WitMotion is configured (unlock,\n"
+		 "200 Hz, time + acceleration + rate + field; never saved to its flash)\n"
+		 "unless configure=no. All ports are read at once, on one time axis (each\n"
 		 "node's own clock mapped onto the host's). The header is written once the\n"
 		 "nodes are known (up to 1.5 s); nodes that appear later are declared when\n"
 		 "they do. A port that goes away is reported on stderr and reopened when it\n"
