@@ -15,6 +15,7 @@
 #include "io/recording.h"
 #include "tui/stopsig.h"
 #include "tui/commands/commands.h"
+#include "tui/commands/counters_out.h"
 #include "tui/cmdtable.h"
 #include "tui/opts.h"
 
@@ -45,12 +46,15 @@ static const cmdtable_opt nodesim_rows[] = {
 	{CT_STRING("--nodes", "LIST", NULL, "serve only these nodes of FILE (ids, comma-separated)")},
 	{CT_DOUBLE("--start-at", "T", 0, 1e11, NULL, "s",
 		   "begin streaming at the unix time T, so that several simulators start together")},
-	{CT_DOUBLE("--clock-offset", "S", -1e6, 1e6, "0", "s", "add S seconds to every node clock (clock skew)")},
+	{CT_DOUBLE("--clock-offset", "S", -1e6, 1e6, "0", "s",
+		   "add S seconds to every node clock (clock skew; a device's too: WitMotion time packet, x-IMU3 "
+		   "timestamps)")},
 	{CT_DOUBLE("--clock-drift", "PPM", -1e4, 1e4, "0", "ppm",
 		   "node clocks run 1 + PPM/1e6 times as fast as real time")},
 	{CT_DOUBLE("--latency", "MS", 0, 10000, "0", "ms",
-		   "each SAMPLE frame leaves a random 0..MS ms late, in order (a Bluetooth link's buffering; a "
-		   "constant delay is invisible to any host, so only the varying part is simulated)")},
+		   "each SAMPLE frame (a device's output period) leaves a random 0..MS ms late, in order (a "
+		   "Bluetooth link's buffering; a constant delay is invisible to any host, so only the varying part "
+		   "is simulated)")},
 	{CT_INT("--seed", "N", 0, 2147483647L, "1", "", "seed of the fault injection")},
 	{CT_SECTION("\na bought sensor instead (one node of FILE; the faults are protocol v1's):")},
 	{CT_CHOICE("--device", "D", nodesim_devices, "swinglab",
@@ -114,6 +118,23 @@ const cmdtable_command cmd_nodesim_table = {
 int cmd_nodesim(int argc, char **argv)
 {
 	return cmdtable_run(&cmd_nodesim_table, argc, argv);
+}
+
+/* The summary on stderr: what was sent, every fault injected. */
+static void print_stats(const nodesim_stats *st)
+{
+	const counters_out_row rows[] = {
+		{"frames", st->frames}, {"samples", st->samples}, {"info", st->info_frames},
+		{"bytes", st->bytes}, {"fault_bytes", st->fault_bytes}, {"lost", st->lost},
+		{"garbage", st->garbage}, {"garbage_bytes", st->garbage_bytes}, {"flipped", st->flipped},
+		{"dropped", st->dropped}, {"ascii", st->ascii}, {"ascii_nosum", st->nosum},
+		{"ascii_badsum", st->badsum}, {"truncated", st->truncated}, {"oversized", st->oversized},
+		{"long_lines", st->long_lines}, {"write_dropped", st->write_dropped},
+		{"loops", (uint64_t)st->loops},
+	};
+	fprintf(stderr, "node-sim:");
+	counters_out_print(stderr, rows, COUNTERS_OUT_COUNT(rows));
+	fprintf(stderr, "\n");
 }
 
 static int nodesim_exec(const cmdtable_args *a)
@@ -182,22 +203,18 @@ static int nodesim_exec(const cmdtable_args *a)
 	fflush(stdout);
 	int r = nodesim_run(ns, &nodesim_stop);
 	const nodesim_stats *st = nodesim_get_stats(ns);
-	fprintf(stderr,
-		"node-sim: frames=%llu samples=%llu info=%llu bytes=%llu fault_bytes=%llu lost=%llu "
-		"garbage=%llu garbage_bytes=%llu flipped=%llu dropped=%llu ascii=%llu ascii_nosum=%llu "
-		"ascii_badsum=%llu truncated=%llu oversized=%llu long_lines=%llu write_dropped=%llu loops=%ld\n",
-		(unsigned long long)st->frames, (unsigned long long)st->samples,
-		(unsigned long long)st->info_frames, (unsigned long long)st->bytes,
-		(unsigned long long)st->fault_bytes, (unsigned long long)st->lost,
-		(unsigned long long)st->garbage, (unsigned long long)st->garbage_bytes,
-		(unsigned long long)st->flipped, (unsigned long long)st->dropped,
-		(unsigned long long)st->ascii, (unsigned long long)st->nosum,
-		(unsigned long long)st->badsum, (unsigned long long)st->truncated,
-		(unsigned long long)st->oversized, (unsigned long long)st->long_lines,
-		(unsigned long long)st->write_dropped, st->loops);
-	if (o.device != NODESIM_SWINGLAB)
-		fprintf(stderr, "node-sim: device rate_hz=%d commands=%llu commands_ignored=%llu\n", st->rate_hz,
-			(unsigned long long)st->commands, (unsigned long long)st->commands_ignored);
+	print_stats(st);
+	if (o.device != NODESIM_SWINGLAB) {
+		fprintf(stderr, "node-sim: device rate_hz=%d commands=%llu commands_ignored=%llu host_bytes=%llu",
+			st->rate_hz, (unsigned long long)st->commands, (unsigned long long)st->commands_ignored,
+			(unsigned long long)st->host_bytes_total);
+		/* What the host wrote, in hex (the first 64 bytes): a test
+		 * checks a configuration byte for byte. */
+		fprintf(stderr, " host_hex=");
+		for (size_t i = 0; i < st->n_host_bytes; i++)
+			fprintf(stderr, "%02x", st->host_bytes[i]);
+		fprintf(stderr, "%s\n", st->n_host_bytes ? "" : "-");
+	}
 	if (r < 0)
 		fprintf(stderr, "swinglab node-sim: %s: write failed: %s\n", nodesim_path(ns), swl_strerror(r));
 	nodesim_free(ns);
