@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "tui/card.h"
 #include "tui/live_swing.h"
 
 /* The golfer's handedness and club: the demo recording's header, else
@@ -33,109 +32,114 @@ int live_swing_placement(const struct live_view *s, uint8_t id)
 	return pn ? pn->info.placement : SWL_PLACE_UNKNOWN;
 }
 
-/* The joints the nodes allow: wrist (lead), hip and knee (lead side
- * first, else trail). Again whenever a node appears. */
-void live_swing_joints_setup(app *a, struct live_view *s)
+const swl_node_info *live_swing_calibration(const app *a, const struct live_view *s, uint8_t id)
 {
-	for (int i = 0; i < s->n_nodes; i++) {
-		const protocol_node *pn = live_node(s->src, s->node[i].id);
-		if (!pn || !pn->info_seen)
-			return; /* placements not all known yet */
-	}
-	s->joints_nodes = s->n_nodes;
-	/* The hinge's nodes: core/swing/metrics.h's rule. */
-	int placement[LIVE_NODES];
-	for (int i = 0; i < s->n_nodes; i++)
-		placement[i] = live_swing_placement(s, s->node[i].id);
-	if (!swl_metrics_hinge_nodes(placement, s->n_nodes, &s->hinge_arm, &s->hinge_hand))
-		s->hinge_arm = s->hinge_hand = -1;
-	s->hinge_ok = 0;
-	static const int kinds[] = {SWL_JOINT_WRIST, SWL_JOINT_HIP, SWL_JOINT_KNEE};
-	s->n_joints = 0;
-	for (size_t ki = 0; ki < sizeof kinds / sizeof kinds[0]; ki++) {
-		for (int lead = 1; lead >= 0; lead--) {
-			int prox[2], dist[2], pi = -1, di = -1;
-			if (swl_joint_placements(kinds[ki], lead, prox, dist) != 0)
-				continue;
-			for (int i = 0; i < s->n_nodes; i++) {
-				int pl = live_swing_placement(s, s->node[i].id);
-				if (pi < 0 && pl && (pl == prox[0] || pl == prox[1]))
-					pi = i;
-				if (di < 0 && pl && (pl == dist[0] || pl == dist[1]))
-					di = i;
-			}
-			struct live_joint *lj = &s->joint[s->n_joints];
-			int hand = live_swing_handedness(a, s);
-			if (pi >= 0 && di >= 0 && swl_joint_init(&lj->j, kinds[ki], lead, hand) == 0) {
-				lj->kind = kinds[ki];
-				lj->prox = pi;
-				lj->dist = di;
-				s->n_joints++;
-				break;
-			}
-		}
-	}
+	const swl_node_info *list = s->demo_rec ? s->demo_rec->session.nodes : a->opt.calib;
+	int n = s->demo_rec ? s->demo_rec->session.n_nodes : a->opt.n_calib;
+	for (int i = 0; i < n && list; i++)
+		if (list[i].id == id && (list[i].has_mag_offset || list[i].has_acc_offset))
+			return &list[i];
+	return NULL;
 }
 
-/* The detector follows the node core/swing/phase.h prefers, once the nodes
- * have told their placements. */
-void live_swing_driver_pick(struct live_view *s)
-{
-	/* Let every node of the port show up first (INFO comes at start and
-	 * about once a second). */
-	if (s->driver >= 0 || s->t_last < 0.5)
-		return;
-	swl_session ses;
-	swl_session_init(&ses);
-	for (int i = 0; i < s->n_nodes; i++) {
-		const protocol_node *pn = live_node(s->src, s->node[i].id);
-		if (!pn || !pn->info_seen || !s->node[i].fu)
-			return; /* wait until every node is known */
-		swl_session_set_node(&ses, &pn->info);
-	}
-	int k = swl_phase_driver_node(&ses);
-	if (k < 0)
-		return;
-	for (int i = 0; i < s->n_nodes; i++)
-		if (s->node[i].id == ses.nodes[k].id) {
-			s->ph = swl_phase_new(s->node[i].rate, NULL);
-			if (s->ph)
-				s->driver = i;
-		}
-}
+static void on_phase(void *user, const swl_phase_event *e);
+static void on_swing(void *user, const swl_swing_metrics *m);
 
-static void swing_card(app *a, struct live_view *s, const swl_swing *sw)
+/* The analysis, begun at the rate of the first node that has one. */
+static int analysis_begin(app *a, struct live_view *s, double rate)
 {
-	swl_track tr[LIVE_NODES];
-	int n = 0;
-	for (int i = 0; i < s->n_nodes; i++) {
-		struct live_node *nd = &s->node[i];
-		if (!nd->fu || nd->n == 0)
-			continue;
-		const protocol_node *pn = live_node(s->src, nd->id);
-		tr[n].placement = live_swing_placement(s, nd->id);
-		tr[n].n = nd->n;
-		tr[n].t = nd->t;
-		tr[n].q = nd->q;
-		tr[n].gyro = nd->gyro;
-		tr[n].acc = nd->acc;
-		tr[n].flags = nd->flags;
-		tr[n].gyro_range = pn ? pn->info.gyro_range_dps / RAD2DEG : 0;
-		n++;
-	}
-	swl_metrics_opts o;
-	swl_metrics_opts_default(&o);
+	swl_session_init(&s->an_ses);
+	s->an_ses.rate_hz = rate;
+	s->an_ses.handedness = live_swing_handedness(a, s);
+	live_swing_club(a, s, s->an_ses.club, sizeof s->an_ses.club, &s->an_ses.club_length_m);
+	s->an_events = (swl_analysis_events){.user = s, .phase = on_phase, .swing = on_swing};
+	swl_analysis_opts o;
+	swl_analysis_opts_default(&o);
 	o.level = a->set.level;
-	char club[32];
-	live_swing_club(a, s, club, sizeof club, &o.club_length_m);
-	if (swl_metrics_compute(sw, tr, n, &o, &s->card) == 0) {
-		s->have_card = 1;
-		int failed = 0;
-		for (int c = 0; c < s->card.n_checks; c++)
-			failed += !s->card.checks[c].pass;
-		if (s->bell && failed)
-			flash();
+	o.events = &s->an_events;
+	return swl_analysis_begin(&s->an_ses, &o, 0, &s->an);
+}
+
+void live_swing_join(app *a, struct live_view *s, int k)
+{
+	struct live_node *nd = &s->node[k];
+	if (!s->an && analysis_begin(a, s, nd->rate) < 0) {
+		s->an = NULL;
+		return;
 	}
+	/* What INFO said (ranges, magnetometer), the placement only once
+	 * every node has told its own (live_swing_place). */
+	const protocol_node *pn = live_node(s->src, nd->id);
+	swl_node_info ni;
+	if (pn && pn->info_seen)
+		ni = pn->info;
+	else
+		swl_node_info_default(&ni, nd->id);
+	if (!s->placed)
+		ni.placement = SWL_PLACE_UNKNOWN;
+	swl_node_info_take_calibration(&ni, live_swing_calibration(a, s, nd->id));
+	ni.rate_hz = nd->rate;
+	int ai = swl_session_set_node(&s->an_ses, &ni);
+	if (ai < 0 || swl_analysis_add_session(s->an, &s->an_ses) < 0)
+		return;
+	nd->ai = ai;
+	s->an_view[ai] = k;
+}
+
+/* Every node told to the analysis has described itself. */
+static int all_described(const struct live_view *s)
+{
+	for (int i = 0; i < s->n_nodes; i++) {
+		const protocol_node *pn = live_node(s->src, s->node[i].id);
+		if (s->node[i].ai < 0 || !pn || !pn->info_seen)
+			return 0;
+	}
+	return s->n_nodes > 0;
+}
+
+void live_swing_place(struct live_view *s)
+{
+	if (!s->an || (!s->placed && (s->t_last < 0.5 || !all_described(s))))
+		return;
+	s->placed = 1;
+	int changed = 0;
+	for (int i = 0; i < s->n_nodes; i++) {
+		int ai = s->node[i].ai;
+		int pl = live_swing_placement(s, s->node[i].id);
+		if (ai >= 0 && s->an_ses.nodes[ai].placement != pl) {
+			s->an_ses.nodes[ai].placement = pl;
+			changed = 1;
+		}
+	}
+	if (changed && swl_analysis_add_session(s->an, &s->an_ses) < 0)
+		return;
+	if (!changed && s->hinge_among == s->an_ses.n_nodes)
+		return;
+	/* The hinge's nodes: the analysis' rule, in node[] indices. */
+	s->hinge_among = s->an_ses.n_nodes;
+	int arm, hand, was_arm = s->hinge_arm, was_hand = s->hinge_hand;
+	s->hinge_arm = s->hinge_hand = -1;
+	if (swl_analysis_hinge_nodes(s->an, &arm, &hand)) {
+		s->hinge_arm = s->an_view[arm];
+		s->hinge_hand = s->an_view[hand];
+	}
+	if (s->hinge_arm != was_arm || s->hinge_hand != was_hand)
+		s->hinge_ok = 0; /* new nodes: zero at the next address */
+}
+
+int live_swing_feed(struct live_view *s, int k, const swl_sample *smp, swl_quat *q)
+{
+	struct live_node *nd = &s->node[k];
+	if (s->an_failed)
+		return 0;
+	int rc = swl_analysis_feed(s->an, nd->ai, smp);
+	nd->fused = swl_analysis_node_state(s->an, nd->ai, q, &nd->field);
+	return rc;
+}
+
+int live_swing_driver(const struct live_view *s)
+{
+	return s->an && s->an->driver >= 0 ? s->an_view[s->an->driver] : -1;
 }
 
 /* Last index of the history of nd with t <= tc, or -1. */
@@ -177,34 +181,38 @@ static void hinge_from(struct live_view *s, double t0)
 	}
 }
 
-void live_swing_events(app *a, struct live_view *s, const swl_phase_event *ev, int n)
+/* The detector's events (the analysis' phase callback): the session
+ * file's event lines, the bell at impact, the hinge's zero at address
+ * (and from the takeaway, as core/metrics has it), the rejections. */
+static void on_phase(void *user, const swl_phase_event *e)
 {
-	for (int i = 0; i < n; i++) {
-		const swl_phase_event *e = &ev[i];
-		if (e->type <= SWL_EVENT_FINISH && s->w)
-			recording_writer_event(s->w, swl_event_name(e->type), e->t);
-		if (e->type == SWL_EVENT_IMPACT && s->bell)
-			beep();
-		if (e->type == SWL_EVENT_ADDRESS)
-			s->address_t = e->t;
-		if (e->type == SWL_EVENT_ADDRESS || e->type == SWL_EVENT_TAKEAWAY)
-			hinge_from(s, e->type == SWL_EVENT_ADDRESS ? e->t : swl_metrics_hinge_t0(s->address_t, e->t));
-		if (e->type == SWL_EVENT_ADDRESS)
-			for (int k = 0; k < s->n_joints; k++) {
-				/* Zero at address: calibrate the strap-on there. */
-				struct live_joint *lj = &s->joint[k];
-				const struct live_node *p = &s->node[lj->prox], *d = &s->node[lj->dist];
-				if (p->n && d->n && p->fu && d->fu) {
-					swl_joint_calibrate(&lj->j, p->q[p->n - 1], d->q[d->n - 1], LIVE_FACING_RAD);
-					swl_fusion_mark_get(p->fu, &lj->mark_prox);
-					swl_fusion_mark_get(d->fu, &lj->mark_dist);
-				}
-			}
-		if (e->type == SWL_EVENT_SWING) {
-			s->n_swings++;
-			swing_card(a, s, &e->swing);
-		} else if (e->type == SWL_EVENT_REJECTED) {
-			s->n_rejected++;
-		}
-	}
+	struct live_view *s = user;
+	if (e->type <= SWL_EVENT_FINISH && s->w)
+		recording_writer_event(s->w, swl_event_name(e->type), e->t);
+	if (e->type == SWL_EVENT_IMPACT && s->bell)
+		beep();
+	if (e->type == SWL_EVENT_ADDRESS)
+		s->address_t = e->t;
+	if (e->type == SWL_EVENT_ADDRESS || e->type == SWL_EVENT_TAKEAWAY)
+		hinge_from(s, e->type == SWL_EVENT_ADDRESS ? e->t : swl_metrics_hinge_t0(s->address_t, e->t));
+	if (e->type == SWL_EVENT_REJECTED)
+		s->n_rejected++;
+}
+
+/* A swing with its metrics (the analysis' swing callback, the same as
+ * `swinglab analyze` finds for it): its card, the bell when a check
+ * failed. This is the one place the live view learns of a swing:
+ * whatever else a swing should do (storing it in the history database)
+ * belongs here. */
+static void on_swing(void *user, const swl_swing_metrics *m)
+{
+	struct live_view *s = user;
+	s->n_swings++;
+	s->card = *m;
+	s->have_card = 1;
+	int failed = 0;
+	for (int c = 0; c < m->n_checks; c++)
+		failed += !m->checks[c].pass;
+	if (s->bell && failed)
+		flash();
 }

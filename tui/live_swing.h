@@ -1,14 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * swinglab tui: the live view's state (shared by screen_live.c, which
- * reads the port, fuses, records and draws, and live_swing.c), and its
- * swing analysis: the joints and the hinge the nodes allow, the node
- * that drives the detector, and what the detector's events do (the
- * joints' and the hinge's zero at address, the card of a swing, the
- * bell, the events in the session file).
+ * reads the port, records and draws, live_draw.c, and live_swing.c), and
+ * its side of the one analysis (core/swing/analysis.h, which alone fuses,
+ * detects, zeroes the joints and measures the swings): the nodes it is
+ * told of and when, and what its events do here (the hinge's zero at
+ * address, the card of a swing, the bell, the events in the session file).
  *
- * Memory is the view's, fixed at enter(); nothing here allocates except
- * the detector (swl_phase_new) once a driver is known. Never blocks.
+ * The view's own memory (the plots' history) is fixed at enter(); the
+ * analysis holds a window of each track (bounded by the longest swing,
+ * see swl_analysis_flush). Never blocks.
  */
 #ifndef SWL_TUI_LIVE_SWING_H
 #define SWL_TUI_LIVE_SWING_H
@@ -18,10 +19,7 @@
 #include <stdatomic.h>
 #include <stdint.h>
 
-#include "core/sensor/fusion.h"
-#include "core/sensor/joints.h"
-#include "core/swing/metrics.h"
-#include "core/swing/phase.h"
+#include "core/swing/analysis.h"
 #include "io/live.h"
 #include "io/nodesim.h"
 #include "io/recording.h"
@@ -32,34 +30,19 @@
 #define LIVE_PANELS 4
 #define LIVE_RATE_PROBE 64   /* samples to estimate an unknown rate */
 #define RAD2DEG (180.0 / M_PI)
-/* The facing of the golfer at address for the joint calibration: ENU yaw
- * 90 deg (north), the convention of the bundled recordings (core/sensor/joints.h
- * states the assumption). */
-#define LIVE_FACING_RAD (M_PI / 2)
-
-struct live_joint {
-	int kind;              /* enum swl_joint_kind */
-	int prox, dist;        /* node indices */
-	swl_joint j;
-	/* What each node's filter knew of its magnetometer offset at the
-	 * calibration: the offset learnt since then corrects the address
-	 * headings (swl_joint_shift_address). */
-	swl_fusion_mark mark_prox, mark_dist;
-};
-
 struct live_node {
 	int used;
 	uint8_t id;
-	swl_fusion *fu;
+	int ai;                /* its index in the analysis, -1: not told yet */
+	int fused;             /* the analysis has an orientation for it */
+	int field;             /* swl_fusion_field of its newest sample */
 	double rate;           /* Hz, from the session or estimated */
 	long count;            /* samples seen */
 	int64_t us_first;      /* node clock of the first sample, us */
 	double probe_t[LIVE_RATE_PROBE]; /* node clock of the first samples, s from us_first */
 	size_t n;              /* history length */
 	double *t, *speed;     /* s (session time), |w| rad/s */
-	swl_quat *q;
-	swl_vec3 *gyro, *acc;
-	uint32_t *flags;
+	swl_quat *q;           /* fused, sensor to world (identity before) */
 	uint8_t *phase;        /* detector state after each sample (driver only) */
 	double *hinge;         /* wrist hinge after each sample, rad (hand node only) */
 	long saturated;
@@ -78,21 +61,24 @@ struct live_view {
 	double known_rate;     /* rate of the demo recording, 0 unknown */
 	double time_scale;     /* session time per host second (demo speed), 0 = 1 */
 	/* nodes and analysis */
+	app *app;              /* for the analysis' callbacks */
 	struct live_node node[LIVE_NODES];
 	int n_nodes;
 	int plot_first;        /* node[] index of the first node plotted (Tab) */
-	int driver;            /* index into node[] of the detector's node, -1 */
-	struct live_joint joint[SWL_JOINT_KIND_COUNT];
-	int n_joints;
-	int joints_nodes;      /* n_nodes when the joints were set up */
+	swl_analysis *an;      /* fed from the first node with a rate on */
+	swl_analysis_events an_events;
+	swl_session an_ses;    /* the nodes as the analysis was told of them */
+	int an_view[LIVE_NODES]; /* node[] index of each analysis node */
+	int placed;            /* the placements were told (every node described) */
+	int an_failed;         /* the analysis ran out of memory: said once */
 	/* The wrist hinge, as core/metrics measures it: the angle the lead
 	 * hand node has turned against the lead wrist/forearm node since
 	 * address (its value at the top is the card's "hinge top"). */
 	int hinge_arm, hinge_hand; /* node indices, -1 none */
+	int hinge_among;       /* analysis nodes the hinge's were chosen among */
 	swl_quat hinge_rel0;   /* relative orientation at address */
 	int hinge_ok;          /* an address was seen */
 	double address_t;      /* session time of the last address */
-	swl_phase *ph;
 	int phase;             /* enum swl_phase_state */
 	int have_card;
 	swl_swing_metrics card;
@@ -126,19 +112,27 @@ void live_swing_club(const app *a, const struct live_view *s, char *name, size_t
 /* The placement node id announced (SWL_PLACE_UNKNOWN before its INFO). */
 int live_swing_placement(const struct live_view *s, uint8_t id);
 
-/* The joints the nodes allow (wrist, hip, knee; lead side first) and the
- * hinge's nodes (core/swing/metrics.h's rule): again whenever a node
- * appears, once every node has told its placement. */
-void live_swing_joints_setup(app *a, struct live_view *s);
+/* The calibration of node id: the demo recording's header, else
+ * --calibration's; NULL when there is none. */
+const swl_node_info *live_swing_calibration(const app *a, const struct live_view *s, uint8_t id);
 
-/* The detector's node (core/swing/phase.h's choice), once every node of
- * the port has shown up; its detector is made then. */
-void live_swing_driver_pick(struct live_view *s);
+/* Node k has a rate: the analysis is told of it (begun with the first
+ * such node; nothing when that fails, the node then stays unfused). */
+void live_swing_join(app *a, struct live_view *s, int k);
 
-/* What the detector's events ev[0..n-1] do: the session file's event
- * lines, the bell, the joints' and the hinge's zero at address, the swing
- * card (core/swing/metrics.h) and the counts. */
-void live_swing_events(app *a, struct live_view *s, const swl_phase_event *ev, int n);
+/* Once every node of the port has described itself (INFO, at start and
+ * about once a second) and half a second has passed, the analysis is told
+ * their placements, and of every placement told later: the detector's
+ * node, the joints and the hinge follow from them. Cheap: every sample. */
+void live_swing_place(struct live_view *s);
+
+/* Sample smp of node k into the analysis: sets the node's newest
+ * orientation into *q (left as is while none) and its field. 0, or
+ * SWL_ERR_MEM. The analysis' callbacks (below) run in here. */
+int live_swing_feed(struct live_view *s, int k, const swl_sample *smp, swl_quat *q);
+
+/* node[] index of the detector's node, -1 none. */
+int live_swing_driver(const struct live_view *s);
 
 /* Last index of the history of nd with t <= tc, or -1. O(log n). */
 long live_swing_hist_index(const struct live_node *nd, double tc);

@@ -2,10 +2,12 @@
 /*
  * swinglab tui: the live screen. A live source (io/live.h: a port through
  * the transport table and the node protocol parser) is polled by the one
- * loop; every sample goes through the node's fusion filter (core/sensor/fusion.h),
- * the driver node's samples through the swing detector (core/swing/phase.h),
- * and everything into the session file (io/recording.h writer). When a
- * swing is complete its card (core/swing/metrics.h) shows, checks green or red.
+ * loop; every sample goes into the session file (io/recording.h writer)
+ * and into the one analysis (core/swing/analysis.h: fusion, the swing
+ * detector, the joints, the metrics), whose events live_swing.c turns
+ * into the card of a swing (checks green or red), the bell and the
+ * session file's event lines. This file reads the port, records, keeps
+ * the plots' history and draws.
  *
  * Under the plots a phase band: the detector's state over the same time
  * axis, A address, B backswing, D downswing, F follow-through, = finish.
@@ -14,9 +16,9 @@
  * plays a bundled recording as protocol v1 frames on a pseudo-terminal,
  * from a worker thread: the screen only sees the port.
  *
- * Memory is fixed at enter(): per node a history of LIVE_HIST samples
- * (contiguous, compacted by halves so that the last swing is always one
- * span for the metrics), nothing allocated per sample.
+ * The plots' memory is fixed at enter(): per node a history of LIVE_HIST
+ * samples (contiguous, compacted by halves), nothing allocated per
+ * sample; the analysis keeps a window per node (swl_analysis_flush).
  */
 #include <config.h>
 
@@ -32,6 +34,7 @@
 
 #include "core/sensor/fusion.h"
 #include "core/sensor/joints.h"
+#include "core/swing/analysis.h"
 #include "core/base/series.h"
 #include "core/swing/metrics.h"
 #include "core/swing/phase.h"
@@ -44,7 +47,6 @@
 #include "tui/live_swing.h"
 #include "tui/keys.h"
 
-
 static void *demo_thread(void *arg)
 {
 	struct live_view *s = arg;
@@ -56,13 +58,9 @@ static void free_nodes(struct live_view *s)
 {
 	for (int i = 0; i < LIVE_NODES; i++) {
 		struct live_node *nd = &s->node[i];
-		swl_fusion_free(nd->fu);
 		free(nd->t);
 		free(nd->speed);
 		free(nd->q);
-		free(nd->gyro);
-		free(nd->acc);
-		free(nd->flags);
 		free(nd->phase);
 		free(nd->hinge);
 		memset(nd, 0, sizeof *nd);
@@ -122,8 +120,8 @@ static void live_leave(app *a, void *state)
 	if (s->w && recording_writer_close(s->w) != 0)
 		app_message(a, "%s: could not be closed cleanly", s->file);
 	s->w = NULL;
-	swl_phase_free(s->ph);
-	s->ph = NULL;
+	swl_analysis_free(s->an);
+	s->an = NULL;
 	free_nodes(s);
 }
 
@@ -132,15 +130,10 @@ static int alloc_node(struct live_node *nd)
 	nd->t = malloc(LIVE_HIST * sizeof *nd->t);
 	nd->speed = malloc(LIVE_HIST * sizeof *nd->speed);
 	nd->q = malloc(LIVE_HIST * sizeof *nd->q);
-	nd->gyro = malloc(LIVE_HIST * sizeof *nd->gyro);
-	nd->acc = malloc(LIVE_HIST * sizeof *nd->acc);
-	nd->flags = malloc(LIVE_HIST * sizeof *nd->flags);
 	nd->phase = malloc(LIVE_HIST * sizeof *nd->phase);
 	nd->hinge = malloc(LIVE_HIST * sizeof *nd->hinge);
-	return nd->t && nd->speed && nd->q && nd->gyro && nd->acc && nd->flags && nd->phase && nd->hinge ? 0 : -1;
+	return nd->t && nd->speed && nd->q && nd->phase && nd->hinge ? 0 : -1;
 }
-
-
 
 /* Open the session file in the user's folder, at the first sample, so that
  * its header note can say which wall-clock time t_s 0 is (t0_unix), as
@@ -211,7 +204,7 @@ static int live_enter(app *a, void *state, const void *arg)
 	const app_live_arg *la = arg;
 	memset(s, 0, sizeof *s);
 	s->fd = -1;
-	s->driver = -1;
+	s->app = a;
 	s->hinge_arm = s->hinge_hand = -1;
 	s->window = 4;
 	char err[LIVE_MSG_LEN];
@@ -274,31 +267,67 @@ static int node_index(struct live_view *s, uint8_t id)
 		return -1;
 	nd->used = 1;
 	nd->id = id;
+	nd->ai = -1;
 	nd->rate = s->known_rate;
 	return s->n_nodes++;
 }
 
-
-
-
-
-
-
-
-
-/* One sample: history, fusion, detector, file. */
-/* The calibration of node id: the demo recording's header, else
- * --calibration's; NULL when there is none. */
-static const swl_node_info *calib_of(const app *a, const struct live_view *s, uint8_t id)
+/* The rate of node nd from its clock, not the arrival times: a port that
+ * queued samples while nobody listened delivers them in a burst at first.
+ * The estimate is core's (swl_series_rate), the one a recording without
+ * rate_hz gets. */
+static void probe_rate(struct live_node *nd, int64_t node_us)
 {
-	const swl_node_info *list = s->demo_rec ? s->demo_rec->session.nodes : a->opt.calib;
-	int n = s->demo_rec ? s->demo_rec->session.n_nodes : a->opt.n_calib;
-	for (int i = 0; i < n && list; i++)
-		if (list[i].id == id && (list[i].has_mag_offset || list[i].has_acc_offset))
-			return &list[i];
-	return NULL;
+	if (nd->count <= LIVE_RATE_PROBE)
+		nd->probe_t[nd->count - 1] = 1e-6 * (double)(node_us - nd->us_first);
+	if (nd->rate <= 0 && nd->count == LIVE_RATE_PROBE &&
+	    !((nd->rate = swl_series_rate(nd->probe_t, LIVE_RATE_PROBE)) > 0))
+		nd->count = 0; /* a clock that did not tick: probe again */
 }
 
+/* Room for one more sample in nd's history: a full one keeps its newer
+ * half (a swing is much shorter than that). */
+static void hist_make_room(struct live_node *nd)
+{
+	if (nd->n < LIVE_HIST)
+		return;
+	size_t h = LIVE_HIST / 2;
+	memmove(nd->t, nd->t + h, h * sizeof *nd->t);
+	memmove(nd->speed, nd->speed + h, h * sizeof *nd->speed);
+	memmove(nd->q, nd->q + h, h * sizeof *nd->q);
+	memmove(nd->phase, nd->phase + h, h * sizeof *nd->phase);
+	memmove(nd->hinge, nd->hinge + h, h * sizeof *nd->hinge);
+	nd->n = h;
+}
+
+/* The sample into the session file; its node declared (again) as soon
+ * as its INFO is known: placement and ranges come with INFO, which may
+ * follow the first samples. */
+static void write_sample(app *a, struct live_view *s, struct live_node *nd, const swl_sample *smp)
+{
+	if (s->w && !nd->declared) {
+		const protocol_node *pn = live_node(s->src, nd->id);
+		if (pn && pn->info_seen) {
+			swl_node_info ni = pn->info;
+			swl_node_info_take_calibration(&ni, live_swing_calibration(a, s, nd->id));
+			if (recording_writer_node(s->w, &ni) == 0)
+				nd->declared = 1;
+		}
+	}
+	if (!s->w)
+		return;
+	if (recording_writer_add(s->w, smp) == 0) {
+		s->written++;
+	} else {
+		snprintf(s->werr, sizeof s->werr, "%s", recording_writer_error(s->w));
+		recording_writer_close(s->w);
+		s->w = NULL;
+	}
+}
+
+/* One sample: file, history, and the analysis (fusion, detector, joints,
+ * metrics: core/swing/analysis.h), whose events come back through
+ * live_swing.c's callbacks. */
 static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 {
 	if (s->t0 == 0) {
@@ -318,87 +347,35 @@ static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 	struct live_node *nd = &s->node[k];
 	if (nd->count++ == 0)
 		nd->us_first = node_us;
-	if (!nd->fu) {
-		/* From the node's clock, not the arrival times: a port that
-		 * queued samples while nobody listened delivers them in a
-		 * burst at first. The estimate is core's (swl_series_rate),
-		 * the one a recording without rate_hz gets. */
-		if (nd->count <= LIVE_RATE_PROBE)
-			nd->probe_t[nd->count - 1] = 1e-6 * (double)(node_us - nd->us_first);
-		if (nd->rate <= 0 && nd->count == LIVE_RATE_PROBE &&
-		    !((nd->rate = swl_series_rate(nd->probe_t, LIVE_RATE_PROBE)) > 0))
-			nd->count = 0; /* a clock that did not tick: probe again */
-		const protocol_node *pn = live_node(s->src, nd->id);
-		swl_fusion_params fp;
-		swl_fusion_params_default(&fp);
-		swl_fusion_params_node(&fp, calib_of(a, s, nd->id));
-		if (nd->rate > 0 && swl_fusion_new(&fp, nd->rate, pn ? pn->info.gyro_range_dps : 0, &nd->fu) != 0)
-			nd->fu = NULL;
+	if (nd->ai < 0) {
+		probe_rate(nd, node_us);
+		if (nd->rate > 0)
+			live_swing_join(a, s, k);
 	}
-	swl_quat q = {1, 0, 0, 0};
-	if (nd->fu) {
-		swl_fusion_update(nd->fu, smp);
-		q = swl_fusion_get_quat(nd->fu);
-	}
-	if (nd->n == LIVE_HIST) {
-		/* Keep the newer half; a swing is much shorter than that. */
-		size_t h = LIVE_HIST / 2;
-		memmove(nd->t, nd->t + h, h * sizeof *nd->t);
-		memmove(nd->speed, nd->speed + h, h * sizeof *nd->speed);
-		memmove(nd->q, nd->q + h, h * sizeof *nd->q);
-		memmove(nd->gyro, nd->gyro + h, h * sizeof *nd->gyro);
-		memmove(nd->acc, nd->acc + h, h * sizeof *nd->acc);
-		memmove(nd->flags, nd->flags + h, h * sizeof *nd->flags);
-		memmove(nd->phase, nd->phase + h, h * sizeof *nd->phase);
-		memmove(nd->hinge, nd->hinge + h, h * sizeof *nd->hinge);
-		nd->n = h;
-	}
+	live_swing_place(s);
+	hist_make_room(nd);
+	/* In the history first: the analysis' callbacks (the hinge from the
+	 * address on) read it up to this sample. */
 	size_t j = nd->n++;
 	nd->t[j] = smp->t;
-	nd->q[j] = q;
-	nd->gyro[j] = swl_vec3_make(smp->gyro[0], smp->gyro[1], smp->gyro[2]);
-	nd->acc[j] = swl_vec3_make(smp->acc[0], smp->acc[1], smp->acc[2]);
-	nd->flags[j] = smp->flags;
+	nd->q[j] = j > 0 ? nd->q[j - 1] : (swl_quat){1, 0, 0, 0};
 	nd->phase[j] = SWL_PHASE_IDLE;
 	nd->hinge[j] = NAN;
-	if (k == s->hinge_hand && s->hinge_ok && s->node[s->hinge_arm].n > 0) {
-		const struct live_node *ar = &s->node[s->hinge_arm];
-		nd->hinge[j] = live_swing_hinge_value(s, ar->q[ar->n - 1], q);
-	}
 	nd->speed[j] = smp->flags & SWL_FLAG_GYRO_MISSING ? NAN :
 		sqrt(smp->gyro[0] * smp->gyro[0] + smp->gyro[1] * smp->gyro[1] + smp->gyro[2] * smp->gyro[2]);
 	if (smp->flags & SWL_FLAG_SAT_ANY)
 		nd->saturated++;
-	if (s->w && !nd->declared) {
-		/* Placement and ranges come with INFO, which may follow the
-		 * first samples: declare (again) as soon as it is known. */
-		const protocol_node *pn = live_node(s->src, nd->id);
-		if (pn && pn->info_seen) {
-			swl_node_info ni = pn->info;
-			swl_node_info_take_calibration(&ni, calib_of(a, s, nd->id));
-			if (recording_writer_node(s->w, &ni) == 0)
-				nd->declared = 1;
-		}
+	write_sample(a, s, nd, smp);
+	if (nd->ai >= 0 && live_swing_feed(s, k, smp, &nd->q[j]) < 0 && !s->an_failed) {
+		s->an_failed = 1;
+		app_message(a, "live: out of memory: the analysis stops (the recording goes on)");
 	}
-	if (s->w) {
-		if (recording_writer_add(s->w, smp) == 0) {
-			s->written++;
-		} else {
-			snprintf(s->werr, sizeof s->werr, "%s", recording_writer_error(s->w));
-			recording_writer_close(s->w);
-			s->w = NULL;
-		}
+	if (k == s->hinge_hand && s->hinge_ok && s->node[s->hinge_arm].n > 0) {
+		const struct live_node *ar = &s->node[s->hinge_arm];
+		nd->hinge[j] = live_swing_hinge_value(s, ar->q[ar->n - 1], nd->q[j]);
 	}
-	live_swing_driver_pick(s);
-	if (s->n_nodes != s->joints_nodes)
-		live_swing_joints_setup(a, s);
-	if (s->ph && k == s->driver && nd->fu) {
-		swl_phase_event ev[8];
-		int n = swl_phase_add(s->ph, smp, q, ev, 8);
-		s->phase = swl_phase_get_state(s->ph);
-		nd->phase[j] = (uint8_t)s->phase;
-		live_swing_events(a, s, ev, n);
-	}
+	if (k == live_swing_driver(s))
+		nd->phase[j] = (uint8_t)(s->phase = swl_analysis_phase_state(s->an));
 }
 
 static void live_fd_ready(app *a, void *user, short revents);
@@ -458,9 +435,9 @@ static double no_neg_zero(double v, int dec)
  * strength than at its calibration has steel nearby (as `fuse` warns);
  * a field off the reference the filter learnt makes the gyroscope hold
  * the heading until it is back. */
-static const char *field_warning(const swl_fusion *fu)
+static const char *field_warning(const struct live_node *nd)
 {
-	switch (fu ? swl_fusion_get_field(fu) : SWL_FUSION_FIELD_NONE) {
+	switch (nd->fused ? nd->field : SWL_FUSION_FIELD_NONE) {
 	case SWL_FUSION_FIELD_OFF_CAL:
 		return "steel nearby?";
 	case SWL_FUSION_FIELD_DISTURBED:
@@ -520,8 +497,9 @@ static void draw_hinge(app *a, const struct live_view *s, plot_grid *g, plot_rec
 		return;
 	app_printf(g, pr.x, ax.r.y, 6, THEME_DIM, "%6.0f", hi * as);
 	app_printf(g, pr.x, ax.r.y + ax.r.h - 1, 6, THEME_DIM, "%6d", 0);
-	if (s->driver >= 0) {
-		const struct live_node *dn = &s->node[s->driver];
+	int drv = live_swing_driver(s);
+	if (drv >= 0) {
+		const struct live_node *dn = &s->node[drv];
 		long d0 = live_swing_hist_index(dn, t0);
 		for (size_t i = d0 > 1 ? (size_t)d0 : 1; i < dn->n; i++)
 			if (dn->phase[i] != dn->phase[i - 1] && dn->phase[i] > SWL_PHASE_ADDRESS)
@@ -540,7 +518,7 @@ static void node_line(app *a, const struct live_view *s, plot_grid *g, int x, in
 	double as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
 	double e[3] = {NAN, NAN, NAN};
 	static const int zyx[3] = {2, 1, 0};
-	if (nd->n > 0 && nd->fu)
+	if (nd->n > 0 && nd->fused)
 		swl_quat_to_euler(nd->q[nd->n - 1], zyx, e);
 	const protocol_node *pn = live_node(s->src, nd->id);
 	char batt[16] = "-- V", sig[16] = "--";
@@ -580,12 +558,11 @@ static void draw_node_rows(app *a, const struct live_view *s, plot_grid *g, plot
 	}
 }
 
-static void live_draw(app *a, void *state, plot_grid *g)
+/* The head line (port, state, counts), the phase in big letters and
+ * the golfer above the card. */
+static void draw_head(app *a, const struct live_view *s, plot_grid *g, int card_w)
 {
-	struct live_view *s = state;
-	int W = g->w, H = g->h;
-	int card_w = 34;
-	const protocol_counters *pc = live_counters(s->src);
+	int W = g->w;
 	int gone = live_state(s->src) == LIVE_GONE;
 	/* A long port path keeps its end and leaves room for the state. */
 	int x = 1 + app_text_tail(g, 1, 1, W / 2, gone ? THEME_BAD : THEME_GOOD, live_port(s->src));
@@ -598,102 +575,100 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	live_swing_club(a, s, club, sizeof club, &club_len);
 	app_printf(g, W - card_w + 1, 5, card_w - 2, THEME_DIM, "%s, %s %.3f m",
 		   live_swing_handedness(a, s) == SWL_LEFT_HANDED ? "left-handed" : "right-handed", club, club_len);
-	/* Per node: placement, fused orientation, speed plot; the nodes
-	 * beyond the plots one row each under them. */
-	int np = s->n_nodes < LIVE_PANELS ? s->n_nodes : LIVE_PANELS;
-	int hinge = s->hinge_hand >= 0; /* a hinge panel under the nodes' */
-	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 5};
-	int rows = node_rows_height(s, area.h);
-	area.h -= rows;
-	plot_rect pr[LIVE_PANELS + 1];
-	int laid = plot_layout_rows(area, np + hinge, 0, pr);
-	if (laid < np + hinge)
-		hinge = 0;
-	np = laid - hinge;
-	double t1 = s->t_last, t0 = t1 - s->window;
+}
+
+/* Node k's panel in r: its line, its speed over [t0, t1] scaled to the
+ * window's peak (at least 500 deg/s: still nodes do not magnify their
+ * noise), and a warning when steel near it turns its field (and its
+ * heading with it). */
+static void draw_node_panel(app *a, const struct live_view *s, plot_grid *g, plot_rect r, int k, double t0, double t1)
+{
+	const struct live_node *nd = &s->node[k];
+	int role = THEME_TRACE1 + k % 4;
 	double as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
-	for (int j = 0; j < np; j++) {
-		int k = (s->plot_first + j) % s->n_nodes;
-		struct live_node *nd = &s->node[k];
-		int role = THEME_TRACE1 + k % 4;
-		node_line(a, s, g, pr[j].x, pr[j].y, pr[j].w, k, role);
-		/* Scale to the window's peak (at least 500 deg/s: still nodes
-		 * do not magnify their noise). */
-		double peak = 500.0 / RAD2DEG, lo;
-		for (size_t i = nd->n; i > 0 && nd->t[i - 1] >= t0; i--)
-			if (nd->speed[i - 1] > peak)
-				peak = nd->speed[i - 1];
-		double hi;
-		plot_nice_range(0, peak * as, &lo, &hi);
-		hi /= as;
-		plot_axes ax = {{pr[j].x + 7, pr[j].y + 1, pr[j].w - 7, pr[j].h - 1}, t0, t1, 0, hi};
-		app_printf(g, pr[j].x, ax.r.y, 6, THEME_DIM, "%6.0f", hi * as);
-		app_printf(g, pr[j].x, ax.r.y + ax.r.h - 1, 6, THEME_DIM, "%6d", 0);
-		if (ax.r.h >= 1 && nd->n > 0)
-			plot_trace(g, &ax, nd->t, nd->speed, nd->n, role);
-		/* Steel near a node turns its field, and its heading with it. */
-		const char *fw = field_warning(nd->fu);
-		if (fw && ax.r.h >= 1) {
-			int n = (int)strlen(fw);
-			app_printf(g, pr[j].x + pr[j].w - n, ax.r.y, n, THEME_WARN, "%s", fw);
-		}
+	node_line(a, s, g, r.x, r.y, r.w, k, role);
+	double peak = 500.0 / RAD2DEG, lo, hi;
+	for (size_t i = nd->n; i > 0 && nd->t[i - 1] >= t0; i--)
+		if (nd->speed[i - 1] > peak)
+			peak = nd->speed[i - 1];
+	plot_nice_range(0, peak * as, &lo, &hi);
+	hi /= as;
+	plot_axes ax = {{r.x + 7, r.y + 1, r.w - 7, r.h - 1}, t0, t1, 0, hi};
+	app_printf(g, r.x, ax.r.y, 6, THEME_DIM, "%6.0f", hi * as);
+	app_printf(g, r.x, ax.r.y + ax.r.h - 1, 6, THEME_DIM, "%6d", 0);
+	if (ax.r.h >= 1 && nd->n > 0)
+		plot_trace(g, &ax, nd->t, nd->speed, nd->n, role);
+	const char *fw = field_warning(nd);
+	if (fw && ax.r.h >= 1) {
+		int n = (int)strlen(fw);
+		app_printf(g, r.x + r.w - n, ax.r.y, n, THEME_WARN, "%s", fw);
 	}
-	if (hinge)
-		draw_hinge(a, s, g, pr[np], THEME_TRACE1 + np % 4, t0, t1);
-	draw_node_rows(a, s, g, (plot_rect){area.x, area.y + area.h, area.w, rows}, np);
-	if (s->have_card)
-		draw_card(a, s, g, W - card_w + 1, 6, card_w - 2, H - 3);
-	else
-		plot_text(g, W - card_w + 1, 6, card_w - 2, "the card of each swing shows here", THEME_DIM);
-	/* The phase band under the plots: the detector's state over the
-	 * same time axis, one letter per column. */
-	if (s->driver >= 0 && np > 0) {
-		static const char letter[SWL_PHASE_COUNT] = {' ', 'A', 'B', 'D', 'F', '='};
-		static const int lrole[SWL_PHASE_COUNT] = {THEME_DIM, THEME_GOOD, THEME_WARN, THEME_BAD, THEME_MARK,
-							   THEME_GOOD};
-		const struct live_node *dn = &s->node[s->driver];
-		int bx = pr[0].x + 7, bw = pr[0].w - 7, by = H - 5;
-		plot_text(g, pr[0].x, by, 6, "phase", THEME_DIM);
-		for (int c = 0; c < bw && dn->n > 0; c++) {
-			long i = live_swing_hist_index(dn, t0 + (c + 0.5) * (t1 - t0) / bw);
-			if (i < 0)
-				continue;
-			int ph = dn->phase[i] < SWL_PHASE_COUNT ? dn->phase[i] : 0;
-			char ch[2] = {letter[ph], 0};
-			plot_text(g, bx + c, by, 1, ch, lrole[ph]);
-		}
-	}
-	/* Joint angles from pairs of nodes, zero at address. */
-	int jx = 1;
-	for (int k = 0; k < s->n_joints; k++) {
-		struct live_joint *lj = &s->joint[k];
-		const struct live_node *p = &s->node[lj->prox], *d = &s->node[lj->dist];
-		if (!p->n || !d->n)
+}
+
+/* The phase band under the plots (panel r's time axis): the detector's
+ * state over [t0, t1], one letter per column, on row y. */
+static void draw_phase_band(const struct live_view *s, plot_grid *g, plot_rect r, int y, double t0, double t1)
+{
+	static const char letter[SWL_PHASE_COUNT] = {' ', 'A', 'B', 'D', 'F', '='};
+	static const int lrole[SWL_PHASE_COUNT] = {THEME_DIM, THEME_GOOD, THEME_WARN, THEME_BAD, THEME_MARK,
+						   THEME_GOOD};
+	int drv = live_swing_driver(s);
+	if (drv < 0)
+		return;
+	const struct live_node *dn = &s->node[drv];
+	int bx = r.x + 7, bw = r.w - 7;
+	plot_text(g, r.x, y, 6, "phase", THEME_DIM);
+	for (int c = 0; c < bw && dn->n > 0; c++) {
+		long i = live_swing_hist_index(dn, t0 + (c + 0.5) * (t1 - t0) / bw);
+		if (i < 0)
 			continue;
-		if (lj->j.calibrated && p->fu && d->fu)
-			swl_joint_shift_address(&lj->j, swl_fusion_mark_heading(p->fu, &lj->mark_prox),
-						swl_fusion_mark_heading(d->fu, &lj->mark_dist));
-		double ang[3];
-		swl_joint_angles(&lj->j, p->q[p->n - 1], d->q[d->n - 1], ang);
+		int ph = dn->phase[i] < SWL_PHASE_COUNT ? dn->phase[i] : 0;
+		char ch[2] = {letter[ph], 0};
+		plot_text(g, bx + c, y, 1, ch, lrole[ph]);
+	}
+}
+
+/* The joint angles (the analysis', zero at address) on row y, up to
+ * column x_end. */
+static void draw_joints(app *a, struct live_view *s, plot_grid *g, int y, int x_end)
+{
+	swl_analysis_joint jt[SWL_JOINT_KIND_COUNT];
+	int n = s->an ? swl_analysis_joints(s->an, jt, SWL_JOINT_KIND_COUNT) : 0;
+	double as = a->set.angle_unit == APP_DEG ? RAD2DEG : 1.0;
+	int x = 1;
+	for (int k = 0; k < n; k++) {
+		const double *ang = jt[k].angle;
 		/* The three ISB angles by their names (4 letters: room). */
-		jx += app_printf(g, jx, H - 4, 0, THEME_NORMAL, "%s %.4s %ld %.4s %ld %.4s %ld", swl_joint_name(lj->kind),
-				 swl_joint_angle_name(lj->kind, 0), lround(ang[0] * as), swl_joint_angle_name(lj->kind, 1),
-				 lround(ang[1] * as), swl_joint_angle_name(lj->kind, 2), lround(ang[2] * as)) + 2;
+		x += app_printf(g, x, y, 0, THEME_NORMAL, "%s %.4s %ld %.4s %ld %.4s %ld", swl_joint_name(jt[k].kind),
+				swl_joint_angle_name(jt[k].kind, 0), lround(ang[0] * as), swl_joint_angle_name(jt[k].kind, 1),
+				lround(ang[1] * as), swl_joint_angle_name(jt[k].kind, 2), lround(ang[2] * as)) + 2;
 	}
-	if (s->n_joints > 0)
-		app_printf(g, jx, H - 4, W - card_w - jx, THEME_DIM, "%s%s", as == 1.0 ? "rad" : "deg",
-			   s->joint[0].j.calibrated ? "" : " (not calibrated: waits for an address)");
-	/* Status line: counters and the file. */
-	if (s->newest_host > 0) {
-		double lat = live_now() - s->newest_host;
-		s->newest_host = 0;
-		s->lat_sum += lat;
-		s->lat_n++;
-		if (lat > s->lat_max)
-			s->lat_max = lat;
-		int ms = lat < 0 ? 0 : lat >= 0.2 ? 200 : (int)(lat * 1000);
-		s->lat_hist[ms]++;
-	}
+	if (n > 0)
+		app_printf(g, x, y, x_end - x, THEME_DIM, "%s%s", as == 1.0 ? "rad" : "deg",
+			   jt[0].calibrated ? "" : " (not calibrated: waits for an address)");
+}
+
+/* The latency of this frame: from the arrival of the newest sample it
+ * shows (host time) to now. */
+static void count_latency(struct live_view *s)
+{
+	if (s->newest_host <= 0)
+		return;
+	double lat = live_now() - s->newest_host;
+	s->newest_host = 0;
+	s->lat_sum += lat;
+	s->lat_n++;
+	if (lat > s->lat_max)
+		s->lat_max = lat;
+	int ms = lat < 0 ? 0 : lat >= 0.2 ? 200 : (int)(lat * 1000);
+	s->lat_hist[ms]++;
+}
+
+/* The status lines: counters, the file, the keys. */
+static void draw_status(const struct live_view *s, plot_grid *g)
+{
+	int W = g->w, H = g->h;
+	const protocol_counters *pc = live_counters(s->src);
 	int p95 = lat_quantile(s, 0.95);
 	long lost = pc ? (long)pc->lost_samples : 0, sat = 0;
 	for (int k = 0; k < s->n_nodes; k++)
@@ -708,11 +683,46 @@ static void live_draw(app *a, void *state, plot_grid *g)
 	else
 		app_printf(g, 1, H - 2, W - 2, THEME_BAD, "not recording: %s", s->werr);
 	app_fill_row(g, H - 1, THEME_STATUS);
-	x = 1;
+	int x = 1;
 	x = app_hint(g, x, H - 1, "b", s->bell ? "bell on" : "bell off");
 	x = app_hint(g, x, H - 1, "z/Z", "window");
 	x = app_hint(g, x, H - 1, "?", "help");
 	app_hint(g, x, H - 1, "q", "stop and back");
+}
+
+static void live_draw(app *a, void *state, plot_grid *g)
+{
+	struct live_view *s = state;
+	int W = g->w, H = g->h;
+	int card_w = 34;
+	draw_head(a, s, g, card_w);
+	/* Per node a panel; the nodes beyond the panels one row each under
+	 * them, a hinge panel under the nodes' when there is room. */
+	int np = s->n_nodes < LIVE_PANELS ? s->n_nodes : LIVE_PANELS;
+	int hinge = s->hinge_hand >= 0;
+	plot_rect area = {1, 2, W - card_w - 1, H - 2 - 5};
+	int rows = node_rows_height(s, area.h);
+	area.h -= rows;
+	plot_rect pr[LIVE_PANELS + 1];
+	int laid = plot_layout_rows(area, np + hinge, 0, pr);
+	if (laid < np + hinge)
+		hinge = 0;
+	np = laid - hinge;
+	double t1 = s->t_last, t0 = t1 - s->window;
+	for (int j = 0; j < np; j++)
+		draw_node_panel(a, s, g, pr[j], (s->plot_first + j) % s->n_nodes, t0, t1);
+	if (hinge)
+		draw_hinge(a, s, g, pr[np], THEME_TRACE1 + np % 4, t0, t1);
+	draw_node_rows(a, s, g, (plot_rect){area.x, area.y + area.h, area.w, rows}, np);
+	if (s->have_card)
+		draw_card(a, s, g, W - card_w + 1, 6, card_w - 2, H - 3);
+	else
+		plot_text(g, W - card_w + 1, 6, card_w - 2, "the card of each swing shows here", THEME_DIM);
+	if (np > 0)
+		draw_phase_band(s, g, pr[0], H - 5, t0, t1);
+	draw_joints(a, s, g, H - 4, W - card_w);
+	count_latency(s);
+	draw_status(s, g);
 }
 
 static void stop_and_back(app *a)

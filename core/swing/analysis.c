@@ -8,40 +8,9 @@
 
 #include "core/swing/analysis.h"
 #include "core/swing/analysis_fuse.h"
+#include "core/swing/analysis_priv.h"
 #include "core/base/error.h"
 #include "core/base/series.h"
-
-/* The incremental use (swl_analysis_begin): options, rate, a filter and
- * counts per node, and the capacity of each track. */
-struct swl_analysis_feed {
-	swl_analysis_opts opts;
-	double rate;
-	size_t expect;
-	size_t cap[SWL_MAX_NODES];
-	swl_fusion *f[SWL_MAX_NODES];
-	long missing[SWL_MAX_NODES], saturated[SWL_MAX_NODES];
-	/* A causal feed detects as the driver's samples come (window 1). */
-	int window;
-	swl_phase *ph;          /* the driver's detector, NULL without a driver */
-	struct swing_list *pend; /* decided swings without metrics yet */
-	int cap_swings;         /* of a->swings */
-	int whole[SWL_MAX_NODES]; /* 1: the gait needs the whole track */
-	int limit_free;         /* 1: a settling limit past finish + 2 s changes nothing */
-	double fold_s;          /* a stillness older than this is folded (s) */
-	struct rest_fold {      /* per node: the rest-bias sum of the samples
-				   dropped during a long stillness */
-		int on;
-		double from, upto;  /* samples with from <= t < upto are in sum */
-		swl_vec3 sum;
-		long c;
-	} fold[SWL_MAX_NODES];
-};
-
-/* Swings in order of detection. */
-struct swing_list {
-	swl_swing *v;
-	int n, cap;
-};
 
 /* Room for n + 1 elements of elem bytes in the array *pp (a pointer to
  * the array's pointer, read and written with memcpy) of *cap: doubled. */
@@ -100,6 +69,7 @@ void swl_analysis_free(swl_analysis *a)
 		if (a->feed->pend)
 			free(a->feed->pend->v);
 		free(a->feed->pend);
+		free(a->feed->live);
 	}
 	free(a->feed);
 	free(a);
@@ -221,6 +191,8 @@ static int take_events(swl_analysis *a, struct swing_list *l, const swl_phase_ev
 		}
 		if (ev[e].type == SWL_EVENT_SWING && swing_push(l, &ev[e].swing) < 0)
 			return SWL_ERR_MEM;
+		if (a->feed && a->feed->live)
+			swl_analysis_live_event(a, &ev[e]);
 	}
 	return 0;
 }
@@ -282,8 +254,12 @@ static void swing_metrics(swl_analysis *a, const swl_swing *sw, const swl_analys
 	mo.club_length_m = o->club_length_m > 0 ? o->club_length_m : a->session.club_length_m;
 	swl_swing_metrics *m = &a->swings[a->n_swings];
 	memset(m, 0, sizeof *m);
-	if (swl_metrics_compute(sw, tracks, a->n_nodes, &mo, m) == 0)
-		a->n_swings++;
+	if (swl_metrics_compute(sw, tracks, a->n_nodes, &mo, m) != 0)
+		return;
+	a->n_swings++;
+	const swl_analysis_events *ev = a->feed ? a->feed->opts.events : NULL;
+	if (ev && ev->swing)
+		ev->swing(ev->user, m);
 }
 
 /* Finish and metrics of swing i of l (the next one, if any, gives the
@@ -438,6 +414,10 @@ int swl_analysis_begin(const swl_session *s, const swl_analysis_opts *opts, size
 		swl_analysis_opts_default(&a->feed->opts);
 	a->feed->rate = s->rate_hz;
 	a->feed->expect = expect;
+	if (a->feed->opts.events && !(a->feed->live = calloc(1, sizeof *a->feed->live))) {
+		swl_analysis_free(a);
+		return SWL_ERR_MEM;
+	}
 	a->session = *s;
 	a->driver = -1;
 	int rc = 0;
@@ -567,6 +547,14 @@ int swl_analysis_add_session(swl_analysis *a, const swl_session *s)
 		a->session.n_nodes = s->n_nodes;
 		memcpy(a->session.nodes, s->nodes, sizeof s->nodes);
 		mark_whole(a);
+		if (fd->live) {
+			/* A live node tells its placement after its first
+			 * samples: its track's from now on. */
+			for (int k = 0; k < a->n_nodes; k++)
+				a->nodes[k].info.placement = s->nodes[k].placement;
+			if (swl_analysis_live_setup(a) < 0)
+				return SWL_ERR_MEM;
+		}
 		return follow_driver(a);
 	}
 	return 0;

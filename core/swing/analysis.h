@@ -17,6 +17,7 @@
 #ifndef SWL_ANALYSIS_H
 #define SWL_ANALYSIS_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -26,6 +27,26 @@
 #include "core/swing/metric_table.h"
 #include "core/swing/phase.h"
 #include "core/base/sample.h"
+
+/* What an incremental feed (swl_analysis_begin) tells as it decides it,
+ * for a view that follows the samples live; every callback may be NULL
+ * and runs inside the call that decided it (_add, _feed, _flush, _end),
+ * on its thread; none may call back into the analysis.
+ * phase: every detector event in order (core/swing/phase.h: address,
+ *   takeaway, top, impact, finish, then the swing or its rejection);
+ * calibrated: the joints (swl_analysis_joints) were zeroed at the address
+ *   at session time t, right after that address' phase event;
+ * swing: a swing got its metrics, the same as a->swings[a->n_swings - 1]
+ *   and as swl_analysis_run's for it (at most SWL_ANALYSIS_AFTER_S of
+ *   samples past its finish later, at a flush; --smooth: at _end).
+ * A detector restarted on a better driver (swl_analysis_add_session)
+ * tells that driver's events from its first sample again. */
+typedef struct swl_analysis_events {
+	void *user;
+	void (*phase)(void *user, const swl_phase_event *ev);
+	void (*calibrated)(void *user, double t);
+	void (*swing)(void *user, const swl_swing_metrics *m);
+} swl_analysis_events;
 
 typedef struct swl_analysis_opts {
 	int level;              /* enum swl_level for the checks (mid) */
@@ -38,6 +59,10 @@ typedef struct swl_analysis_opts {
 				   detector, metrics or gait; with
 				   swl_analysis_begin (causal only) a track then
 				   holds just the block last added (see _add) */
+	const swl_analysis_events *events; /* NULL: none; else the feed's
+				   callbacks (swl_analysis_run calls none) and
+				   the live state the accessors below read; must
+				   outlive the analysis */
 } swl_analysis_opts;
 
 void swl_analysis_opts_default(swl_analysis_opts *o);
@@ -142,6 +167,48 @@ int swl_analysis_flush(swl_analysis *a);
 
 #define SWL_ANALYSIS_BEFORE_S 2.0
 #define SWL_ANALYSIS_AFTER_S 4.0
+
+/* The live use: a feed with events (opts->events, causal: no --smooth,
+ * no fuse_only). swl_analysis_feed takes one sample of node k (its index
+ * in the session given to _begin or _add_session) and returns at once:
+ * fused, fed to the detector when k drives it (the phase callback runs
+ * then), and every SWL_ANALYSIS_FLUSH_S of session time a flush (the
+ * swing callback of the swings it completes). Without events it is
+ * swl_analysis_add of one sample. Returns 0, SWL_ERR_ARG or SWL_ERR_MEM. */
+#define SWL_ANALYSIS_FLUSH_S 0.25
+int swl_analysis_feed(swl_analysis *a, int k, const swl_sample *s);
+
+/* The facing of the golfer at address for the joints' calibration: ENU
+ * yaw 90 deg (north), the convention of the bundled recordings
+ * (core/sensor/joints.h states the assumption). */
+#define SWL_ANALYSIS_FACING_RAD (M_PI / 2)
+
+/* Node k's newest fused orientation (sensor to world) and the state of
+ * its magnetometer's field (swl_fusion_field): 1, or 0 (nothing written)
+ * while its filter has fused nothing. Only for a feed (_begin). */
+int swl_analysis_node_state(const swl_analysis *a, int k, swl_quat *q, int *field);
+
+/* The detector's state now (enum swl_phase_state; IDLE without one);
+ * a->driver is its node. */
+int swl_analysis_phase_state(const swl_analysis *a);
+
+/* A joint two nodes of the session allow, at the newest orientations. */
+typedef struct swl_analysis_joint {
+	int kind;           /* enum swl_joint_kind */
+	int prox, dist;     /* node indices */
+	int calibrated;     /* 1: zeroed at an address (calibrated callback) */
+	double angle[3];    /* rad, in swl_joint_angle_name's order */
+} swl_analysis_joint;
+
+/* The joints (wrist, hip, knee; the lead side first, set up again when the
+ * session's placements change) into out[0..max-1]: their count. Only a
+ * feed with events has joints. Moves a calibrated joint's zero by the
+ * headings the filters learnt since (swl_joint_shift_address). */
+int swl_analysis_joints(swl_analysis *a, swl_analysis_joint *out, int max);
+
+/* The nodes of the wrist hinge among the session's placements (the one
+ * rule, swl_metrics_hinge_nodes): 1 and both indices, else 0 and -1. */
+int swl_analysis_hinge_nodes(const swl_analysis *a, int *arm, int *hand);
 
 /* Build a metrics track (core/swing/metrics.h) over one node's samples. */
 void swl_analysis_track(const swl_analysis *a, int node_index, swl_track *tr);
