@@ -9,7 +9,7 @@
 # physics, kalman, synth) and tui/ keeps its batch commands apart, and a
 # check that read only the top folder would pass on a moved file unseen.
 . "$top_srcdir/tests/lib.sh"
-plan 10
+plan 11
 cd "$top_srcdir" || exit 1
 # The C sources of a layer, every subfolder included, in a stable order.
 sources() { find "$1" -name '*.[ch]' -type f | LC_ALL=C sort; }
@@ -37,6 +37,14 @@ if [ -z "$top" ]; then ok "every core/ source is in a domain folder"; else fail 
 # The walk sees files in subfolders (a check on a flat list would not).
 n=$(echo "$core_src" | grep -c '^core/[^/]*/')
 if [ "$n" -gt 0 ]; then ok "the checks read $n sources in core/'s subfolders"; else fail "no source found in core/'s subfolders"; fi
+# One orchestrator: core/swing/analysis.h alone wires fusion, the swing
+# detector and the joints; the interface feeds it and draws what it says.
+# Still outside it, to go when its whole-file path calls swl_analysis
+# (issue 22, "One orchestrator"): the command fuse.
+wires_allowed='tui/commands/cmd_fuse.c'
+hits=$(code $(echo "$tui_src" | grep -vxF "$wires_allowed") | grep -E ':[0-9]+: .*\b(swl_fusion_(new|update|update_raw)|swl_phase_(new|add|finish)|swl_joint_(init|calibrate|shift_address)|swl_metrics_compute)[[:space:]]*\(')
+if [ -z "$hits" ]; then ok "tui/ wires no fusion, detector, joints or metrics (swl_analysis does)"
+else fail "tui/ wires the pipeline itself: $hits"; fi
 # Every source names its licence (LICENSE: MIT) in its first lines.
 hits=$(for f in $core_src $io_src $tui_src $(find tests -name '*.[ch]' -o -name '*.sh' | LC_ALL=C sort); do
 	head -n 3 "$f" | grep -q 'SPDX-License-Identifier: MIT' || echo "$f"; done)

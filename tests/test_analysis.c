@@ -1033,6 +1033,139 @@ START_TEST(window_keeps_gait_tracks_whole)
 }
 END_TEST
 
+/* What the live feed's callbacks were told, in order. */
+#define LOG_MAX 512
+struct event_log {
+	int n;
+	struct {
+		char kind;           /* 'p' phase, 'c' calibrated, 's' swing */
+		int type;            /* the phase event's */
+		double t;
+	} e[LOG_MAX];
+	int n_swings;
+	swl_swing_metrics m[16];
+};
+
+static void log_phase(void *user, const swl_phase_event *ev)
+{
+	struct event_log *l = user;
+	ck_assert_int_lt(l->n, LOG_MAX);
+	l->e[l->n].kind = 'p';
+	l->e[l->n].type = ev->type;
+	l->e[l->n++].t = ev->t;
+}
+
+static void log_calibrated(void *user, double t)
+{
+	struct event_log *l = user;
+	ck_assert_int_lt(l->n, LOG_MAX);
+	l->e[l->n].kind = 'c';
+	l->e[l->n].type = -1;
+	l->e[l->n++].t = t;
+}
+
+static void log_swing(void *user, const swl_swing_metrics *m)
+{
+	struct event_log *l = user;
+	ck_assert_int_lt(l->n, LOG_MAX);
+	ck_assert_int_lt(l->n_swings, 16);
+	memcpy(&l->m[l->n_swings++], m, sizeof *m);
+	l->e[l->n].kind = 's';
+	l->e[l->n].type = -1;
+	l->e[l->n++].t = m->ev.impact;
+}
+
+/* The live use: a multi-node session fed one sample at a time
+ * (swl_analysis_feed) tells each swing's events in their order, zeroes
+ * the joints right after each address, and passes each swing's metrics
+ * to the callback once, as swl_analysis_run finds them on the same
+ * samples; the accessors give the newest orientations. */
+START_TEST(live_feed_callbacks_match_run)
+{
+	swl_synth_params p;
+	swl_synth_params_default(&p, SWL_SYNTH_MID);
+	p.swings = 3;
+	p.seed = 31;
+	struct synth_run r;
+	synth_run(&p, &r);
+	swl_analysis *whole;
+	ck_assert_int_eq(swl_analysis_run(&r.session, r.s, r.n, NULL, &whole), 0);
+	ck_assert_int_eq(whole->n_swings, truth_swings(&r));
+	static struct event_log log;
+	memset(&log, 0, sizeof log);
+	swl_analysis_events ev = {.user = &log, .phase = log_phase, .calibrated = log_calibrated, .swing = log_swing};
+	swl_analysis_opts o;
+	swl_analysis_opts_default(&o);
+	o.events = &ev;
+	swl_analysis *a;
+	ck_assert_int_eq(swl_analysis_begin(&r.session, &o, 0, &a), 0);
+	int joints_seen = 0;
+	for (size_t i = 0; i < r.n; i++) {
+		int k = swl_session_node_index(&r.session, r.s[i].node);
+		ck_assert_int_eq(swl_analysis_feed(a, k, &r.s[i]), 0);
+		swl_quat q;
+		int field;
+		ck_assert_int_eq(swl_analysis_node_state(a, k, &q, &field), 1);
+		ck_assert(memcmp(&q, &a->nodes[k].q[a->nodes[k].n - 1], sizeof q) == 0);
+		if (i % 997 == 0) {
+			swl_analysis_joint jt[SWL_JOINT_KIND_COUNT];
+			joints_seen |= swl_analysis_joints(a, jt, SWL_JOINT_KIND_COUNT) > 0;
+		}
+	}
+	/* The wrist (lead wrist and thumb), zeroed at the last address. */
+	swl_analysis_joint jt[SWL_JOINT_KIND_COUNT];
+	ck_assert_int_gt(swl_analysis_joints(a, jt, SWL_JOINT_KIND_COUNT), 0);
+	ck_assert_int_eq(jt[0].calibrated, 1);
+	/* Every swing is told before the end (the feed flushes itself). */
+	ck_assert_int_eq(log.n_swings, whole->n_swings);
+	ck_assert_int_eq(swl_analysis_end(a, &r.session, (long)r.n), 0);
+	ck_assert_int_eq(log.n_swings, whole->n_swings);
+	assert_same_analysis(a, whole);
+	for (int i = 0; i < whole->n_swings; i++)
+		ck_assert(memcmp(&log.m[i], &whole->swings[i], sizeof log.m[i]) == 0);
+	/* Per swing: address, calibrated at once at its time, takeaway, top,
+	 * impact, finish, the swing event (a later address may come first
+	 * when the golfer addresses again); its metrics after its swing
+	 * event, in between the next swing's events. */
+	static const int order[] = {SWL_EVENT_ADDRESS, -1, SWL_EVENT_TAKEAWAY, SWL_EVENT_TOP,
+				    SWL_EVENT_IMPACT, SWL_EVENT_FINISH, SWL_EVENT_SWING};
+	int seq[LOG_MAX], ns = 0, sw = 0, told = 0;
+	for (int i = 0; i < log.n; i++) {
+		if (log.e[i].kind != 's') {
+			seq[ns++] = i;
+			if (log.e[i].kind == 'p' && log.e[i].type == SWL_EVENT_SWING)
+				sw++;
+			continue;
+		}
+		ck_assert_int_lt(told, sw);
+		ck_assert(same(log.e[i].t, whole->swings[told].ev.impact));
+		told++;
+	}
+	for (int i = 0, swings = 0; i < ns; i++) {
+		if (log.e[seq[i]].kind != 'p' || log.e[seq[i]].type != SWL_EVENT_SWING)
+			continue;
+		ck_assert_int_ge(i, 6);
+		for (int j = 0; j < 7; j++) {
+			int at = seq[i - 6 + j];
+			int want = order[j] < 0 ? 'c' : 'p';
+			ck_assert_int_eq(log.e[at].kind, want);
+			if (order[j] >= 0)
+				ck_assert_int_eq(log.e[at].type, order[j]);
+			if (j > 0)
+				ck_assert(log.e[at].t >= log.e[seq[i - 6 + j - 1]].t);
+		}
+		ck_assert(log.e[seq[i - 5]].t == log.e[seq[i - 6]].t);
+		ck_assert(same(log.e[seq[i - 2]].t, whole->swings[swings++].ev.impact));
+	}
+	ck_assert_int_eq(sw, whole->n_swings);
+	ck_assert_int_eq(told, whole->n_swings);
+	ck_assert(joints_seen);
+	swl_analysis_free(a);
+	swl_analysis_free(whole);
+	free(r.s);
+}
+END_TEST
+
 static Suite *analysis_suite(void)
 {
 	Suite *s = suite_create("analysis");
@@ -1061,6 +1194,7 @@ static Suite *analysis_suite(void)
 	tcase_add_test(ts, window_nodes_declared_at_first_sample);
 	tcase_add_test(ts, window_folds_a_long_address);
 	tcase_add_test(ts, window_keeps_gait_tracks_whole);
+	tcase_add_test(ts, live_feed_callbacks_match_run);
 	suite_add_tcase(s, ts);
 	return s;
 }

@@ -22,6 +22,7 @@
 #include <stdint.h>
 
 #include "core/sensor/fusion.h"
+#include "core/sensor/joints.h"
 #include "core/swing/gait.h"
 #include "core/swing/metrics.h"
 #include "core/swing/metric_table.h"
