@@ -16,7 +16,6 @@ allow='
 core/synth/synth.c
 core/swing/gait.c
 core/swing/phase.c
-tui/screen_live.c
 tui/screen_replay.c
 tui/screen_simulate.c
 tui/commands/cmd_fuse.c

@@ -26,6 +26,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/base/series.h"
 #include "io/live.h"
 #include "io/recording.h"
 #include "io/transport.h"
@@ -36,6 +37,7 @@
 #define START_MAX_PORTS 8        /* ports probed for nodes */
 #define START_PROBE_S 1.5        /* listen this long for nodes */
 #define START_PROBE_STATUS_S 6.0 /* and up to this long for a STATUS */
+#define START_RATE_PROBE 256     /* node clock stamps for a node's rate */
 
 enum item_kind { ITEM_RECORDING, ITEM_DEMO, ITEM_PORT, ITEM_SIM_RELEASE, ITEM_SIM_ROBOT, ITEM_SETTINGS, ITEM_HELP };
 
@@ -53,13 +55,15 @@ struct item {
 /* What a probe saw of one node (kept after the port is closed). */
 struct probe_node {
 	uint8_t id;
-	int placement;
-	int info_seen;        /* placement is the node's (INFO), not a default */
-	int status_seen;
-	double battery_v;
-	long samples, lost;   /* protocol counters: arrived and gaps */
+	protocol_node last;   /* as the parser last knew it: INFO (info_seen:
+				 the placement is the node's, not a default),
+				 STATUS, arrived and lost samples */
 	long count;           /* samples seen by the probe */
-	int64_t us0, us1;     /* node clock of the first and last sample */
+	int64_t us0;          /* node clock of the first sample */
+	/* Node clock of the first samples (s from us0): the rate is the one
+	 * estimate of core/base/series.h, as the live view's and a
+	 * recording's without rate_hz. */
+	double t[START_RATE_PROBE];
 };
 
 struct probe {
@@ -142,13 +146,7 @@ static void probe_service(app *a, struct probe *p)
 			p->node[k].id = ids[i];
 			p->n++;
 		}
-		struct probe_node *pn = &p->node[k];
-		pn->placement = ln->info.placement;
-		pn->info_seen = ln->info_seen;
-		pn->status_seen = ln->status_seen;
-		pn->battery_v = ln->battery_v;
-		pn->samples = ln->samples;
-		pn->lost = ln->lost;
+		p->node[k].last = *ln;
 		all_status &= ln->status_seen && ln->info_seen;
 	}
 	/* The samples: their node clocks give each node's rate. */
@@ -158,9 +156,11 @@ static void probe_service(app *a, struct probe *p)
 		for (int k = 0; k < p->n; k++)
 			if (p->node[k].id == smp.node) {
 				struct probe_node *pn = &p->node[k];
-				if (pn->count++ == 0)
+				if (pn->count == 0)
 					pn->us0 = us;
-				pn->us1 = us;
+				if (pn->count < START_RATE_PROBE)
+					pn->t[pn->count] = 1e-6 * (double)(us - pn->us0);
+				pn->count++;
 				break;
 			}
 	double el = now - p->t0;
@@ -230,15 +230,17 @@ static void probe_line(const struct probe *p, int k, char *buf, size_t len)
 		return;
 	}
 	const struct probe_node *pn = &p->node[k];
+	const protocol_node *ln = &pn->last;
 	char rate[24] = "  -- Hz", batt[16] = "-- V", sig[16] = "--";
-	if (pn->count >= 2 && pn->us1 > pn->us0)
-		snprintf(rate, sizeof rate, "%4.0f Hz", (double)(pn->count - 1) * 1e6 / (double)(pn->us1 - pn->us0));
-	if (pn->status_seen)
-		snprintf(batt, sizeof batt, "%.2f V", pn->battery_v);
-	if (pn->samples + pn->lost > 0)
-		snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)pn->samples / (double)(pn->samples + pn->lost));
+	double hz = swl_series_rate(pn->t, pn->count < START_RATE_PROBE ? (size_t)pn->count : START_RATE_PROBE);
+	if (hz > 0)
+		snprintf(rate, sizeof rate, "%4.0f Hz", hz);
+	if (ln->status_seen)
+		snprintf(batt, sizeof batt, "%.2f V", ln->battery_v);
+	if (ln->samples + ln->lost > 0)
+		snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)ln->samples / (double)(ln->samples + ln->lost));
 	snprintf(buf, len, "node %d %-11s %s  %s  %s of samples arrived", pn->id,
-		 pn->info_seen ? swl_placement_name(pn->placement) : "(no INFO)", rate, batt, sig);
+		 ln->info_seen ? swl_placement_name(ln->info.placement) : "(no INFO)", rate, batt, sig);
 }
 
 static int cmp_item(const void *pa, const void *pb)
