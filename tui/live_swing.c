@@ -55,7 +55,7 @@ static int analysis_begin(app *a, struct live_view *s, double rate)
 	s->an_events = (swl_analysis_events){.user = s, .phase = on_phase, .swing = on_swing};
 	swl_analysis_opts o;
 	swl_analysis_opts_default(&o);
-	o.level = a->set.level;
+	o.level = s->level = a->set.level;
 	o.events = &s->an_events;
 	return swl_analysis_begin(&s->an_ses, &o, 0, &s->an);
 }
@@ -135,6 +135,17 @@ int live_swing_feed(struct live_view *s, int k, const swl_sample *smp, swl_quat 
 	int rc = swl_analysis_feed(s->an, nd->ai, smp);
 	nd->fused = swl_analysis_node_state(s->an, nd->ai, q, &nd->field);
 	return rc;
+}
+
+void live_swing_club_follow(app *a, struct live_view *s)
+{
+	char club[32];
+	double len;
+	live_swing_club(a, s, club, sizeof club, &len);
+	if (s->an && len != s->an_ses.club_length_m) {
+		s->an_ses.club_length_m = len;
+		swl_analysis_set_club(s->an, len);
+	}
 }
 
 int live_swing_driver(const struct live_view *s)

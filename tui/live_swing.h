@@ -71,6 +71,7 @@ struct live_view {
 	int an_view[LIVE_NODES]; /* node[] index of each analysis node */
 	int placed;            /* the placements were told (every node described) */
 	int an_failed;         /* the analysis ran out of memory: said once */
+	int level;             /* the checks' (enum swl_level): the settings' at the start */
 	/* The wrist hinge, as core/metrics measures it: the angle the lead
 	 * hand node has turned against the lead wrist/forearm node since
 	 * address (its value at the top is the card's "hinge top"). */
@@ -130,6 +131,10 @@ void live_swing_place(struct live_view *s);
  * orientation into *q (left as is while none) and its field. 0, or
  * SWL_ERR_MEM. The analysis' callbacks (below) run in here. */
 int live_swing_feed(struct live_view *s, int k, const swl_sample *smp, swl_quat *q);
+
+/* The club of the settings (or the demo's) for the swings measured from
+ * now on: the golfer may take another during the session. */
+void live_swing_club_follow(app *a, struct live_view *s);
 
 /* node[] index of the detector's node, -1 none. */
 int live_swing_driver(const struct live_view *s);

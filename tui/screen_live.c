@@ -420,6 +420,7 @@ static void live_tick(app *a, void *state, double now)
 	/* Held samples and reconnects are due without input. */
 	service(a, state);
 	write_club_change(a, state);
+	live_swing_club_follow(a, state);
 }
 
 /* ---- drawing ------------------------------------------------------------ */
@@ -467,7 +468,7 @@ static void big_phase(plot_grid *g, int x, int y, int w, int phase)
 static void draw_card(app *a, struct live_view *s, plot_grid *g, int x, int y, int w, int y_end)
 {
 	const swl_swing_metrics *m = &s->card;
-	app_printf(g, x, y++, w, THEME_HEADING, "Swing %d  (%s)", s->n_swings, swl_level_name(a->set.level));
+	app_printf(g, x, y++, w, THEME_HEADING, "Swing %d  (%s)", s->n_swings, swl_level_name(s->level));
 	y = card_metrics_draw(a, g, x, y, w, y_end, m);
 	card_checks_draw(g, x, y, w, y_end, m);
 }

@@ -211,6 +211,12 @@ int swl_analysis_joints(swl_analysis *a, swl_analysis_joint *out, int max);
  * rule, swl_metrics_hinge_nodes): 1 and both indices, else 0 and -1. */
 int swl_analysis_hinge_nodes(const swl_analysis *a, int *arm, int *hand);
 
+/* The golfer took a club of length_m (> 0) during a feed: the swings
+ * completed from now on are measured with it (unless the options fix
+ * club_length_m); a swing decided but still waiting for its last samples
+ * takes it too. */
+void swl_analysis_set_club(swl_analysis *a, double length_m);
+
 /* Build a metrics track (core/swing/metrics.h) over one node's samples. */
 void swl_analysis_track(const swl_analysis *a, int node_index, swl_track *tr);
 

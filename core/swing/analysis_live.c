@@ -155,3 +155,9 @@ int swl_analysis_hinge_nodes(const swl_analysis *a, int *arm, int *hand)
 	*arm = *hand = -1;
 	return 0;
 }
+
+void swl_analysis_set_club(swl_analysis *a, double length_m)
+{
+	if (length_m > 0)
+		a->session.club_length_m = length_m;
+}
