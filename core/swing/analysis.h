@@ -10,6 +10,12 @@
  *
  * Nodes are fused in parallel threads (one filter per node).
  *
+ * It is the one place that wires fusion, joints, phases and metrics:
+ * replay and analyze run it on a whole file, fuse and a parallel reader
+ * feed it in blocks (swl_analysis_begin/_add/_end), the live view one
+ * sample at a time with event callbacks (swl_analysis_feed,
+ * swl_analysis_events) and reads what it draws from the accessors.
+ *
  * Ownership: swl_analysis_run() allocates the result; the caller frees it
  * with swl_analysis_free(). The input is only read. Blocks for the time of
  * the computation (about 0.2 us per sample per core); no I/O.
