@@ -63,8 +63,12 @@ static int analysis_begin(app *a, struct live_view *s, double rate)
 void live_swing_join(app *a, struct live_view *s, int k)
 {
 	struct live_node *nd = &s->node[k];
+	if (s->an_failed)
+		return;
 	if (!s->an && analysis_begin(a, s, nd->rate) < 0) {
 		s->an = NULL;
+		s->an_failed = 1;
+		app_message(a, "live: out of memory: no analysis (the recording goes on)");
 		return;
 	}
 	/* What INFO said (ranges, magnetometer), the placement only once

@@ -118,7 +118,7 @@ int live_swing_placement(const struct live_view *s, uint8_t id);
 const swl_node_info *live_swing_calibration(const app *a, const struct live_view *s, uint8_t id);
 
 /* Node k has a rate: the analysis is told of it (begun with the first
- * such node; nothing when that fails, the node then stays unfused). */
+ * such node; when that fails, said once, and no node is fused). */
 void live_swing_join(app *a, struct live_view *s, int k);
 
 /* Once every node of the port has described itself (INFO, at start and
