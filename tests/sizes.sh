@@ -13,7 +13,6 @@ max_func=120
 # list when it fits. An entry that no longer violates fails the test too,
 # so the list cannot go stale.
 allow='
-tui/screen_live.c
 '
 funcs() { awk -f "$top_srcdir/tests/code.awk" "$@" | awk -f "$top_srcdir/tests/funclen.awk"; }
 allowed() { echo "$allow" | grep -qxF "$1"; }
