@@ -3,21 +3,18 @@
 #include <config.h>
 
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "core/base/error.h"
+#include "core/base/workpool.h"
 #include "core/swing/analysis_fuse.h"
 
 struct fuse_job {
 	swl_analysis *a;
 	const swl_analysis_opts *opts;
 	double rate;
-	int next;               /* next node to fuse (under lock) */
-	pthread_mutex_t lock;
-	int err;
+	int rc[SWL_MAX_NODES];  /* per node: 0 or its error */
 };
 
 void swl_analysis_fuse_range(swl_node_track *nt, swl_fusion *f, int use_mag, size_t from, size_t to,
@@ -87,43 +84,18 @@ static int fuse_node(swl_node_track *nt, double session_rate, const swl_analysis
 	return 0;
 }
 
-static void *fuse_worker(void *arg)
+static void fuse_one(void *ctx, int k)
 {
-	struct fuse_job *job = arg;
-	for (;;) {
-		pthread_mutex_lock(&job->lock);
-		int k = job->next++;
-		pthread_mutex_unlock(&job->lock);
-		if (k >= job->a->n_nodes)
-			break;
-		int rc = fuse_node(&job->a->nodes[k], job->rate, job->opts);
-		if (rc < 0) {
-			pthread_mutex_lock(&job->lock);
-			job->err = rc;
-			pthread_mutex_unlock(&job->lock);
-		}
-	}
-	return NULL;
+	struct fuse_job *job = ctx;
+	job->rc[k] = fuse_node(&job->a->nodes[k], job->rate, job->opts);
 }
 
 int swl_analysis_fuse_all(swl_analysis *a, double rate, const swl_analysis_opts *o)
 {
-	struct fuse_job job = {.a = a, .opts = o, .rate = rate, .next = 0, .err = 0};
-	pthread_mutex_init(&job.lock, NULL);
-	long cores = sysconf(_SC_NPROCESSORS_ONLN);
-	int nt = o->threads > 0 ? o->threads : (int)(cores > 0 ? cores : 1);
-	if (nt > a->n_nodes)
-		nt = a->n_nodes;
-	if (nt > 16)
-		nt = 16;
-	pthread_t th[16];
-	int started = 0;
-	for (int i = 1; i < nt; i++)
-		if (pthread_create(&th[started], NULL, fuse_worker, &job) == 0)
-			started++;
-	fuse_worker(&job); /* this thread works too */
-	for (int i = 0; i < started; i++)
-		pthread_join(th[i], NULL);
-	pthread_mutex_destroy(&job.lock);
-	return job.err;
+	struct fuse_job job = {.a = a, .opts = o, .rate = rate};
+	swl_workpool_run(o->threads, a->n_nodes, fuse_one, &job);
+	for (int k = 0; k < a->n_nodes; k++)
+		if (job.rc[k] < 0)
+			return job.rc[k];
+	return 0;
 }

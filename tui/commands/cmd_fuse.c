@@ -17,10 +17,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "core/base/workpool.h"
 #include "tui/cmdtable.h"
 #include "tui/commands/cmd_fuse.h"
 #include "tui/commands/commands.h"
-#include "tui/commands/workpool.h"
 
 static const cmdtable_opt fuse_opts[] = {
 	{CT_FILE("--output", "OUT", "write to OUT instead of stdout"), .short_name = 'o'},
@@ -36,7 +36,7 @@ static const cmdtable_opt fuse_opts[] = {
 	{CT_DOUBLE("--calib", "S", 0, 3600, "0.5", "s",
 		   "the address pose used for the calibration: the first S seconds of the recording; its "
 		   "headings are corrected as the magnetometer offsets get learnt later")},
-	{CT_INT("--threads", "N", 1, WORKPOOL_MAX_THREADS, "2", "", "worker threads")},
+	{CT_INT("--threads", "N", 1, SWL_WORKPOOL_MAX_THREADS, "2", "", "worker threads")},
 	{CT_FLAG("--timing", "print the wall time of each stage (read, fuse, joints, format+write) and the "
 			     "samples on stderr")},
 };

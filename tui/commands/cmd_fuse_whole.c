@@ -2,10 +2,10 @@
 /* swinglab fuse, the whole-file path (see cmd_fuse.h): --smooth,
  * --joints, pipes and files without a rate. The whole recording is
  * loaded; swl_analysis (fuse-only) fuses every node, in parallel threads,
- * except for a causal --joints, whose filters run here because the joints
- * need each filter's heading marks (swl_fusion_mark_get, which the
- * analysis' tracks do not keep); then the joint columns; then the rows
- * are formatted in parallel chunks and written in order. */
+ * or for a causal --joints its joint rows (swl_analysis_joint_fuse: each
+ * filter keeps the heading marks the joints need); then the joint columns
+ * (swl_analysis_joint_angles); then the rows are formatted in parallel
+ * chunks and written in order. */
 #include <config.h>
 
 #include <errno.h>
@@ -13,19 +13,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/base/workpool.h"
 #include "core/base/error.h"
 #include "core/swing/analysis.h"
 #include "io/hostclock.h"
 #include "tui/commands/cmd_fuse.h"
-#include "tui/commands/workpool.h"
 
 typedef struct whole {
 	const cmd_fuse_opts *o;
 	recording *rec;
-	cmd_fuse_rows rows;
+	swl_joint_rows rows;
 	long missing, saturated;
 	double t_start, t_read, t_fuse, t_joint;
-	cmd_fuse_joint jc[CMD_FUSE_MAX_JOINTS];
+	swl_joint_column jc[SWL_ANALYSIS_MAX_JOINTS];
 	int n_joint;
 	float *ang;                /* n_joint * 3 per row, or NULL */
 	FILE *out;
@@ -77,92 +77,26 @@ static int fuse_by_analysis(whole *w)
 
 /* ---- the causal filters with heading marks (--joints) --------------------- */
 
-typedef struct node_job {
-	const recording *rec;
-	const swl_node_info *info;
-	const size_t *idx;         /* rows of this node, in order */
-	size_t n;
-	int use_mag;
-	double rate, calib_end;    /* t_s where the calibration window ends */
-	cmd_fuse_rows *rows;       /* shared: each job writes its own rows */
-	swl_fusion_stats stats;
-	int rc;
-} node_job;
-
-static void fuse_marked_node(void *ctx, int i)
-{
-	node_job *j = &((node_job *)ctx)[i];
-	swl_fusion_params p;
-	swl_fusion_params_default(&p);
-	p.use_mag = j->use_mag;
-	swl_fusion_params_node(&p, j->info);
-	swl_fusion *f = NULL;
-	j->rc = swl_fusion_new(&p, j->rate, j->info->gyro_range_dps, &f);
-	if (j->rc != 0)
-		return;
-	const swl_sample *all = j->rec->samples;
-	cmd_fuse_rows *w = j->rows;
-	int started = 0, marked = 0;
-	swl_fusion_mark mk;
-	for (size_t k = 0; k < j->n; k++) {
-		size_t r = j->idx[k];
-		if (swl_fusion_update(f, &all[r]))
-			started = 1;
-		w->q[r] = swl_fusion_get_quat(f);
-		w->valid[r] = (unsigned char)started;
-		if (!marked || all[r].t <= j->calib_end) {
-			swl_fusion_mark_get(f, &mk);
-			marked = 1;
-			w->shift[r] = 0.0f;
-		} else {
-			w->shift[r] = (float)swl_fusion_mark_heading(f, &mk);
-		}
-	}
-	j->stats = *swl_fusion_get_stats(f);
-	swl_fusion_free(f);
-}
-
-/* Rows per node (a counting sort by session index), one job per node with
- * rows, the jobs on the worker pool. */
 static int fuse_marked(whole *w, double rate)
 {
-	const recording *rec = w->rec;
-	const swl_session *ses = &rec->session;
-	size_t n = rec->n_samples;
-	size_t *idx = malloc((n ? n : 1) * sizeof *idx);
-	if (!idx) {
+	const swl_session *ses = &w->rec->session;
+	swl_fusion_stats stats[SWL_MAX_NODES];
+	int bad = 0;
+	int rc = swl_analysis_joint_fuse(ses, &w->rows, rate, !w->o->no_mag, w->o->calib_s, w->o->threads, stats, &bad);
+	if (rc == SWL_ERR_MEM) {
 		fprintf(stderr, "swinglab fuse: %s: out of memory\n", w->o->path);
-		return SWL_ERR_MEM;
+		return rc;
 	}
-	size_t count[SWL_MAX_NODES + 1] = {0}, start[SWL_MAX_NODES + 1], fill[SWL_MAX_NODES + 1];
-	for (size_t r = 0; r < n; r++)
-		count[w->rows.slot[rec->samples[r].node]]++;
-	size_t acc = 0;
-	for (int i = 0; i <= SWL_MAX_NODES; i++) {
-		start[i] = fill[i] = acc;
-		acc += count[i];
+	if (rc != 0) {
+		fprintf(stderr, "swinglab fuse: %s: node %d: %s\n", w->o->path, ses->nodes[bad].id, swl_strerror(rc));
+		return rc;
 	}
-	for (size_t r = 0; r < n; r++)
-		idx[fill[w->rows.slot[rec->samples[r].node]]++] = r;
-	node_job jobs[SWL_MAX_NODES];
-	int nj = 0;
-	for (int i = 0; i < ses->n_nodes; i++)
-		if (count[i] > 0)
-			jobs[nj++] = (node_job){.rec = rec, .info = &ses->nodes[i], .idx = idx + start[i], .n = count[i],
-						.use_mag = !w->o->no_mag && ses->nodes[i].has_mag, .rate = rate,
-						.calib_end = (n ? rec->samples[0].t : 0.0) + w->o->calib_s,
-						.rows = &w->rows};
-	workpool_run(w->o->threads, nj, fuse_marked_node, jobs);
-	free(idx);
-	for (int k = 0; k < nj; k++) {
-		if (jobs[k].rc != 0) {
-			fprintf(stderr, "swinglab fuse: %s: node %d: %s\n", w->o->path, jobs[k].info->id,
-				swl_strerror(jobs[k].rc));
-			return jobs[k].rc;
-		}
-		w->missing += jobs[k].stats.missing;
-		w->saturated += jobs[k].stats.gyro_saturated;
-		cmd_fuse_warn_field(w->o->path, jobs[k].info, &jobs[k].stats);
+	for (int k = 0; k < ses->n_nodes; k++) {
+		if (stats[k].fed == 0 && stats[k].missing == 0) /* no row of this node */
+			continue;
+		w->missing += stats[k].missing;
+		w->saturated += stats[k].gyro_saturated;
+		cmd_fuse_warn_field(w->o->path, &ses->nodes[k], &stats[k]);
 	}
 	return 0;
 }
@@ -176,7 +110,8 @@ static int whole_fuse(whole *w)
 	const swl_session *ses = &rec->session;
 	size_t n = rec->n_samples;
 	int marks = w->o->joints && !w->o->smooth;
-	w->rows.rec = rec;
+	w->rows.samples = rec->samples;
+	w->rows.n = n;
 	w->rows.q = malloc((n ? n : 1) * sizeof *w->rows.q);
 	w->rows.valid = calloc(n ? n : 1, 1);
 	w->rows.shift = marks ? malloc((n ? n : 1) * sizeof *w->rows.shift) : NULL;
@@ -204,7 +139,7 @@ static int whole_fuse(whole *w)
 static int whole_joints(whole *w)
 {
 	const swl_session *ses = &w->rec->session;
-	w->n_joint = w->o->joints ? cmd_fuse_joints_find(ses, w->jc) : 0;
+	w->n_joint = w->o->joints ? swl_analysis_joint_find(ses, w->jc) : 0;
 	if (w->o->joints && w->n_joint == 0)
 		fprintf(stderr, "swinglab fuse: %s: no joint has both of its nodes; no joint columns\n", w->o->path);
 	if (w->n_joint == 0)
@@ -221,7 +156,7 @@ static int whole_joints(whole *w)
 		fprintf(stderr, "swinglab fuse: %s: out of memory\n", w->o->path);
 		return SWL_ERR_MEM;
 	}
-	cmd_fuse_joints_angles(&w->rows, w->o, w->jc, w->n_joint, w->ang);
+	swl_analysis_joint_angles(&w->rows, w->o->calib_s, w->o->facing_deg, w->jc, w->n_joint, w->ang);
 	return 0;
 }
 
@@ -263,7 +198,7 @@ static void format_rows(void *ctx, int i)
 static int write_chunks(whole *w)
 {
 	const size_t chunk = 1u << 20, n = w->rec->n_samples;
-	fmt_job fj[WORKPOOL_MAX_THREADS];
+	fmt_job fj[SWL_WORKPOOL_MAX_THREADS];
 	int rc = 0;
 	for (size_t r0 = 0; r0 < n && rc == 0;) {
 		int nf = 0;
@@ -271,7 +206,7 @@ static int write_chunks(whole *w)
 			fj[nf] = (fmt_job){.w = w, .from = r0, .to = r0 + chunk < n ? r0 + chunk : n};
 			r0 = fj[nf].to;
 		}
-		workpool_run(w->o->threads, nf, format_rows, fj);
+		swl_workpool_run(w->o->threads, nf, format_rows, fj);
 		for (int k = 0; k < nf; k++) {
 			if (rc == 0 && fj[k].rc != 0) {
 				fprintf(stderr, "swinglab fuse: %s: out of memory\n", w->o->path);

@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-/* swinglab: the batch commands' worker pool (see workpool.h). */
+/* swinglab core: the worker pool (see workpool.h). */
 #include <config.h>
 
 #include <pthread.h>
+#include <unistd.h>
 
-#include "tui/commands/workpool.h"
+#include "core/base/workpool.h"
 
 typedef struct workpool {
 	void (*job)(void *ctx, int i);
@@ -26,15 +27,19 @@ static void *workpool_worker(void *arg)
 	}
 }
 
-void workpool_run(int threads, int n, void (*job)(void *ctx, int i), void *ctx)
+void swl_workpool_run(int threads, int n, void (*job)(void *ctx, int i), void *ctx)
 {
+	if (threads <= 0) {
+		long cores = sysconf(_SC_NPROCESSORS_ONLN);
+		threads = cores > 0 ? (int)cores : 1;
+	}
 	workpool w = {.job = job, .ctx = ctx, .n = n, .next = 0};
 	pthread_mutex_init(&w.lock, NULL);
 	if (threads > n)
 		threads = n;
-	if (threads > WORKPOOL_MAX_THREADS)
-		threads = WORKPOOL_MAX_THREADS;
-	pthread_t th[WORKPOOL_MAX_THREADS];
+	if (threads > SWL_WORKPOOL_MAX_THREADS)
+		threads = SWL_WORKPOOL_MAX_THREADS;
+	pthread_t th[SWL_WORKPOOL_MAX_THREADS];
 	int started = 0;
 	for (int k = 1; k < threads; k++)
 		if (pthread_create(&th[started], NULL, workpool_worker, &w) == 0)
