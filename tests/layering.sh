@@ -38,11 +38,9 @@ if [ -z "$top" ]; then ok "every core/ source is in a domain folder"; else fail 
 n=$(echo "$core_src" | grep -c '^core/[^/]*/')
 if [ "$n" -gt 0 ]; then ok "the checks read $n sources in core/'s subfolders"; else fail "no source found in core/'s subfolders"; fi
 # One orchestrator: core/swing/analysis.h alone wires fusion, the swing
-# detector and the joints; the interface feeds it and draws what it says.
-# Still outside it, to go when its whole-file path calls swl_analysis
-# (issue 22, "One orchestrator"): the command fuse.
-wires_allowed='tui/commands/cmd_fuse.c'
-hits=$(code $(echo "$tui_src" | grep -vxF "$wires_allowed") | grep -E ':[0-9]+: .*\b(swl_fusion_(new|update|update_raw)|swl_phase_(new|add|finish)|swl_joint_(init|calibrate|shift_address)|swl_metrics_compute)[[:space:]]*\(')
+# detector and the joints; the interface and the commands feed it and
+# show what it says.
+hits=$(code $tui_src | grep -E ':[0-9]+: .*\b(swl_fusion_(new|update|update_raw)|swl_phase_(new|add|finish)|swl_joint_(init|calibrate|shift_address)|swl_metrics_compute)[[:space:]]*\(')
 if [ -z "$hits" ]; then ok "tui/ wires no fusion, detector, joints or metrics (swl_analysis does)"
 else fail "tui/ wires the pipeline itself: $hits"; fi
 # Every source names its licence (LICENSE: MIT) in its first lines.

@@ -226,4 +226,55 @@ void swl_analysis_set_club(swl_analysis *a, double length_m);
 /* Build a metrics track (core/swing/metrics.h) over one node's samples. */
 void swl_analysis_track(const swl_analysis *a, int node_index, swl_track *tr);
 
+/* ---- joint rows: the joint angles of a whole recording (fuse --joints) ----
+ *
+ * Every row of a recording (interleaved nodes, in input order) with its
+ * node's orientation, and the joint angles between the nodes of each
+ * joint the session has. Causal: each node's own filter runs forward,
+ * keeping the heading marks of the calibration window so that the joints'
+ * address headings follow what the filter learns later (a heading
+ * corrected by the magnetometer after the address). --smooth instead
+ * fuses through swl_analysis_run and passes shift NULL. */
+
+#define SWL_ANALYSIS_MAX_JOINTS 8
+
+typedef struct swl_joint_column {
+	swl_joint j;
+	int prox, dist;              /* node indices in the session */
+	char name[48];               /* "lead_knee" */
+} swl_joint_column;
+
+typedef struct swl_joint_rows {
+	const swl_sample *samples;   /* the recording's rows */
+	size_t n;
+	unsigned char slot[256];     /* session index of each node id (SWL_MAX_NODES: none) */
+	swl_quat *q;                 /* q[row], the caller's array of n */
+	unsigned char *valid;        /* 1 where q[row] is set (n, the caller's) */
+	float *shift;                /* NULL, or per row the heading error (rad) of the
+				      * node's orientation at the end of the calibration
+				      * window, as the offset learnt since says
+				      * (swl_fusion_mark_heading; 0 inside it) */
+} swl_joint_rows;
+
+/* Every joint whose two nodes session ses has, at most
+ * SWL_ANALYSIS_MAX_JOINTS, into jc. Returns how many. */
+int swl_analysis_joint_find(const swl_session *ses, swl_joint_column *jc);
+
+/* Fuse every row of w causally (q, valid and shift, which must be set),
+ * nodes in parallel on up to threads threads (<= 0: one per core), at
+ * rate Hz, the magnetometer where use_mag and the node has one, the marks
+ * kept over the first calib_s seconds. stats[ses->n_nodes] receives each
+ * node's filter statistics. Returns 0, or an error with *bad_node the
+ * session index of the node whose filter could not start. Blocks. */
+int swl_analysis_joint_fuse(const swl_session *ses, swl_joint_rows *w, double rate, int use_mag, double calib_s,
+			    int threads, swl_fusion_stats *stats, int *bad_node);
+
+/* The angles (deg) of n_joint joints at every row, ang[(row * n_joint +
+ * k) * 3 + i], nan until both nodes have an orientation: each joint is
+ * calibrated on the mean orientations of the first calib_s seconds,
+ * facing facing_deg, then read with the latest orientation of each node
+ * (nodes interleave instant by instant). Never blocks. */
+void swl_analysis_joint_angles(const swl_joint_rows *w, double calib_s, double facing_deg, swl_joint_column *jc,
+			       int n_joint, float *ang);
+
 #endif

@@ -33,7 +33,6 @@ typedef struct cmd_fuse_opts {
  * ",angle" of a joint column. */
 #define CMD_FUSE_ROW_MAX 80
 #define CMD_FUSE_ANG_MAX 12
-#define CMD_FUSE_MAX_JOINTS 8
 
 /* v with exactly dec decimals at p, printf's rounding, "nan" when not
  * finite, no sign on a zero (io/numfmt.h); at most NUMFMT_SHORT bytes for
@@ -61,37 +60,5 @@ int cmd_fuse_stream_run(const cmd_fuse_opts *o);
 
 /* The whole-file path: returns the exit status. */
 int cmd_fuse_whole_run(const cmd_fuse_opts *o);
-
-/* One joint-angle column triple. */
-typedef struct cmd_fuse_joint {
-	swl_joint j;
-	int prox, dist;              /* node indices in the session */
-	char name[48];               /* "lead_knee" */
-} cmd_fuse_joint;
-
-/* Every joint whose two nodes session ses has, at most
- * CMD_FUSE_MAX_JOINTS, into jc. Returns how many. */
-int cmd_fuse_joints_find(const swl_session *ses, cmd_fuse_joint *jc);
-
-/* The fused rows of a whole recording, in input order, as the joints
- * read them. */
-typedef struct cmd_fuse_rows {
-	const recording *rec;
-	unsigned char slot[256];     /* session index of each node id (SWL_MAX_NODES: none) */
-	swl_quat *q;                 /* q[row] */
-	unsigned char *valid;        /* 1 where q[row] is set */
-	float *shift;                /* NULL, or per row the heading error (rad) of the
-				      * node's orientation at the end of the calibration
-				      * window, as the offset learnt since says
-				      * (swl_fusion_mark_heading; 0 inside it) */
-} cmd_fuse_rows;
-
-/* The angles (deg) of n_joint joints at every row, ang[(row * n_joint +
- * k) * 3 + i], nan until both nodes have an orientation: each joint is
- * calibrated on the mean orientations of the first calib_s seconds,
- * facing facing_deg, then read with the latest orientation of each node
- * (nodes interleave instant by instant). Never blocks. */
-void cmd_fuse_joints_angles(const cmd_fuse_rows *w, const cmd_fuse_opts *o, cmd_fuse_joint *jc, int n_joint,
-			    float *ang);
 
 #endif
