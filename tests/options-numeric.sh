@@ -24,7 +24,8 @@ simulate robot|
 tui|
 demo|
 demo --headless|$demo
-replay|$demo"
+replay|$demo
+history compare|1 --db $scratch/h.db"
 # table_options CMD...: the int and double rows of the command's table.
 table_options() {
 	"$SWINGLAB" --options | awk -F '\t' -v cmd="$*" 'NR > 1 && $1 == cmd && ($5 == "int" || $5 == "double") { print $2 }'

@@ -1,14 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /* swinglab history SUB: the swing history from the command line
- * (shared/spec/cli.md, `history`): option parsing and the subcommands;
- * the store is io/history.h, the JSON and CSV shapes cmd_history_out.c. */
+ * (shared/spec/cli.md, `history`). Each subcommand is a table of
+ * tui/cmdtable.h (listed in tables.def), so its parser, --help, the man
+ * page check and `swinglab --options` read the same rows; this file is
+ * those tables and the glue to the store (io/history.h); the JSON and CSV
+ * shapes are history_out.c. */
 #include <config.h>
 
 #include <errno.h>
-#include <getopt.h>
 #include <math.h>
 #include <pthread.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,177 +18,145 @@
 #include "core/swing/analysis.h"
 #include "io/history.h"
 #include "io/recording_analysis.h"
+#include "tui/cmdtable.h"
 #include "tui/commands/commands.h"
 #include "tui/commands/history_out.h"
-#include "tui/opts.h"
 
-/* The subcommands' usage lines, printed on bad usage and by --help. */
-static const struct {
-	const char *name, *usage;
-} subs[] = {
-	{"add", "history add FILE... [--club NAME[:LENGTH_M]] [--golfer NAME]"},
-	{"list", "history list [--club NAME] [--since DATE] [--json]"},
-	{"stats", "history stats [--club NAME] [--since DATE] [--by club|session|week] [--json]"},
-	{"exclude", "history exclude ID [--reason TEXT]"},
-	{"include", "history include ID"},
-	{"benchmark", "history benchmark ID"},
-	{"compare", "history compare ID [--to ID] [--json]"},
-	{"export", "history export [--csv|--json]"},
+/* Every subcommand takes --db; it is the first row of each table. */
+#define DB_ROW {CT_FILE("--db", "FILE", "the history database (default: $SWINGLAB_HISTORY, else " \
+			"$XDG_DATA_HOME/swinglab/history.db)")}
+#define CLUB_FILTER_ROW {CT_STRING("--club", "NAME", NULL, "only this club's swings ('unknown': those whose club is unknown)")}
+#define SINCE_ROW {CT_STRING("--since", "DATE", NULL, "only swings recorded at or after an ISO 8601 date or date-time")}
+#define JSON_ROW(what) {CT_FLAG("--json", what)}
+
+static const char *const by_choices[] = {"club", "session", "week", NULL};
+
+static const cmdtable_opt add_opts[] = {
+	DB_ROW,
+	{CT_STRING("--club", "NAME[:LENGTH_M]", NULL,
+		   "the club of every swing, with its length in metres (0.3 to 2.0) for the speed estimate "
+		   "(default: the recording's club and club_at lines)")},
+	{CT_STRING("--golfer", "NAME", NULL, "who swings (the history groups by it)")},
+};
+static const cmdtable_opt list_opts[] = {
+	DB_ROW, CLUB_FILTER_ROW, SINCE_ROW, JSON_ROW("{\"swings\": [...]} on stdout (shared/spec/cli.md)"),
+};
+static const cmdtable_opt stats_opts[] = {
+	DB_ROW, CLUB_FILTER_ROW, SINCE_ROW,
+	{CT_CHOICE("--by", "GROUP", by_choices, "club", "one group per club, recording session or ISO week")},
+	JSON_ROW("{\"groups\": [...]} on stdout (shared/spec/cli.md)"),
+};
+static const cmdtable_opt exclude_opts[] = {
+	DB_ROW,
+	{CT_STRING("--reason", "TEXT", NULL, "why the swing is left out (a mishit, a practice swing)")},
+};
+static const cmdtable_opt id_only_opts[] = {DB_ROW};
+static const cmdtable_opt compare_opts[] = {
+	DB_ROW,
+	{CT_INT("--to", "ID", 1, 2147483647, NULL, "", "the swing to compare with (default: the benchmark of its club)")},
+	JSON_ROW("the metrics and their differences as one JSON object"),
+};
+static const cmdtable_opt export_opts[] = {
+	DB_ROW,
+	{CT_FLAG("--csv", "one row per swing, every metric a column (the default)")},
+	JSON_ROW("{\"swings\": [...]} with every long-form metric"),
+};
+
+static int add_exec(const cmdtable_args *a);
+static int read_exec(const cmdtable_args *a);
+static int mark_exec(const cmdtable_args *a);
+static int compare_exec(const cmdtable_args *a);
+
+#define SUB_TABLE(var, sub, syn, text, rows, lo, hi, fn)                                   \
+	const cmdtable_command var = {.name = "history " sub, .synopsis = syn, .about = text, \
+				      .opts = rows, .n_opts = CT_COUNT(rows), .min_args = lo,  \
+				      .max_args = hi, .exec = fn}
+
+SUB_TABLE(cmd_history_add_table, "add", "FILE... [--club NAME[:LENGTH_M]] [--golfer NAME] [--db FILE]",
+	  "Analyse each recording as `analyze` does and store its swings, one transaction per\n"
+	  "recording. A recording is known by its session header, else by its content: adding\n"
+	  "it again stores only the swings not stored yet.\n",
+	  add_opts, 1, -1, add_exec);
+SUB_TABLE(cmd_history_list_table, "list", "[--club NAME] [--since DATE] [--json] [--db FILE]",
+	  "One row per swing: id, time, club, events, metrics, excluded, benchmark.\n",
+	  list_opts, 0, 0, read_exec);
+SUB_TABLE(cmd_history_stats_table, "stats", "[--club NAME] [--since DATE] [--by club|session|week] [--json] [--db FILE]",
+	  "Per group: the count, and per metric mean, sd (n - 1), median, min, max and best\n"
+	  "(closest to the metric's target, else the largest); excluded swings left out.\n",
+	  stats_opts, 0, 0, read_exec);
+SUB_TABLE(cmd_history_exclude_table, "exclude", "ID [--reason TEXT] [--db FILE]",
+	  "Leave swing ID out of the statistics.\n", exclude_opts, 1, 1, mark_exec);
+SUB_TABLE(cmd_history_include_table, "include", "ID [--db FILE]",
+	  "Take an excluded swing back into the statistics.\n", id_only_opts, 1, 1, mark_exec);
+SUB_TABLE(cmd_history_benchmark_table, "benchmark", "ID [--db FILE]",
+	  "Mark swing ID as the personal benchmark of its club (one per club).\n", id_only_opts, 1, 1, mark_exec);
+SUB_TABLE(cmd_history_compare_table, "compare", "ID [--to ID] [--json] [--db FILE]",
+	  "Swing ID's metrics beside the benchmark's of its club (or swing --to's), with the\n"
+	  "differences.\n",
+	  compare_opts, 1, 1, compare_exec);
+SUB_TABLE(cmd_history_export_table, "export", "[--csv|--json] [--db FILE]",
+	  "Every swing with every metric, for a spreadsheet (CSV) or another program (JSON).\n",
+	  export_opts, 0, 0, read_exec);
+
+static const cmdtable_command *const subs[] = {
+	&cmd_history_add_table, &cmd_history_list_table, &cmd_history_stats_table,
+	&cmd_history_exclude_table, &cmd_history_include_table, &cmd_history_benchmark_table,
+	&cmd_history_compare_table, &cmd_history_export_table,
 };
 #define N_SUBS (int)(sizeof subs / sizeof subs[0])
+#define SUB_USAGE "usage: swinglab history SUB [OPTIONS] [--db FILE]\n"
 
 static void usage(FILE *fp)
 {
-	fprintf(fp, "usage: swinglab history SUB [--db FILE] ...\n\n"
+	fprintf(fp, SUB_USAGE "\n"
 		"Every analysed swing, kept across sessions in one SQLite 3 database:\n"
 		"$SWINGLAB_HISTORY if set, else $XDG_DATA_HOME/swinglab/history.db\n"
 		"(~/.local/share/swinglab/history.db); --db FILE overrides both.\n\n"
 		"subcommands:\n");
 	for (int i = 0; i < N_SUBS; i++)
-		fprintf(fp, "  swinglab %s\n", subs[i].usage);
-	fprintf(fp, "\n--club unknown (list, stats) selects the swings whose club is unknown.\n");
+		fprintf(fp, "  swinglab %s %s\n", subs[i]->name, subs[i]->synopsis);
+	fprintf(fp, "\n--club unknown (list, stats) selects the swings whose club is unknown.\n"
+		"'swinglab history SUB --help' shows a subcommand's options.\n");
 }
 
-/* Bad usage: one line naming what is wrong, then the usage line. */
-static int bad_usage(int sub, const char *fmt, ...)
-#if defined(__GNUC__)
-	__attribute__((format(printf, 2, 3)))
-#endif
-	;
-static int bad_usage(int sub, const char *fmt, ...)
+int cmd_history(int argc, char **argv)
 {
-	va_list ap;
-	fprintf(stderr, "swinglab history %s: ", subs[sub].name);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fprintf(stderr, "\nusage: swinglab %s [--db FILE]\n", subs[sub].usage);
+	if (argc < 2) {
+		fprintf(stderr, "swinglab history: which subcommand? (add, list, stats, exclude, include, "
+				"benchmark, compare, export)\n" SUB_USAGE);
+		return 2;
+	}
+	if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+		usage(stdout);
+		return 0;
+	}
+	for (int i = 0; i < N_SUBS; i++)
+		if (strcmp(subs[i]->name + strlen("history "), argv[1]) == 0)
+			return cmdtable_run(subs[i], argc - 1, argv + 1);
+	fprintf(stderr, "swinglab history: unknown subcommand '%s'\n" SUB_USAGE, argv[1]);
 	return 2;
 }
 
-/* What the options of any subcommand give. */
-typedef struct hist_args {
-	int sub;
-	const char *db;
-	const char *club;
-	double club_length_m;
-	const char *golfer, *reason;
-	double since;
-	int by, json, csv;
-	long to;
-	int n_pos;
-	char **pos;
-	char path[4096];        /* the database, as opened (for messages) */
-} hist_args;
+/* ---- the database ------------------------------------------------------------ */
 
-/* A swing id: a positive integer. Returns 0 or -1. */
-static int parse_positive(const char *s, long *v)
+/* The failure of a job that ran: "swinglab history: MSG" (the prefix the
+ * messages of analyze are compared under, tests/history.sh); returns 1. */
+static int fail(history *h, const char *err)
 {
-	char *end;
-	errno = 0;
-	long x = strtol(s, &end, 10);
-	if (!*s || *end || x < 1 || errno)
-		return -1;
-	*v = x;
-	return 0;
+	fprintf(stderr, "swinglab history: %s\n", err);
+	history_close(h);
+	return 1;
 }
 
-static int parse_club(hist_args *a, char *val)
-{
-	a->club = val;
-	a->club_length_m = 0.0;
-	char *colon = strrchr(val, ':');
-	if (a->sub == 0 && colon) {
-		*colon = '\0';
-		double l;
-		if (swl_parse_double_str(colon + 1, &l) != 0 || !(l >= 0.3 && l <= 2.0)) {
-			bad_usage(a->sub, "--club: '%s' is not a club length in metres (0.3 to 2.0)", colon + 1);
-			return -1;
-		}
-		a->club_length_m = l;
-	}
-	if (!val[0]) {
-		bad_usage(a->sub, "--club: %s", "the name is empty");
-		return -1;
-	}
-	return 0;
-}
-
-/* Which options each subcommand takes, by index of subs[]. */
-static const char *const allowed[] = {
-	"club golfer", "club since json", "club since by json", "reason", "", "", "to json", "csv json",
-};
-
-static int allowed_opt(int sub, const char *name)
-{
-	const char *p = strstr(allowed[sub], name);
-	size_t n = strlen(name);
-	return p && (p == allowed[sub] || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0');
-}
-
-/* Returns 0, 1 after --help, or 2 after a bad-usage message. */
-static int parse_args(int argc, char **argv, hist_args *a)
-{
-	static const struct option longopts[] = {
-		{"db", required_argument, NULL, 'd'}, {"club", required_argument, NULL, 'c'},
-		{"golfer", required_argument, NULL, 'g'}, {"reason", required_argument, NULL, 'r'},
-		{"since", required_argument, NULL, 's'}, {"by", required_argument, NULL, 'b'},
-		{"json", no_argument, NULL, 'j'}, {"csv", no_argument, NULL, 'v'},
-		{"to", required_argument, NULL, 't'}, {"help", no_argument, NULL, 'h'},
-		{NULL, 0, NULL, 0},
-	};
-	static const char *const bys[] = {"club", "session", "week", NULL};
-	int c, idx;
-	opterr = 0;
-	optind = 1;
-	while ((c = getopt_long(argc, argv, "h", longopts, &idx)) != -1) {
-		if (c == '?')
-			return bad_usage(a->sub, "unknown option or missing value: %s", argv[optind - 1]);
-		if (c != 'h' && c != 'd' && !allowed_opt(a->sub, longopts[idx].name))
-			return bad_usage(a->sub, "--%s: not an option of this subcommand", longopts[idx].name);
-		switch (c) {
-		case 'd': a->db = optarg; break;
-		case 'c': if (parse_club(a, optarg) < 0) return 2; break;
-		case 'g': a->golfer = optarg; break;
-		case 'r': a->reason = optarg; break;
-		case 's':
-			if (history_parse_time(optarg, &a->since) < 0)
-				return bad_usage(a->sub, "--since: '%s' is not an ISO 8601 date or date-time", optarg);
-			break;
-		case 'b':
-			a->by = -1;
-			for (int k = 0; bys[k]; k++)
-				if (strcmp(optarg, bys[k]) == 0)
-					a->by = k;
-			if (a->by < 0)
-				return bad_usage(a->sub, "--by: '%s' is not one of club, session, week", optarg);
-			break;
-		case 'j': a->json = 1; break;
-		case 'v': a->csv = 1; break;
-		case 't':
-			if (parse_positive(optarg, &a->to) < 0)
-				return bad_usage(a->sub, "--to: '%s' is not a swing id (a positive integer)", optarg);
-			break;
-		case 'h':
-			printf("usage: swinglab %s [--db FILE]\n", subs[a->sub].usage);
-			return 1;
-		}
-	}
-	/* GNU getopt moved the operands behind the options. */
-	a->pos = argv + optind;
-	a->n_pos = argc - optind;
-	if (a->json && a->csv)
-		return bad_usage(a->sub, "%s", "--csv and --json exclude each other");
-	return 0;
-}
-
-static int open_db(hist_args *a, history **h)
+/* Open --db, else the default path, into *h; path (n bytes) keeps the
+ * name for messages. Returns 0 or 1 after the message. */
+static int open_db(const cmdtable_args *a, history **h, char *path, size_t n)
 {
 	char err[HISTORY_MSG_LEN];
-	char *path = a->path;
-	if (a->db)
-		snprintf(path, sizeof a->path, "%s", a->db);
-	else if (history_default_path(path, sizeof a->path) < 0) {
+	const char *db = cmdtable_string(a, "--db");
+	if (db)
+		snprintf(path, n, "%s", db);
+	else if (history_default_path(path, n) < 0) {
 		fprintf(stderr, "swinglab history: no database path: set SWINGLAB_HISTORY or HOME, or pass --db FILE\n");
 		return 1;
 	}
@@ -198,11 +167,26 @@ static int open_db(hist_args *a, history **h)
 	return 0;
 }
 
-static int fail(history *h, const char *err)
+/* A swing id: a positive integer. Returns 0, or 2 after the message. */
+static int parse_id(const cmdtable_args *a, const char *s, long *id)
 {
-	fprintf(stderr, "swinglab history: %s\n", err);
-	history_close(h);
-	return 1;
+	char *end;
+	errno = 0;
+	long x = strtol(s, &end, 10);
+	if (!*s || *end || x < 1 || errno)
+		return cmdtable_usage_error(a, "ID: '%s' is not a swing id (a positive integer)", s);
+	*id = x;
+	return 0;
+}
+
+/* --since as seconds since the epoch (NaN: not given). Returns 0 or 2. */
+static int parse_since(const cmdtable_args *a, double *since)
+{
+	const char *s = cmdtable_string(a, "--since");
+	*since = NAN;
+	if (s && history_parse_time(s, since) < 0)
+		return cmdtable_usage_error(a, "--since: '%s' is not an ISO 8601 date or date-time", s);
+	return 0;
 }
 
 /* ---- add ------------------------------------------------------------------- */
@@ -225,13 +209,13 @@ static void *source_thread(void *arg)
 }
 
 /* Analyse path as `analyze` does and store its swings. Returns 0 or 1. */
-static int add_file(history *h, const hist_args *a, const char *path)
+static int add_file(history *h, const history_add_opts *ao, const char *path)
 {
 	char err[HISTORY_MSG_LEN];
 	swl_analysis_opts o;
 	swl_analysis_opts_default(&o);
-	if (a->club && a->club_length_m > 0)
-		o.club_length_m = a->club_length_m;
+	if (ao->club && ao->club_length_m > 0)
+		o.club_length_m = ao->club_length_m;
 	source_job job = {.path = path};
 	pthread_t th;
 	int threaded = pthread_create(&th, NULL, source_thread, &job) == 0;
@@ -256,9 +240,8 @@ static int add_file(history *h, const hist_args *a, const char *path)
 	recording_free(rec);
 	int rc = 1;
 	if (job.rc == 0) {
-		history_add_opts ao = {.club = a->club, .club_length_m = a->club_length_m, .golfer = a->golfer};
 		history_add_result res;
-		if (history_add(h, &job.src, an->swings, an->n_swings, &ao, &res, err, sizeof err) == 0) {
+		if (history_add(h, &job.src, an->swings, an->n_swings, ao, &res, err, sizeof err) == 0) {
 			printf("%s: %d swing%s added, %d already stored\n", path, res.added,
 			       res.added == 1 ? "" : "s", res.known);
 			rc = 0;
@@ -273,137 +256,150 @@ static int add_file(history *h, const hist_args *a, const char *path)
 	return rc;
 }
 
-static int run_add(history *h, const hist_args *a)
+/* --club NAME[:LENGTH_M] into name (n bytes) and *length_m (0: none).
+ * Returns 0, or 2 after the message. */
+static int parse_club(const cmdtable_args *a, char *name, size_t n, double *length_m)
 {
+	const char *club = cmdtable_string(a, "--club");
+	*length_m = 0.0;
+	name[0] = '\0';
+	if (!club)
+		return 0;
+	snprintf(name, n, "%s", club);
+	char *colon = strrchr(name, ':');
+	if (colon) {
+		*colon = '\0';
+		if (swl_parse_double_str(colon + 1, length_m) != 0 || !(*length_m >= 0.3 && *length_m <= 2.0))
+			return cmdtable_usage_error(a, "--club: '%s' is not a club length in metres (0.3 to 2.0)",
+						    colon + 1);
+	}
+	if (!name[0])
+		return cmdtable_usage_error(a, "--club: the name is empty");
+	return 0;
+}
+
+static int add_exec(const cmdtable_args *a)
+{
+	char club[128], path[4096];
+	history_add_opts ao = {.golfer = cmdtable_string(a, "--golfer")};
+	if (parse_club(a, club, sizeof club, &ao.club_length_m))
+		return 2;
+	ao.club = club[0] ? club : NULL;
+	history *h;
+	if (open_db(a, &h, path, sizeof path))
+		return 1;
 	int rc = 0;
-	for (int i = 0; i < a->n_pos; i++)
-		rc |= add_file(h, a, a->pos[i]);
+	for (int i = 0; i < a->argc; i++)
+		rc |= add_file(h, &ao, a->argv[i]);
 	history_close(h);
 	return rc;
 }
 
-/* ---- exclude, include, benchmark -------------------------------------------- */
+/* ---- exclude, include, benchmark, compare ------------------------------------ */
 
-static int parse_id(const hist_args *a, const char *s, long *id)
+/* The subcommand's own word: "exclude" of "history exclude". */
+static const char *sub_name(const cmdtable_args *a)
 {
-	if (parse_positive(s, id) < 0) {
-		bad_usage(a->sub, "ID: '%s' is not a swing id (a positive integer)", s);
-		return -1;
-	}
-	return 0;
+	return a->cmd->name + strlen("history ");
 }
 
-static int run_mark(history *h, const hist_args *a, long id)
+static int mark_exec(const cmdtable_args *a)
 {
-	char err[HISTORY_MSG_LEN];
-	const char *name = subs[a->sub].name;
+	char err[HISTORY_MSG_LEN], path[4096];
+	long id;
+	if (parse_id(a, a->argv[0], &id))
+		return 2;
+	history *h;
+	if (open_db(a, &h, path, sizeof path))
+		return 1;
 	int rc;
-	if (strcmp(name, "benchmark") == 0)
+	/* Only exclude has a --reason row (asking another table aborts). */
+	if (strcmp(sub_name(a), "benchmark") == 0)
 		rc = history_benchmark(h, id, err, sizeof err);
+	else if (strcmp(sub_name(a), "exclude") == 0)
+		rc = history_exclude(h, id, 1, cmdtable_string(a, "--reason"), err, sizeof err);
 	else
-		rc = history_exclude(h, id, strcmp(name, "exclude") == 0, a->reason, err, sizeof err);
+		rc = history_exclude(h, id, 0, NULL, err, sizeof err);
 	if (rc < 0)
 		return fail(h, err);
 	if (rc == 1) {
-		snprintf(err, sizeof err, "%.400s: no swing %ld", a->path, id);
+		snprintf(err, sizeof err, "%.400s: no swing %ld", path, id);
 		return fail(h, err);
 	}
 	history_close(h);
 	return 0;
 }
 
-static int run_compare(history *h, const hist_args *a, long id)
+static int compare_exec(const cmdtable_args *a)
 {
-	char err[HISTORY_MSG_LEN];
-	long to = a->to;
+	char err[HISTORY_MSG_LEN], path[4096];
+	long id;
+	if (parse_id(a, a->argv[0], &id))
+		return 2;
+	long to = cmdtable_given(a, "--to") ? cmdtable_long(a, "--to") : 0;
+	history *h;
+	if (open_db(a, &h, path, sizeof path))
+		return 1;
 	history_swing s, t;
 	int rc = history_swing_get(h, id, &s, err, sizeof err);
 	if (rc == 0 && to == 0) {
 		rc = history_benchmark_of(h, id, &to, err, sizeof err);
 		if (rc == 1) {
 			snprintf(err, sizeof err, "%.300s: swing %ld: no benchmark for %.32s (mark one: history benchmark ID)"
-				 " and no --to", a->path, id, s.club[0] ? s.club : "its unknown club");
+				 " and no --to", path, id, s.club[0] ? s.club : "its unknown club");
 			return fail(h, err);
 		}
 	}
 	if (rc == 0)
 		rc = history_swing_get(h, to, &t, err, sizeof err);
 	if (rc == 1) {
-		snprintf(err, sizeof err, "%.400s: no swing %ld", a->path, to ? to : id);
+		snprintf(err, sizeof err, "%.400s: no swing %ld", path, to ? to : id);
 		return fail(h, err);
 	}
 	if (rc < 0)
 		return fail(h, err);
-	history_out_compare(&s, &t, a->json);
+	history_out_compare(&s, &t, cmdtable_given(a, "--json"));
 	history_close(h);
 	return 0;
 }
 
 /* ---- list, stats, export ------------------------------------------------------ */
 
-static int run_read(history *h, const hist_args *a)
+static int read_exec(const cmdtable_args *a)
 {
-	char err[HISTORY_MSG_LEN];
+	char err[HISTORY_MSG_LEN], path[4096];
+	const char *name = sub_name(a);
+	int json = cmdtable_given(a, "--json") > 0;
 	history_filter f;
 	history_filter_all(&f);
-	f.club = a->club;
-	f.since_epoch = a->since;
+	if (strcmp(name, "export") == 0) {
+		if (json && cmdtable_given(a, "--csv"))
+			return cmdtable_usage_error(a, "--csv and --json exclude each other");
+	} else {
+		f.club = cmdtable_string(a, "--club");
+		if (parse_since(a, &f.since_epoch))
+			return 2;
+	}
+	history *h;
+	if (open_db(a, &h, path, sizeof path))
+		return 1;
 	int rc;
-	const char *name = subs[a->sub].name;
 	if (strcmp(name, "stats") == 0) {
 		history_group *g;
-		int n = history_stats(h, &f, a->by, &g, err, sizeof err);
+		int by = cmdtable_choice(a, "--by");
+		int n = history_stats(h, &f, by, &g, err, sizeof err);
 		if (n < 0)
 			return fail(h, err);
-		history_out_stats(g, n, a->by, a->json);
+		history_out_stats(g, n, by, json);
 		free(g);
 		rc = 0;
 	} else if (strcmp(name, "list") == 0) {
-		rc = history_out_list(h, &f, a->json, err, sizeof err);
+		rc = history_out_list(h, &f, json, err, sizeof err);
 	} else {
-		rc = history_out_export(h, a->json, err, sizeof err);
+		rc = history_out_export(h, json, err, sizeof err);
 	}
 	if (rc < 0)
 		return fail(h, err);
 	history_close(h);
 	return 0;
-}
-
-int cmd_history(int argc, char **argv)
-{
-	int start = opts_subcommand_start(argc, argv, usage);
-	if (start >= 0)
-		return start;
-	hist_args a = {.sub = -1, .since = NAN};
-	for (int i = 0; i < N_SUBS; i++)
-		if (strcmp(argv[1], subs[i].name) == 0)
-			a.sub = i;
-	if (a.sub < 0) {
-		fprintf(stderr, "swinglab history: unknown subcommand '%s'\n", argv[1]);
-		usage(stderr);
-		return 2;
-	}
-	int rc = parse_args(argc - 1, argv + 1, &a);
-	if (rc)
-		return rc == 1 ? 0 : rc;
-	int takes_id = a.sub >= 3 && a.sub <= 6;
-	long id = 0;
-	if (a.sub == 0 && a.n_pos == 0)
-		return bad_usage(a.sub, "%s", "FILE: at least one recording is needed");
-	if (takes_id && a.n_pos != 1)
-		return bad_usage(a.sub, "%s", "ID: exactly one swing id is needed");
-	if (!takes_id && a.sub != 0 && a.n_pos > 0)
-		return bad_usage(a.sub, "'%s': this subcommand takes no operand", a.pos[0]);
-	if (takes_id && parse_id(&a, a.pos[0], &id) < 0)
-		return 2;
-	history *h;
-	if (open_db(&a, &h))
-		return 1;
-	if (a.sub == 0)
-		return run_add(h, &a);
-	if (a.sub == 6)
-		return run_compare(h, &a, id);
-	if (takes_id)
-		return run_mark(h, &a, id);
-	return run_read(h, &a);
 }
