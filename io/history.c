@@ -22,37 +22,31 @@ static const char *const event_names[HISTORY_EV_COUNT] = {
 	"address", "takeaway", "top", "impact", "finish",
 };
 
-/* The summary metrics, their targets (the bands of core/metrics' checks,
- * looked up by the check's id), in enum order. */
-static const struct {
-	const char *name, *unit, *check;
-} metric_table[HISTORY_M_COUNT] = {
-	{"backswing_s", "s", NULL},
-	{"downswing_s", "s", NULL},
-	{"tempo_ratio", "ratio", "tempo_3_to_1"},
-	{"shoulder_turn_deg", "deg", "shoulder_turn_90"},
-	{"hip_turn_deg", "deg", "hip_turn_45"},
-	{"thigh_turn_deg", "deg", "thigh_turn_45"},
-	{"turn_ratio", "ratio", "turn_ratio_half"},
-	{"x_factor_deg", "deg", NULL},
-	{"club_speed_estimate_mps", "m/s", NULL},
-};
-
 const char *history_event_name(int ev)
 {
 	return ev >= 0 && ev < HISTORY_EV_COUNT ? event_names[ev] : "?";
 }
 
-const char *history_metric_name(int m)
+void history_db_summary_sql(char *buf, size_t len, const char *before, const char *after)
 {
-	return m >= 0 && m < HISTORY_M_COUNT ? metric_table[m].name : "?";
+	size_t n = 0;
+	buf[0] = '\0';
+	for (int m = 0; m < SWL_METRIC_COUNT; m++) {
+		if (!swl_metric_get(m)->summary)
+			continue;
+		if (n && n + 2 < len)
+			n += (size_t)snprintf(buf + n, len - n, ", ");
+		if (n < len)
+			n += (size_t)snprintf(buf + n, len - n, "%s%s%s", before, swl_metric_get(m)->json_key, after);
+	}
 }
 
-double history_metric_target(int m)
+int history_db_n_summary(void)
 {
-	if (m < 0 || m >= HISTORY_M_COUNT || !metric_table[m].check)
-		return NAN;
-	return swl_check_target(metric_table[m].check);
+	int k = 0;
+	for (int m = 0; m < SWL_METRIC_COUNT; m++)
+		k += swl_metric_get(m)->summary;
+	return k;
 }
 
 int history_default_path(char *buf, size_t len)
@@ -104,8 +98,10 @@ int history_db_prepare(history *h, const char *sql, sqlite3_stmt **st, char *err
 /* The schema of version 1. Long form (event, metric) is the record; the
  * swing_summary table is derived from it and from the swing row (one row
  * per swing: the swing's club, session, time and exclusion copied, a
- * column per event and summary metric) so that stats reads 100 000
- * swings in one scan of one table. */
+ * column per event and summary metric: the rows of core/swing/
+ * metric_table.h flagged summary, by JSON key, appended by
+ * history_db_summary_sql) so that stats reads 100 000 swings in one scan
+ * of one table. */
 static const char schema_v1[] =
 	"CREATE TABLE golfer (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE);"
 	"CREATE TABLE club (id INTEGER PRIMARY KEY, name TEXT NOT NULL,"
@@ -133,10 +129,7 @@ static const char schema_v1[] =
 	" PRIMARY KEY (swing_id, kind_id)) WITHOUT ROWID;"
 	"CREATE TABLE swing_summary (swing_id INTEGER PRIMARY KEY REFERENCES swing(id),"
 	" club_id INTEGER, session_id INTEGER NOT NULL, t_epoch REAL, excluded INTEGER NOT NULL,"
-	" address REAL, takeaway REAL, top REAL, impact REAL, finish REAL,"
-	" backswing_s REAL, downswing_s REAL, tempo_ratio REAL, shoulder_turn_deg REAL,"
-	" hip_turn_deg REAL, thigh_turn_deg REAL, turn_ratio REAL, x_factor_deg REAL,"
-	" club_speed_estimate_mps REAL);";
+	" address REAL, takeaway REAL, top REAL, impact REAL, finish REAL";
 
 static const unsigned char sqlite_magic[16] = "SQLite format 3";
 
@@ -232,8 +225,11 @@ static int create_schema(history *h, char *err, size_t errlen)
 	if (pragma_int(h, "PRAGMA user_version", &version, err, errlen) < 0)
 		goto fail;
 	if (version == 0) {
-		char sql[128];
-		if (history_db_exec(h, schema_v1, err, errlen) < 0)
+		char sql[sizeof schema_v1 + 1024];
+		int n = snprintf(sql, sizeof sql, "%s, ", schema_v1);
+		history_db_summary_sql(sql + n, sizeof sql - (size_t)n, "", " REAL");
+		strcat(sql, ");");
+		if (history_db_exec(h, sql, err, errlen) < 0)
 			goto fail;
 		snprintf(sql, sizeof sql, "PRAGMA application_id = %d; PRAGMA user_version = %d",
 			 HISTORY_APPLICATION_ID, HISTORY_SCHEMA_VERSION);
@@ -279,7 +275,7 @@ int history_open(const char *path, history **out, char *err, size_t errlen)
 	/* mmap: list and stats of 100 000 swings read the pages in place
 	 * instead of copying each through read() (a fifth of their time). */
 	if (history_db_exec(h, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;"
-			    " PRAGMA foreign_keys = ON; PRAGMA mmap_size = 1073741824", err, errlen) < 0)
+			    " PRAGMA foreign_keys = ON", err, errlen) < 0)
 		goto fail;
 	if (version == 0 && create_schema(h, err, errlen) < 0)
 		goto fail;

@@ -33,6 +33,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/swing/metric_table.h"
 #include "core/swing/metrics.h"
 
 /* The schema this code writes; a file with a larger PRAGMA user_version
@@ -55,20 +56,14 @@ enum history_event {
 /* "address", "takeaway", ... as in `analyze --json`. */
 const char *history_event_name(int ev);
 
-/* The summary metrics: the ones `list` shows and `stats` summarises, a
- * column each in the swing_summary table. Every metric (these and more,
- * e.g. peak speeds) is also stored in long form. */
-enum history_metric {
-	HISTORY_M_BACKSWING = 0, HISTORY_M_DOWNSWING, HISTORY_M_TEMPO, HISTORY_M_SHOULDER,
-	HISTORY_M_HIP, HISTORY_M_THIGH, HISTORY_M_TURN_RATIO, HISTORY_M_X_FACTOR,
-	HISTORY_M_CLUB_SPEED, HISTORY_M_COUNT
-};
-/* The metric's key in `analyze --json` ("tempo_ratio", ...). */
-const char *history_metric_name(int m);
-/* The target `best` is closest to (the textbook band of the analysis'
- * checks, e.g. 3.0 for tempo_ratio), or NAN where the best is the
- * largest. */
-double history_metric_target(int m);
+/* The summary metrics, the ones `list` shows and `stats` summarises (a
+ * column each in the swing_summary table), are the rows of the one metric
+ * table (core/swing/metric_table.h) whose `summary` flag is set: their
+ * names are its JSON keys, their targets swl_metric_target(). Arrays of
+ * them below are indexed by enum swl_metric_id (HISTORY_M_COUNT slots);
+ * the other slots hold NAN. Every metric of the table (and the peak
+ * speeds) is also stored in long form. */
+#define HISTORY_M_COUNT SWL_METRIC_COUNT
 
 /* ---- opening -------------------------------------------------------------- */
 
@@ -179,7 +174,7 @@ typedef struct history_swing {
 	int excluded, benchmark;
 	char reason[128];       /* why excluded, "" if none given */
 	double ev[HISTORY_EV_COUNT];     /* t_s; NAN if unknown */
-	double metric[HISTORY_M_COUNT];  /* NAN if unknown */
+	double metric[HISTORY_M_COUNT];  /* by swl_metric_id: NAN if unknown or not a summary metric */
 } history_swing;
 
 typedef struct history_filter {
@@ -243,7 +238,7 @@ typedef struct history_group {
 	long session_id;        /* with HISTORY_BY_SESSION */
 	char week[16];          /* with HISTORY_BY_WEEK: "2026-W51", "" unknown */
 	int count;
-	history_metric_stat metric[HISTORY_M_COUNT];
+	history_metric_stat metric[HISTORY_M_COUNT]; /* by swl_metric_id; n 0 where not a summary metric */
 } history_group;
 
 /* Statistics of the swings that pass f (excluded ones never count),

@@ -121,27 +121,19 @@ static void bind_maybe(sqlite3_stmt *st, int col, double v)
 		sqlite3_bind_null(st, col);
 }
 
-/* The summary metrics of m, in enum history_metric order. */
-static void summary_values(const swl_swing_metrics *m, double v[HISTORY_M_COUNT])
+/* The unit a metric_kind row records: the table's, but none for a ratio
+ * (the table's ": 1" is for the screen). */
+static const char *kind_unit(const swl_metric_desc *d)
 {
-	v[HISTORY_M_BACKSWING] = m->backswing_s;
-	v[HISTORY_M_DOWNSWING] = m->downswing_s;
-	v[HISTORY_M_TEMPO] = m->tempo_ratio;
-	v[HISTORY_M_SHOULDER] = m->shoulder_turn_deg;
-	v[HISTORY_M_HIP] = m->hip_turn_deg;
-	v[HISTORY_M_THIGH] = m->thigh_turn_deg;
-	v[HISTORY_M_TURN_RATIO] = m->turn_ratio;
-	v[HISTORY_M_X_FACTOR] = m->x_factor_deg;
-	v[HISTORY_M_CLUB_SPEED] = m->club_speed_mps;
+	return d->kind == SWL_METRIC_KIND_RATIO ? "" : d->unit;
 }
 
-/* The long form of one swing: events, every metric, and its summary row. */
+/* The long form of one swing: events, every metric of the metric table,
+ * the peak speeds, and its summary row (the table's summary metrics). */
 static int put_swing_rows(add_ctx *c, long id, const swl_swing_metrics *m)
 {
 	const double ev[HISTORY_EV_COUNT] = {m->ev.address, m->ev.takeaway, m->ev.top, m->ev.impact,
 					     m->ev.finish};
-	double v[HISTORY_M_COUNT];
-	summary_values(m, v);
 	sqlite3_bind_int64(c->summary, 1, id);
 	for (int e = 0; e < HISTORY_EV_COUNT; e++) {
 		bind_maybe(c->summary, 2 + e, ev[e]);
@@ -153,24 +145,17 @@ static int put_swing_rows(add_ctx *c, long id, const swl_swing_metrics *m)
 		if (step_done(c, c->event) < 0)
 			return -1;
 	}
-	for (int k = 0; k < HISTORY_M_COUNT; k++) {
-		bind_maybe(c->summary, 2 + HISTORY_EV_COUNT + k, v[k]);
-		if (put_metric(c, id, history_metric_name(k), "", history_metric_target(k), v[k]) < 0)
+	int col = 2 + HISTORY_EV_COUNT;
+	for (int k = 0; k < SWL_METRIC_COUNT; k++) {
+		const swl_metric_desc *d = swl_metric_get(k);
+		double v = swl_metric_value(m, k);
+		if (d->summary)
+			bind_maybe(c->summary, col++, v);
+		if (put_metric(c, id, d->json_key, kind_unit(d), swl_metric_target(k), v) < 0)
 			return -1;
 	}
 	if (step_done(c, c->summary) < 0)
 		return -1;
-	/* Beyond the summary: long form only (list --json, export). */
-	const struct { const char *name, *unit; double v; } more[] = {
-		{"x_factor_stretch_deg", "deg", m->x_factor_stretch_deg},
-		{"hinge_address_deg", "deg", m->hinge_address_deg},
-		{"hinge_top_deg", "deg", m->hinge_top_deg},
-		{"hinge_impact_deg", "deg", m->hinge_impact_deg},
-		{"release_s", "s", m->release_t},
-	};
-	for (size_t k = 0; k < sizeof more / sizeof more[0]; k++)
-		if (put_metric(c, id, more[k].name, more[k].unit, NAN, more[k].v) < 0)
-			return -1;
 	for (int k = 0; k < m->n_peaks; k++) {
 		char name[64];
 		snprintf(name, sizeof name, "peak_speed_dps.%s", swl_placement_name(m->peaks[k].placement));
@@ -328,6 +313,19 @@ static int put_swings(add_ctx *c, const history_source *src, const swl_swing_met
 	return 0;
 }
 
+/* The summary row: the swing's keys copied, ?2.. its events, then its
+ * summary metrics in the metric table's order (put_swing_rows binds them). */
+static int prepare_summary(add_ctx *c)
+{
+	char sql[1024];
+	int n = snprintf(sql, sizeof sql, "INSERT INTO swing_summary SELECT ?1, club_id, session_id, t_epoch, excluded");
+	int params = HISTORY_EV_COUNT + history_db_n_summary();
+	for (int k = 0; k < params && n > 0 && (size_t)n < sizeof sql; k++)
+		n += snprintf(sql + n, sizeof sql - (size_t)n, ", ?%d", 2 + k);
+	snprintf(sql + n, sizeof sql - (size_t)n, " FROM swing WHERE id = ?1");
+	return history_db_prepare(c->h, sql, &c->summary, c->err, c->errlen);
+}
+
 static int prepare_all(add_ctx *c)
 {
 	return history_db_prepare(c->h, "INSERT OR IGNORE INTO swing (session_id, recording_id, club_id,"
@@ -337,10 +335,7 @@ static int prepare_all(add_ctx *c)
 				  &c->event, c->err, c->errlen) < 0 ||
 	       history_db_prepare(c->h, "INSERT INTO metric (swing_id, kind_id, value) VALUES (?1, ?2, ?3)",
 				  &c->metric, c->err, c->errlen) < 0 ||
-	       history_db_prepare(c->h, "INSERT INTO swing_summary SELECT ?1, club_id, session_id, t_epoch,"
-				  " excluded, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15"
-				  " FROM swing WHERE id = ?1", &c->summary, c->err, c->errlen) < 0
-		       ? -1 : 0;
+	       prepare_summary(c) < 0 ? -1 : 0;
 }
 
 int history_add(history *h, const history_source *src, const swl_swing_metrics *swings, int n,

@@ -29,6 +29,15 @@ int history_db_fail(history *h, char *err, size_t errlen, const char *what);
 /* sqlite3_exec / sqlite3_prepare_v2 with the message of history_db_fail. */
 int history_db_exec(history *h, const char *sql, char *err, size_t errlen);
 int history_db_prepare(history *h, const char *sql, sqlite3_stmt **st, char *err, size_t errlen);
+/* The summary metrics' JSON keys (the swing_summary columns), in the
+ * metric table's order, each between before and after, joined by ", "
+ * into buf: ("", " REAL") for the schema, ("m.", "") for a select. Schema
+ * version 1 has the nine of today's table; changing the table's summary
+ * flags needs a new schema version. */
+void history_db_summary_sql(char *buf, size_t len, const char *before, const char *after);
+/* How many there are. */
+int history_db_n_summary(void);
+
 /* Load the metric_kind rows into h->kinds. Returns 0 or -1. */
 int history_db_kinds(history *h, char *err, size_t errlen);
 

@@ -15,16 +15,22 @@ void history_filter_all(history_filter *f)
 	f->include_excluded = 1;
 }
 
-/* One row per swing with its summary; the columns read_row() takes. */
-#define SWING_SELECT \
-	"SELECT w.id, r.file, s.uuid, w.session_id, w.recorded_at, w.t_epoch, c.name, c.length_m," \
-	" g.name, w.excluded, w.benchmark, w.exclude_reason," \
-	" m.address, m.takeaway, m.top, m.impact, m.finish," \
-	" m.backswing_s, m.downswing_s, m.tempo_ratio, m.shoulder_turn_deg, m.hip_turn_deg," \
-	" m.thigh_turn_deg, m.turn_ratio, m.x_factor_deg, m.club_speed_estimate_mps" \
-	" FROM swing w JOIN swing_summary m ON m.swing_id = w.id" \
-	" JOIN session s ON s.id = w.session_id JOIN recording r ON r.id = w.recording_id" \
-	" LEFT JOIN club c ON c.id = w.club_id LEFT JOIN golfer g ON g.id = s.golfer_id"
+/* One row per swing with its summary (the metric table's summary
+ * columns, history_db_summary_sql), then `tail` (a WHERE clause); the
+ * columns read_row() takes. */
+static void swing_select(char *sql, size_t len, const char *tail)
+{
+	char cols[1024];
+	history_db_summary_sql(cols, sizeof cols, "m.", "");
+	snprintf(sql, len,
+		 "SELECT w.id, r.file, s.uuid, w.session_id, w.recorded_at, w.t_epoch, c.name, c.length_m,"
+		 " g.name, w.excluded, w.benchmark, w.exclude_reason,"
+		 " m.address, m.takeaway, m.top, m.impact, m.finish, %s"
+		 " FROM swing w JOIN swing_summary m ON m.swing_id = w.id"
+		 " JOIN session s ON s.id = w.session_id JOIN recording r ON r.id = w.recording_id"
+		 " LEFT JOIN club c ON c.id = w.club_id LEFT JOIN golfer g ON g.id = s.golfer_id %s",
+		 cols, tail);
+}
 
 static void text_col(sqlite3_stmt *st, int col, char *dst, size_t len)
 {
@@ -53,20 +59,22 @@ static void read_row(sqlite3_stmt *st, history_swing *s)
 	text_col(st, 11, s->reason, sizeof s->reason);
 	for (int e = 0; e < HISTORY_EV_COUNT; e++)
 		s->ev[e] = real_col(st, 12 + e);
+	int col = 12 + HISTORY_EV_COUNT;
 	for (int m = 0; m < HISTORY_M_COUNT; m++)
-		s->metric[m] = real_col(st, 12 + HISTORY_EV_COUNT + m);
+		s->metric[m] = swl_metric_get(m)->summary ? real_col(st, col++) : NAN;
 }
 
 int history_swings(history *h, const history_filter *f,
 		   int (*fn)(void *ctx, const history_swing *s), void *ctx, char *err, size_t errlen)
 {
-	char sql[2048];
+	char sql[4096], where[512];
 	int unknown_club = f->club && (!f->club[0] || strcmp(f->club, "unknown") == 0);
-	snprintf(sql, sizeof sql, "%s WHERE 1%s%s%s ORDER BY w.id", SWING_SELECT,
+	snprintf(where, sizeof where, "WHERE 1%s%s%s ORDER BY w.id",
 		 unknown_club ? " AND w.club_id IS NULL"
 			      : f->club ? " AND w.club_id IN (SELECT id FROM club WHERE name = ?1)" : "",
 		 isfinite(f->since_epoch) ? " AND w.t_epoch >= ?2" : "",
 		 f->include_excluded ? "" : " AND w.excluded = 0");
+	swing_select(sql, sizeof sql, where);
 	sqlite3_stmt *st;
 	if (history_db_prepare(h, sql, &st, err, errlen) < 0)
 		return -1;
@@ -90,7 +98,9 @@ int history_swings(history *h, const history_filter *f,
 int history_swing_get(history *h, long id, history_swing *out, char *err, size_t errlen)
 {
 	sqlite3_stmt *st;
-	if (history_db_prepare(h, SWING_SELECT " WHERE w.id = ?1", &st, err, errlen) < 0)
+	char sql[4096];
+	swing_select(sql, sizeof sql, "WHERE w.id = ?1");
+	if (history_db_prepare(h, sql, &st, err, errlen) < 0)
 		return -1;
 	sqlite3_bind_int64(st, 1, id);
 	int rc = sqlite3_step(st);

@@ -139,7 +139,9 @@ static int load_clubs(history *h, club_ranks *c, char *err, size_t errlen)
 typedef struct stat_rows {
 	size_t n, cap;
 	long long *key;
-	double *v;              /* HISTORY_M_COUNT per row */
+	double *v;              /* n_summary per row, in the metric table's order */
+	int n_summary;
+	int metric_of[SWL_METRIC_COUNT]; /* slot -> swl_metric_id */
 } stat_rows;
 
 #define KEY_UNKNOWN LLONG_MAX /* unknown club or week: the last group */
@@ -176,7 +178,7 @@ static int rows_push(stat_rows *r, sqlite3_stmt *st, long long key)
 		long long *k = realloc(r->key, cap * sizeof *k);
 		if (k)
 			r->key = k;
-		double *v = realloc(r->v, cap * HISTORY_M_COUNT * sizeof *v);
+		double *v = realloc(r->v, cap * (size_t)r->n_summary * sizeof *v);
 		if (v)
 			r->v = v;
 		if (!k || !v)
@@ -184,8 +186,8 @@ static int rows_push(stat_rows *r, sqlite3_stmt *st, long long key)
 		r->cap = cap;
 	}
 	r->key[r->n] = key;
-	double *v = &r->v[r->n * HISTORY_M_COUNT];
-	for (int m = 0; m < HISTORY_M_COUNT; m++) {
+	double *v = &r->v[r->n * (size_t)r->n_summary];
+	for (int m = 0; m < r->n_summary; m++) {
 		v[m] = sqlite3_column_double(st, 3 + m);
 		if (IS_NULL_REAL(v[m]))
 			v[m] = NAN;
@@ -235,10 +237,11 @@ static void fill_group(history *h, history_group *g, const stat_rows *r, const u
 	}
 	if (by == HISTORY_BY_WEEK && key != KEY_UNKNOWN)
 		snprintf(g->week, sizeof g->week, "%04d-W%02d", (int)(key / 100 % 10000), (int)(key % 100));
-	for (int m = 0; m < HISTORY_M_COUNT; m++) {
+	for (int k = 0; k < r->n_summary; k++) {
+		int m = r->metric_of[k];
 		for (size_t i = 0; i < n; i++)
-			scratch[i] = r->v[idx[i] * HISTORY_M_COUNT + m];
-		history_stat_compute(scratch, (int)n, history_metric_target(m), &g->metric[m]);
+			scratch[i] = r->v[idx[i] * (size_t)r->n_summary + (size_t)k];
+		history_stat_compute(scratch, (int)n, swl_metric_target(m), &g->metric[m]);
 	}
 }
 
@@ -291,15 +294,15 @@ int history_stats(history *h, const history_filter *f, int by, history_group **g
 		return -1;
 	if (load_clubs(h, &clubs, err, errlen) < 0)
 		goto done;
-	char sql[1024];
+	char sql[2048], cols[1024];
 	int unknown_club = f->club && (!f->club[0] || strcmp(f->club, "unknown") == 0);
+	for (int m = 0; m < SWL_METRIC_COUNT; m++)
+		if (swl_metric_get(m)->summary)
+			r.metric_of[r.n_summary++] = m;
+	history_db_summary_sql(cols, sizeof cols, "coalesce(", ", " NULL_REAL ")");
 	snprintf(sql, sizeof sql,
-		 "SELECT coalesce(club_id, -1), session_id, coalesce(t_epoch, " NULL_REAL "),"
-		 " coalesce(backswing_s, " NULL_REAL "), coalesce(downswing_s, " NULL_REAL "),"
-		 " coalesce(tempo_ratio, " NULL_REAL "), coalesce(shoulder_turn_deg, " NULL_REAL "),"
-		 " coalesce(hip_turn_deg, " NULL_REAL "), coalesce(thigh_turn_deg, " NULL_REAL "),"
-		 " coalesce(turn_ratio, " NULL_REAL "), coalesce(x_factor_deg, " NULL_REAL "),"
-		 " coalesce(club_speed_estimate_mps, " NULL_REAL ") FROM swing_summary WHERE excluded = 0%s%s",
+		 "SELECT coalesce(club_id, -1), session_id, coalesce(t_epoch, " NULL_REAL "), %s"
+		 " FROM swing_summary WHERE excluded = 0%s%s", cols,
 		 unknown_club ? " AND club_id IS NULL"
 			      : f->club ? " AND club_id IN (SELECT id FROM club WHERE name = ?1)" : "",
 		 isfinite(f->since_epoch) ? " AND t_epoch >= ?2" : "");

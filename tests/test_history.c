@@ -306,7 +306,7 @@ START_TEST(statistics_by_hand)
 	ck_assert_int_eq(history_stats(h, &f, HISTORY_BY_CLUB, &g, err, sizeof err), 1);
 	ck_assert_str_eq(g[0].club, "driver");
 	ck_assert_int_eq(g[0].count, 4);
-	const history_metric_stat *t = &g[0].metric[HISTORY_M_TEMPO];
+	const history_metric_stat *t = &g[0].metric[SWL_METRIC_TEMPO];
 	/* mean (2 + 3.5 + 2.8 + 4) / 4 = 3.075; squared deviations 1.155625
 	 * + 0.180625 + 0.075625 + 0.855625 = 2.2675, / 3 -> sd 0.8693868;
 	 * median (2.8 + 3.5) / 2; best: 2.8 is 0.2 from the target 3. */
@@ -318,11 +318,11 @@ START_TEST(statistics_by_hand)
 	ck_assert_double_eq_tol(t->max, 4.0, 1e-12);
 	ck_assert_double_eq_tol(t->best, 2.8, 1e-12);
 	/* Backswing has no target: the best is the largest. */
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_BACKSWING].best, 0.95, 1e-12);
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_BACKSWING].median, 0.875, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_BACKSWING].best, 0.95, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_BACKSWING].median, 0.875, 1e-12);
 	/* Unknown everywhere: n 0 and no numbers. */
-	ck_assert_int_eq(g[0].metric[HISTORY_M_SHOULDER].n, 0);
-	ck_assert(isnan(g[0].metric[HISTORY_M_SHOULDER].mean));
+	ck_assert_int_eq(g[0].metric[SWL_METRIC_SHOULDER_TURN].n, 0);
+	ck_assert(isnan(g[0].metric[SWL_METRIC_SHOULDER_TURN].mean));
 	free(g);
 	/* One week (2026-W50 in any time zone: 13 Dec 10:00 UTC is a Sunday
 	 * from UTC-10 to UTC+13). */
@@ -349,8 +349,8 @@ START_TEST(exclusion)
 	history_group *g;
 	ck_assert_int_eq(history_stats(h, &f, HISTORY_BY_CLUB, &g, err, sizeof err), 1);
 	ck_assert_int_eq(g[0].count, 3);
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_TEMPO].mean, 8.3 / 3, 1e-12);
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_TEMPO].max, 3.5, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_TEMPO].mean, 8.3 / 3, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_TEMPO].max, 3.5, 1e-12);
 	free(g);
 	/* Taken back: counted again, the reason gone. */
 	ck_assert_int_eq(history_exclude(h, 4, 0, NULL, err, sizeof err), 0);

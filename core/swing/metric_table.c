@@ -14,22 +14,22 @@
  * for byte); the statistic keys are those of its "session" object. */
 static const swl_metric_desc rows[SWL_METRIC_COUNT] = {
 	[SWL_METRIC_BACKSWING] = {"backswing_s", "backswing_s", "backswing", "s", SWL_METRIC_KIND_TIME, 4, 3,
-				  SWL_METRIC_JSON_TURNS, 1, 0, NULL, AT(backswing_s)},
+				  SWL_METRIC_JSON_TURNS, 1, 0, NULL, AT(backswing_s), .summary = 1},
 	[SWL_METRIC_DOWNSWING] = {"downswing_s", "downswing_s", "downswing", "s", SWL_METRIC_KIND_TIME, 4, 3,
-				  SWL_METRIC_JSON_TURNS, 1, 0, NULL, AT(downswing_s)},
+				  SWL_METRIC_JSON_TURNS, 1, 0, NULL, AT(downswing_s), .summary = 1},
 	[SWL_METRIC_TEMPO] = {"tempo_ratio", "tempo_ratio", "tempo", ": 1", SWL_METRIC_KIND_RATIO, 3, 2,
-			      SWL_METRIC_JSON_TURNS, 1, 0, "tempo_3_to_1", AT(tempo_ratio)},
+			      SWL_METRIC_JSON_TURNS, 1, 0, "tempo_3_to_1", AT(tempo_ratio), .summary = 1},
 	[SWL_METRIC_SHOULDER_TURN] = {"shoulder_turn_deg", "shoulder_turn_deg", "shoulder turn", "deg",
 				      SWL_METRIC_KIND_ANGLE, 2, 1, SWL_METRIC_JSON_TURNS, 1, 0, "shoulder_turn_90",
-				      AT(shoulder_turn_deg)},
+				      AT(shoulder_turn_deg), .summary = 1},
 	[SWL_METRIC_HIP_TURN] = {"hip_turn_deg", "hip_turn_deg", "hip turn", "deg", SWL_METRIC_KIND_ANGLE, 2, 1,
-				 SWL_METRIC_JSON_TURNS, 1, 0, "hip_turn_45", AT(hip_turn_deg)},
+				 SWL_METRIC_JSON_TURNS, 1, 0, "hip_turn_45", AT(hip_turn_deg), .summary = 1},
 	[SWL_METRIC_THIGH_TURN] = {"thigh_turn_deg", "thigh_turn_deg", "thigh turn", "deg", SWL_METRIC_KIND_ANGLE, 2,
-				   1, SWL_METRIC_JSON_TURNS, 1, 0, "thigh_turn_45", AT(thigh_turn_deg)},
+				   1, SWL_METRIC_JSON_TURNS, 1, 0, "thigh_turn_45", AT(thigh_turn_deg), .summary = 1},
 	[SWL_METRIC_TURN_RATIO] = {"turn_ratio", "turn_ratio", "turn ratio", "", SWL_METRIC_KIND_RATIO, 3, 2,
-				   SWL_METRIC_JSON_TURNS, 1, 0, "turn_ratio_half", AT(turn_ratio)},
+				   SWL_METRIC_JSON_TURNS, 1, 0, "turn_ratio_half", AT(turn_ratio), .summary = 1},
 	[SWL_METRIC_X_FACTOR] = {"x_factor_deg", "x_factor_deg", "X-factor", "deg", SWL_METRIC_KIND_ANGLE, 2, 1,
-				 SWL_METRIC_JSON_TURNS, 1, 0, NULL, AT(x_factor_deg)},
+				 SWL_METRIC_JSON_TURNS, 1, 0, NULL, AT(x_factor_deg), .summary = 1},
 	[SWL_METRIC_X_FACTOR_STRETCH] = {"x_factor_stretch_deg", NULL, "X stretch", "deg", SWL_METRIC_KIND_ANGLE, 2,
 					 1, SWL_METRIC_JSON_TURNS, 0, 0, NULL, AT(x_factor_stretch_deg)},
 	[SWL_METRIC_HINGE_ADDRESS] = {"hinge_address_deg", NULL, "hinge address", "deg", SWL_METRIC_KIND_ANGLE, 2, 1,
@@ -41,7 +41,7 @@ static const swl_metric_desc rows[SWL_METRIC_COUNT] = {
 	[SWL_METRIC_RELEASE] = {"release_s", NULL, "release", "s", SWL_METRIC_KIND_TIME, 4, 3, SWL_METRIC_JSON_HINGE,
 				0, 0, NULL, AT(release_t)},
 	[SWL_METRIC_CLUB_SPEED] = {"club_speed_estimate_mps", "club_speed_mps", "club speed", "m/s",
-				   SWL_METRIC_KIND_SPEED, 1, 1, SWL_METRIC_JSON_SPEED, 1, 1, NULL, AT(club_speed_mps)},
+				   SWL_METRIC_KIND_SPEED, 1, 1, SWL_METRIC_JSON_SPEED, 1, 1, NULL, AT(club_speed_mps), .summary = 1},
 };
 
 const swl_metric_desc *swl_metric_get(int id)
@@ -63,6 +63,12 @@ int swl_metric_band(int id, int level, double *target, double *tolerance, const 
 {
 	const swl_metric_desc *d = swl_metric_get(id);
 	return d && d->check_id ? swl_metrics_band(d->check_id, level, target, tolerance, source) : 0;
+}
+
+double swl_metric_target(int id)
+{
+	const swl_metric_desc *d = swl_metric_get(id);
+	return d && d->check_id ? swl_check_target(d->check_id) : NAN;
 }
 
 char *swl_metric_format(int id, double v, char *buf, size_t len)

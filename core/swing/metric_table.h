@@ -55,6 +55,9 @@ typedef struct swl_metric_desc {
 				   speed: the hand's rate times the club length) */
 	const char *check_id;   /* the check of its band (swl_metrics_band), NULL none */
 	size_t offset;          /* of its double in swl_swing_metrics */
+	int summary;            /* 1: a column of the history's swing summary,
+				   listed and summarised by `history list/stats`
+				   (io/history: changing the set changes its schema) */
 } swl_metric_desc;
 
 /* Row id (0..SWL_METRIC_COUNT-1), or NULL for another id. */
@@ -67,6 +70,11 @@ double swl_metric_value(const swl_swing_metrics *m, int id);
 /* The band of metric id at level (enum swl_level): 1 with its target,
  * tolerance and source (static text), 0 when it has none. */
 int swl_metric_band(int id, int level, double *target, double *tolerance, const char **source);
+
+/* The value `best` is closest to in the statistics: the target of the
+ * metric's check at the default level, NAN where it has none (then the
+ * best is the largest). */
+double swl_metric_target(int id);
 
 /* v with the row's screen decimals into buf (len bytes), "--" when not
  * finite, as the cards and the text show it. Returns buf. */

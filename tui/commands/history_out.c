@@ -87,6 +87,14 @@ static char *put_fixed(char *p, double v, int width, int dec)
 	return p + n;
 }
 
+/* The text list's column of metric m (its leading space included): wide
+ * enough for the table's label. */
+static int column_width(int m)
+{
+	int w = (int)strlen(swl_metric_get(m)->label) + 1;
+	return w < 8 ? 8 : w;
+}
+
 static int list_row(void *ctx, const history_swing *s)
 {
 	list_ctx *c = ctx;
@@ -95,7 +103,8 @@ static int list_row(void *ctx, const history_swing *s)
 		json_swing_head(&c->j, s);
 		json_obj_begin(&c->j, "metrics");
 		for (int m = 0; m < HISTORY_M_COUNT; m++)
-			json_num(&c->j, history_metric_name(m), s->metric[m]);
+			if (swl_metric_get(m)->summary)
+				json_num(&c->j, swl_metric_get(m)->json_key, s->metric[m]);
 		json_obj_end(&c->j);
 		json_obj_end(&c->j);
 		return 0;
@@ -106,9 +115,9 @@ static int list_row(void *ctx, const history_swing *s)
 	p = put_fixed(p, s->ev[HISTORY_EV_TAKEAWAY], 8, 3);
 	p = put_fixed(p, s->ev[HISTORY_EV_TOP], 8, 3);
 	p = put_fixed(p, s->ev[HISTORY_EV_IMPACT], 8, 3);
-	const int dec[HISTORY_M_COUNT] = {3, 3, 2, 1, 1, 1, 2, 1, 1};
 	for (int m = 0; m < HISTORY_M_COUNT; m++)
-		p = put_fixed(p, s->metric[m], 7, dec[m]);
+		if (swl_metric_get(m)->summary)
+			p = put_fixed(p, s->metric[m], column_width(m), swl_metric_get(m)->decimals);
 	snprintf(p, (size_t)(line + sizeof line - p), " %s%s%s\n", s->excluded ? "excluded" : "",
 		 s->excluded && s->benchmark ? "," : "", s->benchmark ? "benchmark" : "");
 	fputs(line, stdout);
@@ -123,9 +132,11 @@ int history_out_list(history *h, const history_filter *f, int json, char *err, s
 		json_obj_begin(&c.j, NULL);
 		json_arr_begin(&c.j, "swings");
 	} else {
-		printf("%6s %-20s %-10s %8s %8s %8s %7s %7s %7s %7s %7s %7s %7s %7s %7s flags\n", "id", "time",
-		       "club", "takeaway", "top", "impact", "back_s", "down_s", "tempo", "shoulder", "hip", "thigh",
-		       "t_ratio", "xfactor", "speed");
+		printf("%6s %-20s %-10s %8s %8s %8s", "id", "time", "club", "takeaway", "top", "impact");
+		for (int m = 0; m < HISTORY_M_COUNT; m++)
+			if (swl_metric_get(m)->summary)
+				printf(" %*s", column_width(m) - 1, swl_metric_get(m)->label);
+		printf(" flags\n");
 	}
 	if (history_swings(h, f, list_row, &c, err, errlen) < 0)
 		return -1;
@@ -167,7 +178,8 @@ void history_out_stats(const history_group *g, int n, int by, int json)
 			json_int(&j, "count", g[i].count);
 			json_obj_begin(&j, "metrics");
 			for (int m = 0; m < HISTORY_M_COUNT; m++)
-				json_stat(&j, history_metric_name(m), &g[i].metric[m]);
+				if (swl_metric_get(m)->summary)
+					json_stat(&j, swl_metric_get(m)->json_key, &g[i].metric[m]);
 			json_obj_end(&j);
 			json_obj_end(&j);
 		}
@@ -189,7 +201,9 @@ void history_out_stats(const history_group *g, int n, int by, int json)
 		       "best");
 		for (int m = 0; m < HISTORY_M_COUNT; m++) {
 			const history_metric_stat *st = &g[i].metric[m];
-			printf("  %-24s %5d", history_metric_name(m), st->n);
+			if (!swl_metric_get(m)->summary)
+				continue;
+			printf("  %-24s %5d", swl_metric_get(m)->json_key, st->n);
 			const double v[6] = {st->mean, st->sd, st->median, st->min, st->max, st->best};
 			for (int k = 0; k < 6; k++)
 				text_value(v[k], 9, 3);
@@ -209,7 +223,9 @@ void history_out_compare(const history_swing *s, const history_swing *t, int jso
 		json_bool(&j, "to_benchmark", t->benchmark);
 		json_obj_begin(&j, "metrics");
 		for (int m = 0; m < HISTORY_M_COUNT; m++) {
-			json_obj_begin(&j, history_metric_name(m));
+			if (!swl_metric_get(m)->summary)
+				continue;
+			json_obj_begin(&j, swl_metric_get(m)->json_key);
 			json_num(&j, "swing", s->metric[m]);
 			json_num(&j, "to", t->metric[m]);
 			json_num(&j, "difference", s->metric[m] - t->metric[m]);
@@ -224,7 +240,9 @@ void history_out_compare(const history_swing *s, const history_swing *t, int jso
 	       t->benchmark ? "benchmark" : "swing", t->id, t->club[0] ? t->club : "unknown club");
 	printf("  %-24s %9s %9s %11s\n", "metric", "swing", "to", "difference");
 	for (int m = 0; m < HISTORY_M_COUNT; m++) {
-		printf("  %-24s", history_metric_name(m));
+		if (!swl_metric_get(m)->summary)
+			continue;
+		printf("  %-24s", swl_metric_get(m)->json_key);
 		text_value(s->metric[m], 9, 3);
 		text_value(t->metric[m], 9, 3);
 		text_value(s->metric[m] - t->metric[m], 11, 3);
