@@ -38,6 +38,14 @@ void history_db_summary_sql(char *buf, size_t len, const char *before, const cha
 /* How many there are. */
 int history_db_n_summary(void);
 
+/* Before a scan that reads each page once (stats, list): a page cache of
+ * 256 KiB instead of SQLite's 2 MB, which a scan of 100 000 swings fills
+ * with fresh memory for nothing (a page fault costs about 11 us on the
+ * benchmark machine: 11 ms of `stats`). Returns the handle's setting for
+ * history_db_restore_cache after the scan. */
+long history_db_scan_cache(history *h);
+void history_db_restore_cache(history *h, long pages);
+
 /* Load the metric_kind rows into h->kinds. Returns 0 or -1. */
 int history_db_kinds(history *h, char *err, size_t errlen);
 

@@ -84,11 +84,13 @@ int history_swings(history *h, const history_filter *f,
 		sqlite3_bind_double(st, 2, f->since_epoch);
 	int rc, stop = 0;
 	history_swing s;
+	long cache = history_db_scan_cache(h);
 	while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
 		read_row(st, &s);
 		if ((stop = fn(ctx, &s)) != 0)
 			break;
 	}
+	history_db_restore_cache(h, cache);
 	sqlite3_finalize(st);
 	if (!stop && rc != SQLITE_DONE)
 		return history_db_fail(h, err, errlen, NULL);

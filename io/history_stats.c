@@ -135,14 +135,31 @@ static int load_clubs(history *h, club_ranks *c, char *err, size_t errlen)
 	return 0;
 }
 
-/* Every row the statistics use: its group key and summary values. */
-typedef struct stat_rows {
-	size_t n, cap;
-	long long *key;
-	double *v;              /* n_summary per row, in the metric table's order */
+/* The groups while the rows stream in: per group its key, its count and,
+ * per summary metric, the values seen (unknown ones skipped), appended in
+ * the table's order. Nothing is kept per row beyond the values: on the
+ * benchmark machine every 4 KiB page first touched costs about 11 us, so
+ * the keys, index and copy that a sort of the rows needed were a fifth of
+ * `stats`; the statistics run on each group's values in place. */
+typedef struct group_values {
+	double *v;
+	int n, cap;
+} group_values;
+
+typedef struct group_acc {
+	long long key;
+	int count;
+	group_values m[SWL_METRIC_COUNT]; /* by slot (stat_groups.metric_of) */
+} group_acc;
+
+typedef struct stat_groups {
+	group_acc *g;
+	int n, cap;
+	int last;               /* the group of the previous row: rows of a
+				 * session, a club, a week mostly come together */
 	int n_summary;
 	int metric_of[SWL_METRIC_COUNT]; /* slot -> swl_metric_id */
-} stat_rows;
+} stat_groups;
 
 #define KEY_UNKNOWN LLONG_MAX /* unknown club or week: the last group */
 /* NULL as a number SQLite hands over with one sqlite3_column_double call
@@ -171,40 +188,69 @@ static long long row_key(sqlite3_stmt *st, int by, const club_ranks *c)
 	return atoll(buf);
 }
 
-static int rows_push(stat_rows *r, sqlite3_stmt *st, long long key)
+/* The group of key, made if new. Returns its index or -1 (no memory). */
+static int group_of(stat_groups *s, long long key)
 {
-	if (r->n == r->cap) {
-		size_t cap = r->cap ? r->cap * 2 : 4096;
-		long long *k = realloc(r->key, cap * sizeof *k);
-		if (k)
-			r->key = k;
-		double *v = realloc(r->v, cap * (size_t)r->n_summary * sizeof *v);
-		if (v)
-			r->v = v;
-		if (!k || !v)
+	if (s->last < s->n && s->g[s->last].key == key)
+		return s->last;
+	for (int i = 0; i < s->n; i++)
+		if (s->g[i].key == key)
+			return s->last = i;
+	if (s->n == s->cap) {
+		int cap = s->cap ? 2 * s->cap : 16;
+		group_acc *g = realloc(s->g, (size_t)cap * sizeof *g);
+		if (!g)
 			return -1;
-		r->cap = cap;
+		s->g = g;
+		s->cap = cap;
 	}
-	r->key[r->n] = key;
-	double *v = &r->v[r->n * (size_t)r->n_summary];
-	for (int m = 0; m < r->n_summary; m++) {
-		v[m] = sqlite3_column_double(st, 3 + m);
-		if (IS_NULL_REAL(v[m]))
-			v[m] = NAN;
+	memset(&s->g[s->n], 0, sizeof s->g[0]);
+	s->g[s->n].key = key;
+	return s->last = s->n++;
+}
+
+static int values_push(group_values *gv, double x)
+{
+	if (gv->n == gv->cap) {
+		int cap = gv->cap ? 2 * gv->cap : 32;
+		double *v = realloc(gv->v, (size_t)cap * sizeof *v);
+		if (!v)
+			return -1;
+		gv->v = v;
+		gv->cap = cap;
 	}
-	r->n++;
+	gv->v[gv->n++] = x;
 	return 0;
 }
 
-/* qsort_r's comparison of two row indices by their keys (ctx), then by
- * index (the table's order within a group). */
-static int cmp_index(const void *a, const void *b, void *ctx)
+/* One row of the scan into its group. Returns 0 or -1 (no memory). */
+static int groups_take(stat_groups *s, sqlite3_stmt *st, long long key)
 {
-	const long long *keys = ctx;
-	long long x = keys[*(const uint32_t *)a], y = keys[*(const uint32_t *)b];
-	if (x != y)
-		return (x > y) - (x < y);
-	return (*(const uint32_t *)a > *(const uint32_t *)b) - (*(const uint32_t *)a < *(const uint32_t *)b);
+	int i = group_of(s, key);
+	if (i < 0)
+		return -1;
+	group_acc *g = &s->g[i];
+	g->count++;
+	for (int k = 0; k < s->n_summary; k++) {
+		double x = sqlite3_column_double(st, 3 + k);
+		if (!IS_NULL_REAL(x) && values_push(&g->m[k], x) < 0)
+			return -1;
+	}
+	return 0;
+}
+
+static void groups_free(stat_groups *s)
+{
+	for (int i = 0; i < s->n; i++)
+		for (int k = 0; k < s->n_summary; k++)
+			free(s->g[i].m[k].v);
+	free(s->g);
+}
+
+static int cmp_key(const void *a, const void *b)
+{
+	long long x = ((const group_acc *)a)->key, y = ((const group_acc *)b)->key;
+	return (x > y) - (x < y);
 }
 
 /* The session header of session id ("" none). */
@@ -221,77 +267,60 @@ static void session_uuid(history *h, long id, char *buf, size_t len)
 	sqlite3_finalize(st);
 }
 
-static void fill_group(history *h, history_group *g, const stat_rows *r, const uint32_t *idx, size_t n,
-		       int by, const club_ranks *c, const char *filter_club, double *scratch)
+/* The statistics of accumulated group a into g. */
+static void fill_group(history *h, history_group *g, group_acc *a, const stat_groups *s, int by,
+		       const club_ranks *c, const char *filter_club)
 {
-	long long key = r->key[idx[0]];
 	memset(g, 0, sizeof *g);
-	g->count = (int)n;
-	if (by == HISTORY_BY_CLUB && key != KEY_UNKNOWN)
-		snprintf(g->club, sizeof g->club, "%s", c->name[key]);
+	g->count = a->count;
+	if (by == HISTORY_BY_CLUB && a->key != KEY_UNKNOWN)
+		snprintf(g->club, sizeof g->club, "%s", c->name[a->key]);
 	else if (by != HISTORY_BY_CLUB && filter_club)
 		snprintf(g->club, sizeof g->club, "%s", filter_club);
 	if (by == HISTORY_BY_SESSION) {
-		g->session_id = (long)key;
+		g->session_id = (long)a->key;
 		session_uuid(h, g->session_id, g->session, sizeof g->session);
 	}
-	if (by == HISTORY_BY_WEEK && key != KEY_UNKNOWN)
-		snprintf(g->week, sizeof g->week, "%04d-W%02d", (int)(key / 100 % 10000), (int)(key % 100));
-	for (int k = 0; k < r->n_summary; k++) {
-		int m = r->metric_of[k];
-		for (size_t i = 0; i < n; i++)
-			scratch[i] = r->v[idx[i] * (size_t)r->n_summary + (size_t)k];
-		history_stat_compute(scratch, (int)n, swl_metric_target(m), &g->metric[m]);
+	if (by == HISTORY_BY_WEEK && a->key != KEY_UNKNOWN)
+		snprintf(g->week, sizeof g->week, "%04d-W%02d", (int)(a->key / 100 % 10000), (int)(a->key % 100));
+	for (int m = 0; m < HISTORY_M_COUNT; m++)
+		history_stat_compute(NULL, 0, NAN, &g->metric[m]);
+	for (int k = 0; k < s->n_summary; k++) {
+		int m = s->metric_of[k];
+		history_stat_compute(a->m[k].v, a->m[k].n, swl_metric_target(m), &g->metric[m]);
 	}
 }
 
-/* Rows -> groups: sort the row indices by key, one group per run. */
-static int make_groups(history *h, const stat_rows *r, int by, const club_ranks *c, const char *filter_club,
+/* Accumulated groups -> *out, sorted by key. Returns their number or -1. */
+static int make_groups(history *h, stat_groups *s, int by, const club_ranks *c, const char *filter_club,
 		       history_group **out)
 {
-	uint32_t *idx = malloc((r->n + 1) * sizeof *idx);
-	double *scratch = malloc((r->n + 1) * sizeof *scratch);
-	history_group *g = NULL;
-	int n_groups = 0;
-	if (!idx || !scratch)
-		goto done;
-	for (size_t i = 0; i < r->n; i++)
-		idx[i] = (uint32_t)i;
-	qsort_r(idx, r->n, sizeof *idx, cmp_index, r->key);
-	for (size_t i = 0; i < r->n; i++)
-		n_groups += i == 0 || r->key[idx[i]] != r->key[idx[i - 1]];
-	g = calloc((size_t)n_groups + 1, sizeof *g);
-	if (!g)
-		goto done;
-	int k = 0;
-	for (size_t lo = 0; lo < r->n;) {
-		size_t hi = lo + 1;
-		while (hi < r->n && r->key[idx[hi]] == r->key[idx[lo]])
-			hi++;
-		fill_group(h, &g[k++], r, idx + lo, hi - lo, by, c, filter_club, scratch);
-		lo = hi;
-	}
-done:
-	free(idx);
-	free(scratch);
+	qsort(s->g, (size_t)s->n, sizeof *s->g, cmp_key);
+	history_group *g = calloc((size_t)s->n + 1, sizeof *g);
 	*out = g;
-	return g ? n_groups : -1;
+	if (!g)
+		return -1;
+	for (int i = 0; i < s->n; i++)
+		fill_group(h, &g[i], &s->g[i], s, by, c, filter_club);
+	return s->n;
 }
 
 /* One scan of swing_summary in the table's order; grouping in memory
- * (clubs by name, sessions by id, weeks in order), so that SQLite neither
- * joins nor sorts 100 000 rows. */
+ * (clubs by name, sessions by id, weeks in order) as the rows come, so
+ * that SQLite neither joins nor sorts 100 000 rows and nothing else
+ * does either. */
 int history_stats(history *h, const history_filter *f, int by, history_group **groups,
 		  char *err, size_t errlen)
 {
 	*groups = NULL;
 	club_ranks clubs;
-	stat_rows r = {0};
+	stat_groups r = {0};
 	int n = -1;
 	/* One read transaction: the clubs and the swings of one snapshot
 	 * (WAL), whatever another writer commits meanwhile. */
 	if (history_db_exec(h, "BEGIN", err, errlen) < 0)
 		return -1;
+	long cache = history_db_scan_cache(h);
 	if (load_clubs(h, &clubs, err, errlen) < 0)
 		goto done;
 	char sql[2048], cols[1024];
@@ -315,7 +344,7 @@ int history_stats(history *h, const history_filter *f, int by, history_group **g
 		sqlite3_bind_double(st, 2, f->since_epoch);
 	int rc, oom = 0;
 	while (!oom && (rc = sqlite3_step(st)) == SQLITE_ROW)
-		oom = rows_push(&r, st, row_key(st, by, &clubs)) < 0;
+		oom = groups_take(&r, st, row_key(st, by, &clubs)) < 0;
 	sqlite3_finalize(st);
 	if (!oom && rc != SQLITE_DONE) {
 		history_db_fail(h, err, errlen, NULL);
@@ -326,9 +355,9 @@ int history_stats(history *h, const history_filter *f, int by, history_group **g
 		snprintf(err, errlen, "%s: out of memory", h->path);
 done:
 	sqlite3_exec(h->db, "COMMIT", NULL, NULL, NULL);
+	history_db_restore_cache(h, cache);
 	free(clubs.rank_of);
 	free(clubs.name);
-	free(r.key);
-	free(r.v);
+	groups_free(&r);
 	return n;
 }

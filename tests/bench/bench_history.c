@@ -203,7 +203,9 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	char db[2048];
-	snprintf(db, sizeof db, "%s/bench-history-%d.db", dir, swings);
+	/* p16: filled with 16 KiB pages (io/history.c); an older cached file,
+	 * with 4 KiB pages, is not reused. */
+	snprintf(db, sizeof db, "%s/bench-history-p16-%d.db", dir, swings);
 	if (access(db, R_OK) != 0) {
 		double t0 = now_s();
 		fprintf(stderr, "bench_history: filling %s with %d swings (once) ...\n", db, swings);
