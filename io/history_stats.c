@@ -12,6 +12,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "core/base/grow.h"
 #include "io/history_db.h"
 
 /* The k-th smallest of v[0..n-1] (0-based), reordering v so that v[k]
@@ -143,7 +144,8 @@ static int load_clubs(history *h, club_ranks *c, char *err, size_t errlen)
  * `stats`; the statistics run on each group's values in place. */
 typedef struct group_values {
 	double *v;
-	int n, cap;
+	int n;
+	size_t cap;
 } group_values;
 
 typedef struct group_acc {
@@ -154,7 +156,8 @@ typedef struct group_acc {
 
 typedef struct stat_groups {
 	group_acc *g;
-	int n, cap;
+	int n;
+	size_t cap;
 	int last;               /* the group of the previous row: rows of a
 				 * session, a club, a week mostly come together */
 	int n_summary;
@@ -196,14 +199,10 @@ static int group_of(stat_groups *s, long long key)
 	for (int i = 0; i < s->n; i++)
 		if (s->g[i].key == key)
 			return s->last = i;
-	if (s->n == s->cap) {
-		int cap = s->cap ? 2 * s->cap : 16;
-		group_acc *g = realloc(s->g, (size_t)cap * sizeof *g);
-		if (!g)
-			return -1;
-		s->g = g;
-		s->cap = cap;
-	}
+	void *g = s->g;
+	if (swl_grow(&g, &s->cap, (size_t)s->n + 1, sizeof *s->g, 16) < 0)
+		return -1;
+	s->g = g;
 	memset(&s->g[s->n], 0, sizeof s->g[0]);
 	s->g[s->n].key = key;
 	return s->last = s->n++;
@@ -211,13 +210,11 @@ static int group_of(stat_groups *s, long long key)
 
 static int values_push(group_values *gv, double x)
 {
-	if (gv->n == gv->cap) {
-		int cap = gv->cap ? 2 * gv->cap : 32;
-		double *v = realloc(gv->v, (size_t)cap * sizeof *v);
-		if (!v)
+	if ((size_t)gv->n == gv->cap) { /* 900 000 pushes: no call for each */
+		void *v = gv->v;
+		if (swl_grow(&v, &gv->cap, (size_t)gv->n + 1, sizeof *gv->v, 32) < 0)
 			return -1;
 		gv->v = v;
-		gv->cap = cap;
 	}
 	gv->v[gv->n++] = x;
 	return 0;
