@@ -154,6 +154,34 @@ typedef struct history_add_result {
 int history_add(history *h, const history_source *src, const swl_swing_metrics *swings, int n,
 		const history_add_opts *o, history_add_result *res, char *err, size_t errlen);
 
+/* ---- a live session, swing by swing (io/history_live.c) ------------------- */
+
+/* What the live interface keeps to store each swing as it is found: the
+ * database's path and the session file's, and once the first swing comes,
+ * the open handle and the session's identity (read from the file's
+ * header: its session id, golfer, start; the hash is the start of the
+ * session id, since the file is still growing). A later `history add` of
+ * the finished file adds nothing twice: its swings are known by session
+ * and impact time. */
+typedef struct history_live history_live;
+
+/* A link for the session file session_file (its header must be on disk
+ * before the first history_live_add) to the history at db_path (NULL: the
+ * default path). Nothing is opened yet. Returns NULL only when out of
+ * memory. */
+history_live *history_live_new(const char *db_path, const char *session_file);
+
+/* Store swing sw, played with club (NULL or "": unknown) of club_length_m
+ * (0 unknown), in one transaction. The history is opened at the first
+ * call, and again at the next call after a failure. Returns 0, or -1 with
+ * err ("FILE: cause"); the caller goes on either way. Blocks for at most
+ * the busy timeout. */
+int history_live_add(history_live *hl, const swl_swing_metrics *sw, const char *club, double club_length_m,
+		     char *err, size_t errlen);
+
+/* Close the handle and free hl (NULL does nothing). */
+void history_live_free(history_live *hl);
+
 /* For tests of the crash case: hook(ctx) is called inside the add
  * transaction after the swings are written and before the commit. NULL
  * removes it. */

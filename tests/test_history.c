@@ -238,6 +238,44 @@ START_TEST(live_swing_by_swing)
 }
 END_TEST
 
+/* history_live: the session file's identity, one swing per call with the
+ * club of that moment, idempotent; a history that cannot be opened fails
+ * with its name and works once it can. */
+START_TEST(live_link_swing_by_swing)
+{
+	char file[400], err[HISTORY_MSG_LEN];
+	snprintf(file, sizeof file, "%s/live.swrec", dir);
+	FILE *fp = fopen(file, "w");
+	ck_assert_ptr_nonnull(fp);
+	fprintf(fp, "# swinglab-recording 1\n# created 2026-12-13T10:00:00Z\n# session 1b4e28ba-2fa1-41d2-883f-0016d3cca427\n"
+		    "# golfer Ann\n# club driver 1.143\nt_s,node,ax,ay,az,gx,gy,gz,mx,my,mz\n");
+	fclose(fp);
+	/* A text file where the history should be: refused, then replaced. */
+	char bad[400];
+	snprintf(bad, sizeof bad, "%s/notes.db", dir);
+	fp = fopen(bad, "w");
+	ck_assert_ptr_nonnull(fp);
+	fputs("notes\n", fp);
+	fclose(fp);
+	history_live *hl = history_live_new(bad, file);
+	ck_assert_ptr_nonnull(hl);
+	swl_swing_metrics a = swing_at(5.0, 3.0, 0.9), b = swing_at(13.0, 2.8, 0.85);
+	ck_assert_int_eq(history_live_add(hl, &a, "driver", 1.143, err, sizeof err), -1);
+	ck_assert_msg(strstr(err, "notes.db") != NULL, "%s", err);
+	history_live_free(hl);
+	hl = history_live_new(db, file);
+	ck_assert_int_eq(history_live_add(hl, &a, "driver", 1.143, err, sizeof err), 0);
+	ck_assert_int_eq(history_live_add(hl, &a, "driver", 1.143, err, sizeof err), 0); /* again: known */
+	ck_assert_int_eq(history_live_add(hl, &b, "iron7", 0.95, err, sizeof err), 0);
+	history_live_free(hl);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM swing"), 2);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM recording"), 1);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM session WHERE uuid = '1b4e28ba-2fa1-41d2-883f-0016d3cca427'"), 1);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM swing w JOIN club c ON c.id = w.club_id"
+				  " WHERE (w.impact_ms = 5000 AND c.name = 'driver') OR (w.impact_ms = 13000 AND c.name = 'iron7')"), 2);
+}
+END_TEST
+
 START_TEST(idempotent_by_content)
 {
 	history *h = open_ok();
@@ -608,6 +646,7 @@ static Suite *history_suite(void)
 	tcase_add_test(tc, idempotent_by_session);
 	tcase_add_test(tc, idempotent_by_content);
 	tcase_add_test(tc, live_swing_by_swing);
+	tcase_add_test(tc, live_link_swing_by_swing);
 	tcase_add_test(tc, club_from_header_and_club_at);
 	tcase_add_test(tc, statistics_by_hand);
 	tcase_add_test(tc, exclusion);

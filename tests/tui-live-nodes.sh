@@ -42,12 +42,7 @@ if wait_for 10 sh -c "'$TMUX_BIN' -L '$tmux_sock' capture-pane -p -t t | grep -A
 	pane_has "node 1 lead_wrist"; then
 	ok "Tab plots the next nodes; the others keep their rows"
 else fail "Tab plots the next nodes; the others keep their rows"; pane | sed 's/^/# | /'; fi
-# Settings rows: level, angles, speed, plots, colours, handedness, club.
-keys o
-screen_is "Settings" >/dev/null
-keys Down Down Down Down Down Down Right
-wait_for 10 sh -c "grep -q '^club ' '$scratch/config/swinglab/settings.conf' 2>/dev/null"
-keys Escape
+settings_next_club
 screen_is "nodes 6" >/dev/null
 f=$(ls "$scratch"/xdg/swinglab/live-*.swrec 2>/dev/null | head -n 1)
 club=$(sed -n 's/^club \([^ ]*\) .*/\1/p' "$scratch/config/swinglab/settings.conf" 2>/dev/null)

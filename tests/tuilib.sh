@@ -55,3 +55,13 @@ stty_sane() {
 	grep -Eq '(^| )icanon( |$)' "$scratch/stty.txt" && grep -Eq '(^| )echo( |$)' "$scratch/stty.txt" &&
 		[ "$(T display -p -t t '#{alternate_on}')" = 0 ]
 }
+# settings_next_club: from the live view, take the next club in the
+# settings (rows: level, angles, speed, plots, colours, handedness, club)
+# and come back; the club is in settings.conf once this returns.
+settings_next_club() {
+	keys o
+	screen_is "Settings" >/dev/null
+	keys Down Down Down Down Down Down Right
+	wait_for 10 sh -c "grep -q '^club ' '$scratch/config/swinglab/settings.conf' 2>/dev/null"
+	keys Escape
+}

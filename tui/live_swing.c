@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "tui/card.h"
+#include "tui/live_history.h"
 #include "tui/live_swing.h"
 
 /* The golfer's handedness and club: the demo recording's header, else
@@ -203,6 +204,7 @@ void live_swing_events(app *a, struct live_view *s, const swl_phase_event *ev, i
 		if (e->type == SWL_EVENT_SWING) {
 			s->n_swings++;
 			swing_card(a, s, &e->swing);
+			if (s->have_card) live_history_swing(a, s, &s->card);
 		} else if (e->type == SWL_EVENT_REJECTED) {
 			s->n_rejected++;
 		}

@@ -22,6 +22,7 @@
 #include "core/sensor/joints.h"
 #include "core/swing/metrics.h"
 #include "core/swing/phase.h"
+#include "io/history.h"
 #include "io/live.h"
 #include "io/nodesim.h"
 #include "io/recording.h"
@@ -111,6 +112,7 @@ struct live_view {
 	char file[1024];
 	char werr[320];
 	long written;
+	history_live *hist;    /* the swings into the history (tui/live_history.h), NULL: not stored */
 	/* options */
 	int bell;
 	double window;

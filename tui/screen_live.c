@@ -41,6 +41,7 @@
 #include "io/recording.h"
 #include "tui/app.h"
 #include "tui/card.h"
+#include "tui/live_history.h"
 #include "tui/live_swing.h"
 #include "tui/keys.h"
 
@@ -122,6 +123,7 @@ static void live_leave(app *a, void *state)
 	if (s->w && recording_writer_close(s->w) != 0)
 		app_message(a, "%s: could not be closed cleanly", s->file);
 	s->w = NULL;
+	live_history_stop(s);
 	swl_phase_free(s->ph);
 	s->ph = NULL;
 	free_nodes(s);
@@ -186,6 +188,7 @@ static void open_writer(app *a, struct live_view *s, double t0_unix)
 	}
 	snprintf(s->club_written, sizeof s->club_written, "%s", ses.club);
 	s->club_len_written = ses.club_length_m;
+	live_history_start(s);
 }
 
 /* The golfer took another club in the settings during the session: the
