@@ -8,7 +8,8 @@ page=$top_srcdir/doc/swinglab.1
 helps="tui demo replay ports record node-sim analyze calibrate fuse smooth markers synth simulate history"
 n_helps=0
 for c in $helps; do n_helps=$((n_helps + 1)); done
-plan $((2 + n_helps + 3))
+history_subs="add list stats exclude include benchmark compare export"
+plan $((2 + n_helps + 3 + 8))
 
 if ! command -v man >/dev/null 2>&1; then
 	# A missing test dependency fails loudly (./bootstrap installs man-db).
@@ -48,3 +49,4 @@ for c in $helps; do check_help "$c"; done
 check_help demo --headless
 check_help simulate release
 check_help simulate robot
+for s in $history_subs; do check_help history "$s"; done
