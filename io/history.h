@@ -33,6 +33,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "core/swing/metric_table.h"
 #include "core/swing/metrics.h"
 
 /* The schema this code writes; a file with a larger PRAGMA user_version
@@ -55,20 +56,14 @@ enum history_event {
 /* "address", "takeaway", ... as in `analyze --json`. */
 const char *history_event_name(int ev);
 
-/* The summary metrics: the ones `list` shows and `stats` summarises, a
- * column each in the swing_summary table. Every metric (these and more,
- * e.g. peak speeds) is also stored in long form. */
-enum history_metric {
-	HISTORY_M_BACKSWING = 0, HISTORY_M_DOWNSWING, HISTORY_M_TEMPO, HISTORY_M_SHOULDER,
-	HISTORY_M_HIP, HISTORY_M_THIGH, HISTORY_M_TURN_RATIO, HISTORY_M_X_FACTOR,
-	HISTORY_M_CLUB_SPEED, HISTORY_M_COUNT
-};
-/* The metric's key in `analyze --json` ("tempo_ratio", ...). */
-const char *history_metric_name(int m);
-/* The target `best` is closest to (the textbook band of the analysis'
- * checks, e.g. 3.0 for tempo_ratio), or NAN where the best is the
- * largest. */
-double history_metric_target(int m);
+/* The summary metrics, the ones `list` shows and `stats` summarises (a
+ * column each in the swing_summary table), are the rows of the one metric
+ * table (core/swing/metric_table.h) whose `summary` flag is set: their
+ * names are its JSON keys, their targets swl_metric_target(). Arrays of
+ * them below are indexed by enum swl_metric_id (HISTORY_M_COUNT slots);
+ * the other slots hold NAN. Every metric of the table (and the peak
+ * speeds) is also stored in long form. */
+#define HISTORY_M_COUNT SWL_METRIC_COUNT
 
 /* ---- opening -------------------------------------------------------------- */
 
@@ -159,6 +154,34 @@ typedef struct history_add_result {
 int history_add(history *h, const history_source *src, const swl_swing_metrics *swings, int n,
 		const history_add_opts *o, history_add_result *res, char *err, size_t errlen);
 
+/* ---- a live session, swing by swing (io/history_live.c) ------------------- */
+
+/* What the live interface keeps to store each swing as it is found: the
+ * database's path and the session file's, and once the first swing comes,
+ * the open handle and the session's identity (read from the file's
+ * header: its session id, golfer, start; the hash is the start of the
+ * session id, since the file is still growing). A later `history add` of
+ * the finished file adds nothing twice: its swings are known by session
+ * and impact time. */
+typedef struct history_live history_live;
+
+/* A link for the session file session_file (its header must be on disk
+ * before the first history_live_add) to the history at db_path (NULL: the
+ * default path). Nothing is opened yet. Returns NULL only when out of
+ * memory. */
+history_live *history_live_new(const char *db_path, const char *session_file);
+
+/* Store swing sw, played with club (NULL or "": unknown) of club_length_m
+ * (0 unknown), in one transaction. The history is opened at the first
+ * call, and again at the next call after a failure. Returns 0, or -1 with
+ * err ("FILE: cause"); the caller goes on either way. Blocks for at most
+ * the busy timeout. */
+int history_live_add(history_live *hl, const swl_swing_metrics *sw, const char *club, double club_length_m,
+		     char *err, size_t errlen);
+
+/* Close the handle and free hl (NULL does nothing). */
+void history_live_free(history_live *hl);
+
 /* For tests of the crash case: hook(ctx) is called inside the add
  * transaction after the swings are written and before the commit. NULL
  * removes it. */
@@ -179,7 +202,7 @@ typedef struct history_swing {
 	int excluded, benchmark;
 	char reason[128];       /* why excluded, "" if none given */
 	double ev[HISTORY_EV_COUNT];     /* t_s; NAN if unknown */
-	double metric[HISTORY_M_COUNT];  /* NAN if unknown */
+	double metric[HISTORY_M_COUNT];  /* by swl_metric_id: NAN if unknown or not a summary metric */
 } history_swing;
 
 typedef struct history_filter {
@@ -243,7 +266,7 @@ typedef struct history_group {
 	long session_id;        /* with HISTORY_BY_SESSION */
 	char week[16];          /* with HISTORY_BY_WEEK: "2026-W51", "" unknown */
 	int count;
-	history_metric_stat metric[HISTORY_M_COUNT];
+	history_metric_stat metric[HISTORY_M_COUNT]; /* by swl_metric_id; n 0 where not a summary metric */
 } history_group;
 
 /* Statistics of the swings that pass f (excluded ones never count),

@@ -238,6 +238,44 @@ START_TEST(live_swing_by_swing)
 }
 END_TEST
 
+/* history_live: the session file's identity, one swing per call with the
+ * club of that moment, idempotent; a history that cannot be opened fails
+ * with its name and works once it can. */
+START_TEST(live_link_swing_by_swing)
+{
+	char file[400], err[HISTORY_MSG_LEN];
+	snprintf(file, sizeof file, "%s/live.swrec", dir);
+	FILE *fp = fopen(file, "w");
+	ck_assert_ptr_nonnull(fp);
+	fprintf(fp, "# swinglab-recording 1\n# created 2026-12-13T10:00:00Z\n# session 1b4e28ba-2fa1-41d2-883f-0016d3cca427\n"
+		    "# golfer Ann\n# club driver 1.143\nt_s,node,ax,ay,az,gx,gy,gz,mx,my,mz\n");
+	fclose(fp);
+	/* A text file where the history should be: refused, then replaced. */
+	char bad[400];
+	snprintf(bad, sizeof bad, "%s/notes.db", dir);
+	fp = fopen(bad, "w");
+	ck_assert_ptr_nonnull(fp);
+	fputs("notes\n", fp);
+	fclose(fp);
+	history_live *hl = history_live_new(bad, file);
+	ck_assert_ptr_nonnull(hl);
+	swl_swing_metrics a = swing_at(5.0, 3.0, 0.9), b = swing_at(13.0, 2.8, 0.85);
+	ck_assert_int_eq(history_live_add(hl, &a, "driver", 1.143, err, sizeof err), -1);
+	ck_assert_msg(strstr(err, "notes.db") != NULL, "%s", err);
+	history_live_free(hl);
+	hl = history_live_new(db, file);
+	ck_assert_int_eq(history_live_add(hl, &a, "driver", 1.143, err, sizeof err), 0);
+	ck_assert_int_eq(history_live_add(hl, &a, "driver", 1.143, err, sizeof err), 0); /* again: known */
+	ck_assert_int_eq(history_live_add(hl, &b, "iron7", 0.95, err, sizeof err), 0);
+	history_live_free(hl);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM swing"), 2);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM recording"), 1);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM session WHERE uuid = '1b4e28ba-2fa1-41d2-883f-0016d3cca427'"), 1);
+	ck_assert_int_eq(sql_long("SELECT count(*) FROM swing w JOIN club c ON c.id = w.club_id"
+				  " WHERE (w.impact_ms = 5000 AND c.name = 'driver') OR (w.impact_ms = 13000 AND c.name = 'iron7')"), 2);
+}
+END_TEST
+
 START_TEST(idempotent_by_content)
 {
 	history *h = open_ok();
@@ -306,7 +344,7 @@ START_TEST(statistics_by_hand)
 	ck_assert_int_eq(history_stats(h, &f, HISTORY_BY_CLUB, &g, err, sizeof err), 1);
 	ck_assert_str_eq(g[0].club, "driver");
 	ck_assert_int_eq(g[0].count, 4);
-	const history_metric_stat *t = &g[0].metric[HISTORY_M_TEMPO];
+	const history_metric_stat *t = &g[0].metric[SWL_METRIC_TEMPO];
 	/* mean (2 + 3.5 + 2.8 + 4) / 4 = 3.075; squared deviations 1.155625
 	 * + 0.180625 + 0.075625 + 0.855625 = 2.2675, / 3 -> sd 0.8693868;
 	 * median (2.8 + 3.5) / 2; best: 2.8 is 0.2 from the target 3. */
@@ -318,11 +356,11 @@ START_TEST(statistics_by_hand)
 	ck_assert_double_eq_tol(t->max, 4.0, 1e-12);
 	ck_assert_double_eq_tol(t->best, 2.8, 1e-12);
 	/* Backswing has no target: the best is the largest. */
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_BACKSWING].best, 0.95, 1e-12);
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_BACKSWING].median, 0.875, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_BACKSWING].best, 0.95, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_BACKSWING].median, 0.875, 1e-12);
 	/* Unknown everywhere: n 0 and no numbers. */
-	ck_assert_int_eq(g[0].metric[HISTORY_M_SHOULDER].n, 0);
-	ck_assert(isnan(g[0].metric[HISTORY_M_SHOULDER].mean));
+	ck_assert_int_eq(g[0].metric[SWL_METRIC_SHOULDER_TURN].n, 0);
+	ck_assert(isnan(g[0].metric[SWL_METRIC_SHOULDER_TURN].mean));
 	free(g);
 	/* One week (2026-W50 in any time zone: 13 Dec 10:00 UTC is a Sunday
 	 * from UTC-10 to UTC+13). */
@@ -349,8 +387,8 @@ START_TEST(exclusion)
 	history_group *g;
 	ck_assert_int_eq(history_stats(h, &f, HISTORY_BY_CLUB, &g, err, sizeof err), 1);
 	ck_assert_int_eq(g[0].count, 3);
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_TEMPO].mean, 8.3 / 3, 1e-12);
-	ck_assert_double_eq_tol(g[0].metric[HISTORY_M_TEMPO].max, 3.5, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_TEMPO].mean, 8.3 / 3, 1e-12);
+	ck_assert_double_eq_tol(g[0].metric[SWL_METRIC_TEMPO].max, 3.5, 1e-12);
 	free(g);
 	/* Taken back: counted again, the reason gone. */
 	ck_assert_int_eq(history_exclude(h, 4, 0, NULL, err, sizeof err), 0);
@@ -608,6 +646,7 @@ static Suite *history_suite(void)
 	tcase_add_test(tc, idempotent_by_session);
 	tcase_add_test(tc, idempotent_by_content);
 	tcase_add_test(tc, live_swing_by_swing);
+	tcase_add_test(tc, live_link_swing_by_swing);
 	tcase_add_test(tc, club_from_header_and_club_at);
 	tcase_add_test(tc, statistics_by_hand);
 	tcase_add_test(tc, exclusion);

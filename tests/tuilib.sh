@@ -73,3 +73,13 @@ nodes_recording() {
 				printf "%.2f,%d,0.01,0.02,9.80665,0,0,%.4f,20,5,-40\n", i / 100, id, 0.1 * id * sin(i / 100)
 	}' > "$f"
 }
+# settings_next_club: from the live view, take the next club in the
+# settings (rows: level, angles, speed, plots, colours, handedness, club)
+# and come back; the club is in settings.conf once this returns.
+settings_next_club() {
+	keys o
+	screen_is "Settings" >/dev/null
+	keys Down Down Down Down Down Down Right
+	wait_for 10 sh -c "grep -q '^club ' '$scratch/config/swinglab/settings.conf' 2>/dev/null"
+	keys Escape
+}

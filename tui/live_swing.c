@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "tui/live_history.h"
 #include "tui/live_swing.h"
 
 /* The golfer's handedness and club: the demo recording's header, else
@@ -230,4 +231,5 @@ static void on_swing(void *user, const swl_swing_metrics *m)
 		failed += !m->checks[c].pass;
 	if (s->bell && failed)
 		flash();
+	live_history_swing(s->app, s, m);
 }

@@ -20,6 +20,7 @@
 #include <stdint.h>
 
 #include "core/swing/analysis.h"
+#include "io/history.h"
 #include "io/live.h"
 #include "io/nodesim.h"
 #include "io/recording.h"
@@ -98,6 +99,7 @@ struct live_view {
 	char file[1024];
 	char werr[320];
 	long written;
+	history_live *hist;    /* the swings into the history (tui/live_history.h), NULL: not stored */
 	/* options */
 	int bell;
 	double window;
