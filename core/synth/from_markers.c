@@ -13,6 +13,7 @@
 #include "core/synth/antialias.h"
 #include "core/synth/from_markers.h"
 #include "core/synth/synth.h"
+#include "core/synth/synth_internal.h"
 
 #define DEG (M_PI / 180.0)
 #define FM_RATE_H 0.0005  /* s, half step of the rate's central difference */
@@ -55,6 +56,7 @@ struct swl_fm {
 	int j;
 	swl_sample buf[SWL_FM_MAX_SEGMENTS];
 	swl_quat buf_q[SWL_FM_MAX_SEGMENTS];
+	swl_synth_params part;  /* the sensor model's figures (synth_part_read) */
 };
 
 void swl_fm_params_default(swl_fm_params *p, double rate_hz)
@@ -460,6 +462,18 @@ int swl_fm_new(const swl_markers *m, const swl_fm_segment *segs, int n_segs, con
 		return SWL_ERR_MEM;
 	}
 	fm->p = *p;
+	/* The synthesizer's part, with this model's figures: bias, noise,
+	 * clipping and counts (none with ideal); no scale error, no field
+	 * offset, a magnetometer on every node. */
+	swl_synth_params_default(&fm->part, SWL_SYNTH_TOUR);
+	fm->part.errors = p->ideal ? 0u : SWL_SYNTH_ERR_BIAS | SWL_SYNTH_ERR_NOISE | SWL_SYNTH_ERR_SAT | SWL_SYNTH_ERR_QUANT;
+	fm->part.rate_hz = p->rate_hz;
+	fm->part.acc_range_g = p->acc_range_g;
+	fm->part.gyro_range_dps = p->gyro_range_dps;
+	fm->part.gyro_noise_dps_rthz = p->gyro_noise_dps_rthz;
+	fm->part.acc_noise_ug_rthz = p->acc_noise_ug_rthz;
+	fm->part.mag_noise_ut = p->mag_noise_ut;
+	fm->part.has_mag = 1;
 	fm->n_frames = m->n_frames;
 	fm->n_points = m->n_points;
 	fm->rate = m->rate;
@@ -621,16 +635,6 @@ int swl_fm_find_events(const swl_fm *fm, const swl_fm_point *head, const swl_fm_
 
 /* ---- the node: anti-alias filter, then the part's errors ---------------------- */
 
-/* One axis through the 16-bit converter of full scale fs: clipped to its
- * counts (flagged) and rounded to them. */
-static double converter(double v, double fs, int *clipped)
-{
-	double c = nearbyint(v * 32768.0 / fs);
-	*clipped = c > 32767.0 || c < -32768.0;
-	c = fmin(32767.0, fmax(-32768.0, c));
-	return c * fs / 32768.0;
-}
-
 static void node_read(swl_fm *fm, int i, long k, swl_sample *out, swl_quat *truth)
 {
 	fm_node *n = &fm->node[i];
@@ -658,26 +662,8 @@ static void node_read(swl_fm *fm, int i, long k, swl_sample *out, swl_quat *trut
 	memset(out, 0, sizeof *out);
 	out->t = tk;
 	out->node = (uint8_t)(i + 1);
-	double wv[3] = {w.x, w.y, w.z}, fv[3] = {f.x, f.y, f.z}, bv[3] = {b.x, b.y, b.z};
-	double gb[3] = {n->gb.x, n->gb.y, n->gb.z}, ab[3] = {n->ab.x, n->ab.y, n->ab.z};
-	/* White noise: its density over the output bandwidth (rate / 2). */
-	double bw = sqrt(0.5 * p->rate_hz);
-	double sg = p->gyro_noise_dps_rthz * DEG * bw, sa = p->acc_noise_ug_rthz * 1e-6 * SWL_GRAVITY * bw;
-	for (int a = 0; a < 3; a++) {
-		if (p->ideal) {
-			out->gyro[a] = wv[a], out->acc[a] = fv[a], out->mag[a] = bv[a];
-			continue;
-		}
-		int clip;
-		out->gyro[a] = converter(wv[a] + gb[a] + sg * swl_rng_normal(&n->rng), p->gyro_range_dps * DEG, &clip);
-		if (clip)
-			out->flags |= SWL_FLAG_GYRO_SAT(a);
-		out->acc[a] = converter(fv[a] + ab[a] + sa * swl_rng_normal(&n->rng), p->acc_range_g * SWL_GRAVITY, &clip);
-		if (clip)
-			out->flags |= SWL_FLAG_ACC_SAT(a);
-		/* Magnetometer: 0.15 uT counts (AK8963-like), as the synthesizer's. */
-		out->mag[a] = converter(bv[a] + p->mag_noise_ut * swl_rng_normal(&n->rng), 0.15 * 32768.0, &clip);
-	}
+	const synth_part_errors e = {.gb = n->gb, .ab = n->ab};
+	synth_part_read(&fm->part, &e, &n->rng, w, f, b, out);
 	swl_vec3 pos;
 	*truth = node_pose(fm, i, tk, &pos);
 }

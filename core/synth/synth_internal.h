@@ -179,6 +179,20 @@ int synth_golf_timeline(swl_synth *s);
 /* Node i's error state (generator, shock directions, biases, scale and
  * misalignment) from the seed and the node's number. */
 void synth_sensor_init(swl_synth *s, int i);
+/* A part's own errors: scale and misalignment matrices (row-major; NULL
+ * for none) and the offsets of gyroscope, accelerometer and magnetometer. */
+typedef struct synth_part_errors {
+	const double *sg, *sa;
+	swl_vec3 gb, ab, mb;
+} synth_part_errors;
+
+/* The sensor model of a part (synth_sensor.c), for any node that has its
+ * true rate, specific force and field: the synthesizer's and the marker
+ * capture's (from_markers.c). p gives the errors, rate, ranges and
+ * noise figures. */
+void synth_part_read(const swl_synth_params *p, const synth_part_errors *e, swl_rng *r, swl_vec3 w, swl_vec3 f,
+		     swl_vec3 b, swl_sample *out);
+
 /* What node n reads for the true rate w, specific force f and field b
  * (sensor frame) through its errors, noise drawn from r; fills the
  * readings and flags of *out, which the caller zeroed. */

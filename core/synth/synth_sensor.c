@@ -98,25 +98,26 @@ static swl_vec3 mat_vec(const double m[9], swl_vec3 v)
 			     m[6] * v.x + m[7] * v.y + m[8] * v.z);
 }
 
-/* What node n reads for the true body rate w, specific force f and field
+/* What a part reads for the true body rate w, specific force f and field
  * b (sensor frame), through its errors as p->errors selects: scale and
- * misalignment, offsets, white noise (drawn from r: gyroscope, then
- * accelerometer, then magnetometer), clipping and counts. Fills the
- * readings and the saturation and missing-magnetometer flags of *out
- * (which the caller zeroed); the bias random walk is the caller's. */
-void synth_sensor_read(const swl_synth *s, const node_state *n, swl_rng *r, swl_vec3 w, swl_vec3 f, swl_vec3 b,
-			swl_sample *out)
+ * misalignment (e->sg, e->sa; NULL: none), offsets (e->gb, e->ab, e->mb),
+ * white noise (drawn from r: gyroscope, then accelerometer, then
+ * magnetometer), clipping and counts. Fills the readings and the
+ * saturation and missing-magnetometer flags of *out (which the caller
+ * zeroed); the bias random walk is the caller's. The one sensor model of
+ * the synthesizer and of the marker capture's nodes (from_markers.c). */
+void synth_part_read(const swl_synth_params *p, const synth_part_errors *e, swl_rng *r, swl_vec3 w, swl_vec3 f,
+		     swl_vec3 b, swl_sample *out)
 {
-	const swl_synth_params *p = &s->p;
 	unsigned err = p->errors;
-	if (err & SWL_SYNTH_ERR_SCALE) {
-		w = mat_vec(n->sg, w);
-		f = mat_vec(n->sa, f);
+	if ((err & SWL_SYNTH_ERR_SCALE) && e->sg && e->sa) {
+		w = mat_vec(e->sg, w);
+		f = mat_vec(e->sa, f);
 	}
 	if (err & SWL_SYNTH_ERR_BIAS) {
-		w = swl_vec3_add(w, n->gb);
-		f = swl_vec3_add(f, n->ab);
-		b = swl_vec3_add(b, n->mb);
+		w = swl_vec3_add(w, e->gb);
+		f = swl_vec3_add(f, e->ab);
+		b = swl_vec3_add(b, e->mb);
 	}
 	if (err & SWL_SYNTH_ERR_NOISE) {
 		/* Noise density over the output bandwidth (rate / 2). */
@@ -144,6 +145,14 @@ void synth_sensor_read(const swl_synth *s, const node_state *n, swl_rng *r, swl_
 		out->flags |= SWL_FLAG_MAG_MISSING;
 		out->mag[0] = out->mag[1] = out->mag[2] = NAN;
 	}
+}
+
+/* What node n of s reads: its own errors through the part model. */
+void synth_sensor_read(const swl_synth *s, const node_state *n, swl_rng *r, swl_vec3 w, swl_vec3 f, swl_vec3 b,
+			swl_sample *out)
+{
+	const synth_part_errors e = {.sg = n->sg, .sa = n->sa, .gb = n->gb, .ab = n->ab, .mb = n->mb};
+	synth_part_read(&s->p, &e, r, w, f, b, out);
 }
 
 static void make_sample(swl_synth *s, int i, long k, swl_sample *out, swl_quat *truth)
