@@ -307,6 +307,30 @@ static uint64_t node_clock(const nodesim *ns, uint8_t id, double el)
 	return (uint64_t)ns->clock0[id] + (uint64_t)llround(node_s * 1e6);
 }
 
+/* Beyond this lateness a simulator that woke after its start instant
+ * starts from when it woke: catching up would send seconds in a burst. */
+#define NODESIM_ANCHOR_MAX_S 1.0
+
+/* The host (monotonic) instant the stream's time starts from. With
+ * start_at it is that wall-clock instant, not the moment this process
+ * woke after it: on a loaded machine simulators started "together" wake
+ * milliseconds apart, and a stream timed from its own wake-up would put
+ * the same source instant (a step, a swing's impact) that much later on
+ * one port than on another, which no host can take out (it is in the
+ * data, not in the link). Measured on pty-shop.sh at load 14: one
+ * WitMotion simulator woke 3.8 ms after the other and the recorded steps
+ * were 3.9 ms apart, while the host's mapping of each was within 0.4 ms
+ * of its simulator's own schedule. A late wake is then only latency:
+ * the first periods leave late, with their scheduled node times. */
+static double stream_origin(const nodesim *ns)
+{
+	double mono = hostclock_mono();
+	if (ns->o.start_at_unix <= 0)
+		return mono;
+	double late = hostclock_wall() - ns->o.start_at_unix;
+	return late > 0 && late < NODESIM_ANCHOR_MAX_S ? mono - late : mono;
+}
+
 /* Sleep until the wall clock reaches t (unix seconds), or stop. */
 static void wait_wall_clock(const nodesim *ns, double t)
 {
@@ -563,8 +587,9 @@ static int send_ximu3(nodesim *ns, const swl_sample *s, double el, uint64_t k)
 }
 
 /* Serve one node as a bought sensor: an output period every 1/rate s of
- * host time, each with the recording's latest sample of that node. */
-static int run_device(nodesim *ns, atomic_int *stop)
+ * host time from h0 (stream_origin), each with the recording's latest
+ * sample of that node. */
+static int run_device(nodesim *ns, atomic_int *stop, double h0)
 {
 	const recording *rec = ns->rec;
 	const int wit = ns->o.device == NODESIM_WITMOTION;
@@ -583,7 +608,6 @@ static int run_device(nodesim *ns, atomic_int *stop)
 	const double span = rec->samples[last].t - first;
 	const double src_period = rec->session.rate_hz > 0 ? 1.0 / rec->session.rate_hz : 1.0 / rate;
 	double loop_off = 0;
-	const double h0 = hostclock_mono();
 	double next = h0;
 	double late = 0; /* this period's link latency, s */
 	uint64_t k = 0;
@@ -642,8 +666,9 @@ int nodesim_run(nodesim *ns, atomic_int *stop)
 		return 0;
 	if (ns->o.start_at_unix > 0)
 		wait_wall_clock(ns, ns->o.start_at_unix);
+	const double h0 = stream_origin(ns);
 	if (ns->o.device != NODESIM_SWINGLAB)
-		return run_device(ns, stop);
+		return run_device(ns, stop, h0);
 	const double speed = ns->o.speed;
 	const double first = rec->samples[0].t;
 	const double span = rec->samples[rec->n_samples - 1].t - first;
@@ -651,7 +676,6 @@ int nodesim_run(nodesim *ns, atomic_int *stop)
 			      : rec->n_samples > 1 ? span / (double)(rec->n_samples - 1) : 0.01;
 	double loop_off = 0;
 	double late = 0; /* this sample's link latency, s */
-	double h0 = hostclock_mono();
 	double next_info = h0;
 	long info_rounds = 0;
 	size_t i = 0;

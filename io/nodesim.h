@@ -24,7 +24,10 @@
  * order), as a Bluetooth link's buffering delays them. A constant delay
  * is invisible to any host, so only its varying part is simulated. With
  * start_at the stream begins at that wall-clock instant, so that several
- * simulators start together; `nodes` serves only some nodes of the file.
+ * simulators start together: its times count from that instant even when
+ * the process wakes a little after it (up to 1 s), so the ports of one
+ * test carry one source instant at one host instant however the machine
+ * schedules them; `nodes` serves only some nodes of the file.
  *
  * Ownership: a nodesim is owned by the caller (nodesim_free); it keeps a
  * pointer to the recording, which must outlive it. nodesim_run() blocks

@@ -8,13 +8,13 @@
 # bytes and obeys them: 100 Hz becomes 200 Hz with the time packet), the
 # ports' placements and devices are in the node lines,
 # one WitMotion port vanishes and comes back (configured again) while the
-# others go on (their alignment on one axis is measured, not yet
-# checked: see below), and a fourth port that speaks nothing known is named
+# others go on (their steps line up on one axis within a sample period),
+# and a fourth port that speaks nothing known is named
 # without stopping the rest. Then configure=no sends nothing, and two
 # device ports naming one placement are refused.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/pty-common.sh"
-plan 13
+plan 14
 
 # A 1 s source at 1 kHz looped: every node's ax steps from 0 to 5 g at
 # 0.5025 s and back at 1.0 s; the steps of the three nodes are one
@@ -125,6 +125,14 @@ check "the port that speaks nothing known is named, not fatal" \
 # alone puts the protocol v1 node's steps 2 ms before the WitMotions').
 # The worst single step is shown, not checked: one step delivered during
 # a scheduling stall of a loaded machine is the host's, not the axis'.
+# What makes this independent of scheduling: the recorded times are the
+# nodes' own clocks (the time packet's milliseconds, protocol v1's
+# microseconds) plus each node's smallest arrival delay, and node-sim
+# times every stream from the common --start-at instant, not from when
+# its process woke (io/nodesim.c stream_origin), so the three steps are
+# one host instant on the sensors' clocks whatever the load; the arrival
+# times themselves (latency, a late wake) enter only through that
+# smallest delay.
 awk -F, -v a="$ID_W1" -v b="$ID_W2" -v c="$ID_V" -v until="$(awk -v n="$n1" 'BEGIN { print n / 200 - 1 }')" '
 	function median(v, n,   i, j, x) {
 		for (i = 2; i <= n; i++) { x = v[i]; for (j = i - 1; j >= 1 && v[j] > x; j--) v[j + 1] = v[j]; v[j + 1] = x }
@@ -155,13 +163,14 @@ awk -F, -v a="$ID_W1" -v b="$ID_W2" -v c="$ID_V" -v until="$(awk -v n="$n1" 'BEG
 		}
 		printf "edges=%d median_ms=%.2f worst_ms=%.2f\n", used, m * 1000, worst * 1000
 	}' "$scratch/rec.swrec" > "$scratch/edges"
-# NOT YET A CHECK: the WitMotion nodes come out 2 to 11 ms after the
-# protocol v1 node (2 ms expected from the sampling), varying from run to
-# run, so the contract's "within one sample period" does not hold yet for
-# them. Measured and shown until the cause (a WitMotion sample is
-# delivered, and mapped, only when the next period's first packet
-# arrives?) is fixed; then this becomes a check of median_ms < 5.
-diag "one time axis, measured, not checked yet: $(cat "$scratch/edges")"
+# Before that anchoring the WitMotions came out 2 to 11 ms off, varying
+# from run to run: the simulators woke that far apart (measured: 3.8 ms
+# between the two WitMotions' start, 3.9 ms between their steps), while
+# the host mapped every WitMotion sample within 0.5 ms of its simulator's
+# schedule (the time packet path is not the cause).
+diag "one time axis: $(cat "$scratch/edges")"
+check "the three ports' steps line up within a sample period ($(cat "$scratch/edges"))" \
+	awk -v s="$(cat "$scratch/edges")" 'BEGIN { split(s, f, /[ =]/); exit !(f[2] >= 3 && f[4] < 5) }'
 check "samples in non-decreasing time, none invented while the port was gone" \
 	awk -F, '/^[0-9]/ { if ($1 < last) exit 1; last = $1 }' "$scratch/rec.swrec"
 
