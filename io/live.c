@@ -17,6 +17,9 @@
 
 #define LIVE_DRIFT 1e-4       /* relaxation of the offset, s per s */
 #define LIVE_JUMP_S 1.0       /* a node clock step that re-anchors */
+#define LIVE_LAG_DECAY_S 10.0 /* time constant of the lag's peak (live_lag) */
+#define LIVE_LAG_WARMUP_S 1.0 /* samples before the lag's peak is believed: the
+				* offsets settle within the first 0.5 s */
 /* Bytes per live_service(): a flooding port yields to the others of a
  * session after this much (0.18 s of a 921600-baud line). */
 #define LIVE_READ_MAX 16384
@@ -61,6 +64,9 @@ struct live {
 	long reconnects;
 	char msg[LIVE_MSG_LEN];
 	void *ds;         /* the device parser's state */
+	double lag_peak;  /* decaying peak of arrival - mapped time, s */
+	double lag_at;    /* host time of lag_peak's last update (-1: none) */
+	double lag_first; /* host time of the first sample */
 	double opened;    /* host time of the first open */
 	double last_byte; /* host time of the last byte read (-1: none yet) */
 	live_map map[256];
@@ -112,6 +118,7 @@ int live_open_device(const char *port, int baud, const device_ops *dev, int conf
 	}
 	l->cap = queue ? queue : 16384;
 	l->last_out = -INFINITY;
+	l->lag_at = -1;
 	l->q = malloc(l->cap * sizeof *l->q);
 	l->qn = malloc(l->cap * sizeof *l->qn);
 	l->dev = dev;
@@ -256,6 +263,29 @@ static void note_node(live *l, uint8_t id)
 	}
 }
 
+/* How much later than its mapped time a sample arrived: its delay beyond
+ * the smallest one, the link's delivery jitter that a merge of several
+ * ports must wait out (live_lag). */
+static void note_lag(live *l, double lag, double now)
+{
+	if (l->lag_at < 0)
+		l->lag_first = now;
+	double peak = l->lag_at < 0 ? 0 : l->lag_peak * exp(-(now - l->lag_at) / LIVE_LAG_DECAY_S);
+	l->lag_peak = lag > peak ? lag : peak;
+	l->lag_at = now;
+}
+
+double live_lag(const live *l, double now)
+{
+	if (l->lag_at < 0)
+		return NAN;
+	/* While the smallest delay is still being found, the lags seen are
+	 * not yet the link's: a merge must assume the worst. */
+	if (now - l->lag_first < LIVE_LAG_WARMUP_S)
+		return INFINITY;
+	return l->lag_peak * exp(-(now - l->lag_at) / LIVE_LAG_DECAY_S);
+}
+
 /* Parse what the stream holds, while the queue has room. */
 static void drain_parser(live *l, double now)
 {
@@ -267,6 +297,7 @@ static void drain_parser(live *l, double now)
 		if (ev.kind != DEVICE_EV_SAMPLE)
 			continue;
 		ev.sample.t = map_time(l, ev.node, ev.node_t_us, now);
+		note_lag(l, now - ev.sample.t, now);
 		enqueue(l, &ev.sample, ev.node_t_us);
 	}
 }

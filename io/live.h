@@ -88,6 +88,13 @@ int live_next(live *l, double now, int flush, swl_sample *s, int64_t *node_us);
  * second, so callers that buffer the start may re-map it. */
 double live_offset(const live *l, uint8_t node);
 
+/* The port's delivery jitter: the peak of (arrival - mapped time) over
+ * its samples, decaying with a 10 s time constant, s; NAN before the
+ * first sample, INFINITY over the first 1 s of samples (while the node
+ * offsets settle, the lags are not yet the link's). A merge of ports that waits this long for each sample
+ * gets every earlier one of this port first. */
+double live_lag(const live *l, double now);
+
 /* The host clock used for sample times: CLOCK_MONOTONIC in seconds. */
 double live_now(void);
 

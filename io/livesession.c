@@ -91,8 +91,29 @@ int livesession_timeout_ms(const livesession *s, double now)
 	}
 	/* The session's longer hold and the silent-port check need a turn of
 	 * their own even while no port has input. */
-	int hold = (int)ceil(LIVESESSION_HOLD_S * 1000);
+	int hold = (int)ceil(livesession_hold(s, now) * 1000);
 	return best < 0 || best > hold ? hold : best;
+}
+
+/* Margin over the measured jitter: its peak decays, and the next burst
+ * may be a little longer than the last. */
+#define HOLD_JITTER_FACTOR 1.25
+#define HOLD_JITTER_PAD_S 0.002
+
+double livesession_hold(const livesession *s, double now)
+{
+	double worst = NAN;
+	for (int i = 0; i < s->n_ports; i++) {
+		double lag = live_lag(s->port[i].l, now);
+		if (!isnan(lag) && !(lag <= worst))
+			worst = lag;
+	}
+	if (isnan(worst))
+		return LIVESESSION_HOLD_S;
+	double hold = HOLD_JITTER_FACTOR * worst + HOLD_JITTER_PAD_S;
+	if (hold < LIVESESSION_HOLD_MIN_S)
+		return LIVESESSION_HOLD_MIN_S;
+	return hold > LIVESESSION_HOLD_S ? LIVESESSION_HOLD_S : hold;
 }
 
 /* The lowest free session id from want on (wrapping past 255). */
@@ -175,6 +196,7 @@ unsigned livesession_port_events(const livesession *s, int port) { return s->por
 
 int livesession_next(livesession *s, double now, int flush, swl_sample *out, int64_t *node_us)
 {
+	const double hold = livesession_hold(s, now);
 	for (;;) {
 		int best = -1;
 		double bt = INFINITY;
@@ -185,7 +207,7 @@ int livesession_next(livesession *s, double now, int flush, swl_sample *out, int
 				best = i;
 			}
 		}
-		if (best < 0 || (!flush && bt + LIVESESSION_HOLD_S > now))
+		if (best < 0 || (!flush && bt + hold > now))
 			return 0;
 		session_port *p = &s->port[best];
 		if (!live_next(p->l, now, 1, out, node_us))

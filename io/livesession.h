@@ -14,9 +14,16 @@
  * monotonic clock (live.h: the smallest arrival delay), so the one host
  * clock is the session's axis and sensors on different ports line up
  * within a sample period, whatever their clocks' offsets and drifts
- * (drift up to 100 ppm). Samples leave after LIVESESSION_HOLD_S, longer
- * than one port's hold, so that a port whose link delivers in bursts
- * (Bluetooth) still interleaves in time order.
+ * (drift up to 100 ppm). Samples leave after the session's hold
+ * (livesession_hold), so that a port whose link delivers in bursts
+ * (Bluetooth) still interleaves in time order. The hold is adaptive: the
+ * merge needs to wait only as long as the slowest port's delivery jitter
+ * (live_lag: how much later than its mapped time a sample arrives), so
+ * it is 1.25 times the largest port's jitter plus 2 ms, between
+ * LIVESESSION_HOLD_MIN_S (one port's own reorder window, LIVE_HOLD_S) and
+ * LIVESESSION_HOLD_S; before any port has delivered, LIVESESSION_HOLD_S.
+ * A sample later than the hold still leaves in order, at the last time
+ * given out (livesession_next).
  *
  * Node ids: assigned when a node is first heard. A protocol v1 node keeps
  * its own id unless another port's node has it already (then the lowest
@@ -47,7 +54,8 @@
 #include "io/live.h"
 #include "io/portspec.h"
 
-#define LIVESESSION_HOLD_S 0.05
+#define LIVESESSION_HOLD_S 0.05      /* the longest hold */
+#define LIVESESSION_HOLD_MIN_S LIVE_HOLD_S /* the shortest */
 #define LIVESESSION_SILENT_S 3.0
 #define LIVESESSION_EV_SILENT 8u /* a port said nothing known in 3 s */
 
@@ -86,6 +94,9 @@ unsigned livesession_port_events(const livesession *s, int port);
  * (flush = 1: everything queued, without the hold). *node_us: its node
  * clock (may be NULL). Returns 1 or 0. */
 int livesession_next(livesession *s, double now, int flush, swl_sample *out, int64_t *node_us);
+
+/* The hold now, s (see the top). */
+double livesession_hold(const livesession *s, double now);
 
 /* The node-to-host offset of a session node (live_offset), NAN if unknown. */
 double livesession_offset(const livesession *s, uint8_t id);
