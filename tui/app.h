@@ -127,12 +127,18 @@ enum app_sim_model { APP_SIM_RELEASE = 0, APP_SIM_ROBOT };
 typedef struct app_live_arg {
 	const char *port;   /* "tty:/dev/pts/3", "/dev/ttyUSB0", ... */
 	const char *demo;   /* a recording for the simulated node, or NULL */
+	/* A session of several ports (tui/ports_session.h) to show instead
+	 * of port: borrowed from the session screen, which owns it. */
+	struct ports_session *session;
 } app_live_arg;
 /* The session screen's enter() argument: the ports of one session
  * (NULL, 0: the command line's -p ports, app_opts.port_specs). */
 typedef struct app_ports_arg {
 	const portspec *ports;
 	int n;
+	/* Non-NULL: show this open session (the live view's, borrowed)
+	 * instead of opening one. */
+	struct ports_session *session;
 } app_ports_arg;
 typedef struct app_settings {
 	int angle_unit;   /* enum app_angle_unit for angles and rates */

@@ -16,6 +16,7 @@
 #define C KEYS_CTX_CONFIRM
 #define SI KEYS_CTX_SIMULATE
 #define LV KEYS_CTX_LIVE
+#define PS KEYS_CTX_PORTS
 
 /* Screen rows first, then shared lists, then global keys: keys_lookup
  * takes the first match, so a screen may rebind a global key. A row is
@@ -54,6 +55,8 @@ static const keys_binding table[] = {
 	{LV, KEYS_BELL_TOGGLE, "bell at impact and flash when a check fails, on/off", {'b'}},
 	{LV, KEYS_ZOOM_IN, "shorter plot window", {'z'}},
 	{LV, KEYS_ZOOM_OUT, "longer plot window", {'Z'}},
+	{LV, KEYS_PORTS_VIEW, "several ports: their rows, counters and the placement menu", {'p'}},
+	{PS, KEYS_LIVE_VIEW, "the live view of this session: plots, phases, the card", {'v'}},
 	{LV, KEYS_QUIT, "stop recording (asks first) and go back", {'q', 27}},
 
 	{SI, KEYS_RUN, "run the model with the values of the form", {'r', KEY_F(5)}},
@@ -186,6 +189,7 @@ const char *keys_context_name(unsigned ctx)
 	case KEYS_CTX_CONFIRM: return "Questions";
 	case KEYS_CTX_SIMULATE: return "Simulate";
 	case KEYS_CTX_LIVE: return "Live";
+	case KEYS_CTX_PORTS: return "Session of several ports";
 	default: return "?";
 	}
 }

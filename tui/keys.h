@@ -26,6 +26,7 @@ enum keys_context {
 	KEYS_CTX_CONFIRM  = 1u << 6,
 	KEYS_CTX_SIMULATE = 1u << 7,
 	KEYS_CTX_LIVE     = 1u << 8,
+	KEYS_CTX_PORTS    = 1u << 9, /* the session screen of several ports */
 };
 
 enum keys_action {
@@ -72,6 +73,8 @@ enum keys_action {
 	KEYS_BELL_TOGGLE, /* live: bell at impact, flash when a check fails */
 	KEYS_TUNE,        /* robot: tune the controller for the target speed */
 	KEYS_MARK,        /* start screen: pick a port for a session of several */
+	KEYS_LIVE_VIEW,   /* session screen: the live view of the session */
+	KEYS_PORTS_VIEW,  /* live view of several ports: their rows and the placement menu */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT

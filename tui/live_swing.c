@@ -29,8 +29,35 @@ void live_swing_club(const app *a, const struct live_view *s, char *name, size_t
 
 int live_swing_placement(const struct live_view *s, uint8_t id)
 {
+	if (s->ps) {
+		for (int i = 0; i < ports_session_n_nodes(s->ps); i++)
+			if (ports_session_node_at(s->ps, i)->id == id)
+				return ports_session_node_at(s->ps, i)->placement;
+		return SWL_PLACE_UNKNOWN;
+	}
 	const protocol_node *pn = live_node(s->src, id);
 	return pn ? pn->info.placement : SWL_PLACE_UNKNOWN;
+}
+
+int live_swing_node_info(const struct live_view *s, uint8_t id, swl_node_info *out)
+{
+	int described = 0;
+	swl_node_info_default(out, id);
+	if (s->ps) {
+		livesession_node_state st;
+		if (livesession_node(ports_session_live(s->ps), id, &st)) {
+			*out = st.info;
+			described = st.info_seen || (st.dev && st.dev->one_sensor);
+		}
+	} else {
+		const protocol_node *pn = live_node(s->src, id);
+		if (pn && pn->info_seen) {
+			*out = pn->info;
+			described = 1;
+		}
+	}
+	out->placement = live_swing_placement(s, id);
+	return described;
 }
 
 const swl_node_info *live_swing_calibration(const app *a, const struct live_view *s, uint8_t id)
@@ -74,12 +101,8 @@ void live_swing_join(app *a, struct live_view *s, int k)
 	}
 	/* What INFO said (ranges, magnetometer), the placement only once
 	 * every node has told its own (live_swing_place). */
-	const protocol_node *pn = live_node(s->src, nd->id);
 	swl_node_info ni;
-	if (pn && pn->info_seen)
-		ni = pn->info;
-	else
-		swl_node_info_default(&ni, nd->id);
+	live_swing_node_info(s, nd->id, &ni);
 	if (!s->placed)
 		ni.placement = SWL_PLACE_UNKNOWN;
 	swl_node_info_take_calibration(&ni, live_swing_calibration(a, s, nd->id));
@@ -95,8 +118,8 @@ void live_swing_join(app *a, struct live_view *s, int k)
 static int all_described(const struct live_view *s)
 {
 	for (int i = 0; i < s->n_nodes; i++) {
-		const protocol_node *pn = live_node(s->src, s->node[i].id);
-		if (s->node[i].ai < 0 || !pn || !pn->info_seen)
+		swl_node_info ni;
+		if (s->node[i].ai < 0 || !live_swing_node_info(s, s->node[i].id, &ni))
 			return 0;
 	}
 	return s->n_nodes > 0;

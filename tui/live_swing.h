@@ -25,6 +25,7 @@
 #include "io/nodesim.h"
 #include "io/recording.h"
 #include "tui/app.h"
+#include "tui/ports_session.h"
 
 #define LIVE_NODES SWL_MAX_NODES /* every node a session holds */
 #define LIVE_HIST 16384      /* samples of history per node */
@@ -48,10 +49,12 @@ struct live_node {
 	double *hinge;         /* wrist hinge after each sample, rad (hand node only) */
 	long saturated;
 	int declared;          /* its INFO went into the session file */
+	double declared_rate;  /* the rate_hz its node line gave (0: none) */
 };
 
 struct live_view {
-	live *src;
+	live *src;             /* one port, or NULL for a session of several: */
+	ports_session *ps;     /* every port, borrowed from the session screen */
 	int fd;                /* registered with the loop, -1 none */
 	/* the demo's node */
 	recording *demo_rec;
@@ -112,8 +115,16 @@ struct live_view {
 int live_swing_handedness(const app *a, const struct live_view *s);
 void live_swing_club(const app *a, const struct live_view *s, char *name, size_t len, double *length);
 
-/* The placement node id announced (SWL_PLACE_UNKNOWN before its INFO). */
+/* The placement of node id: its INFO's on one port (SWL_PLACE_UNKNOWN
+ * before it), the session's over several (tui/ports_session.h: the
+ * port's, the node's, the remembered or the menu's). */
 int live_swing_placement(const struct live_view *s, uint8_t id);
+
+/* What node id has said of itself (ranges, magnetometer, device and
+ * model) into *out, with its placement (live_swing_placement): 1 once
+ * it is described (INFO; a one-sensor device knows its ranges without
+ * one), else 0 with the protocol defaults. */
+int live_swing_node_info(const struct live_view *s, uint8_t id, swl_node_info *out);
 
 /* The calibration of node id: the demo recording's header, else
  * --calibration's; NULL when there is none. */
@@ -137,6 +148,15 @@ int live_swing_feed(struct live_view *s, int k, const swl_sample *smp, swl_quat 
 /* The club of the settings (or the demo's) for the swings measured from
  * now on: the golfer may take another during the session. */
 void live_swing_club_follow(app *a, struct live_view *s);
+
+/* The session file (tui/live_record.c). Opened at the first sample in
+ * the user's folder (t0_unix: the wall-clock time of t_s 0), as record's;
+ * a club taken in the settings since is a "# club_at" line; each sample
+ * goes in after its node's declaration (once the node is described; over
+ * several ports again with its own rate_hz once its clock told it). */
+void live_record_open(app *a, struct live_view *s, double t0_unix);
+void live_record_club_change(app *a, struct live_view *s);
+void live_record_sample(app *a, struct live_view *s, struct live_node *nd, const swl_sample *smp);
 
 /* node[] index of the detector's node, -1 none. */
 int live_swing_driver(const struct live_view *s);

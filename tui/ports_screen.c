@@ -13,6 +13,10 @@
  * another node of the session has it.
  *
  * The session itself is tui/ports_session.h; this file only shows it.
+ * v opens the live view of the same session (plots, phases, the card,
+ * the session file: tui/screen_live.c), which borrows it; p there comes
+ * back here on top of the live view, borrowing it in turn, so that the
+ * live view goes on recording while a node is placed (v or q return).
  */
 #include <config.h>
 
@@ -36,6 +40,7 @@ struct ports_view {
 	uint8_t sel_id; /* its session id: a node heard later may come before it */
 	int menu;      /* the placement menu is open */
 	int menu_sel;  /* its entry: the placement (0: unplaced) */
+	int borrowed;  /* the live view's session, shown over it: not ours to close */
 };
 
 static int ports_enter(app *a, void *state, const void *arg)
@@ -43,6 +48,12 @@ static int ports_enter(app *a, void *state, const void *arg)
 	struct ports_view *v = state;
 	const app_ports_arg *pa = arg;
 	memset(v, 0, sizeof *v);
+	if (pa && pa->session) {
+		v->ps = pa->session;
+		v->borrowed = 1;
+		app_want_ticks(a, 1);
+		return 0;
+	}
 	const portspec *ports = pa && pa->n > 0 ? pa->ports : a->opt.port_specs;
 	int n = pa && pa->n > 0 ? pa->n : a->opt.n_port_specs;
 	char err[LIVE_MSG_LEN + 200];
@@ -58,6 +69,10 @@ static int ports_enter(app *a, void *state, const void *arg)
 static void ports_leave(app *a, void *state)
 {
 	struct ports_view *v = state;
+	if (v->borrowed) {
+		v->ps = NULL;
+		return;
+	}
 	if (a->opt.stats_path && ports_session_write_stats(v->ps, a->opt.stats_path) != 0)
 		app_message(a, "%s: cannot write the statistics", a->opt.stats_path);
 	ports_session_close(a, v->ps);
@@ -165,7 +180,8 @@ static void ports_draw(app *a, void *state, plot_grid *g)
 	/* The frame is on the screen right after this draw (app.c). */
 	ports_session_frame(v->ps, live_now());
 	app_status(a, g, v->menu ? "Up/Down placement  Enter choose  Esc leave"
-				 : "Up/Down node  Enter place the node  q leave the session");
+				 : v->borrowed ? "Up/Down node  Enter place the node  v or q back to the live view"
+			     : "Up/Down node  Enter place the node  v live view  q leave the session");
 }
 
 /* Enter in the menu: place, save the settings, say what happened. */
@@ -200,6 +216,18 @@ static int menu_key(app *a, struct ports_view *v, int action)
 	return 1;
 }
 
+/* v: the live view of this session; over a live view (borrowed) the
+ * live view is the one below. */
+static void open_live(app *a, struct ports_view *v)
+{
+	if (v->borrowed) {
+		app_pop(a);
+		return;
+	}
+	app_live_arg la = {.session = v->ps};
+	app_push(a, APP_SCREEN_LIVE, &la);
+}
+
 static int ports_key(app *a, void *state, int action, int ch)
 {
 	(void)ch;
@@ -221,6 +249,9 @@ static int ports_key(app *a, void *state, int action, int ch)
 		v->menu = 1;
 		v->menu_sel = ports_session_node_at(v->ps, i)->placement;
 		break;
+	case KEYS_LIVE_VIEW:
+		open_live(a, v);
+		return 1;
 	default: return 0;
 	}
 	app_dirty(a);
@@ -229,7 +260,7 @@ static int ports_key(app *a, void *state, int action, int ch)
 
 const app_screen screen_ports = {
 	.title = "Session",
-	.keys = KEYS_CTX_LIST,
+	.keys = KEYS_CTX_PORTS | KEYS_CTX_LIST,
 	.state_size = sizeof(struct ports_view),
 	.enter = ports_enter,
 	.leave = ports_leave,

@@ -12,6 +12,14 @@
  * Under the plots a phase band: the detector's state over the same time
  * axis, A address, B backswing, D downswing, F follow-through, = finish.
  *
+ * Several ports: the view shows a session of the session screen
+ * (tui/ports_session.h), which it borrows: every node of every port with
+ * its own rate and the session's placements goes through the same path
+ * (sink_take), the session file declares each node with its port's
+ * device and model and its own rate_hz, the status line has a counter
+ * group per port, and p shows the session screen over the view (its rows
+ * and the placement menu) while the view goes on recording.
+ *
  * The demo is the same path fed by a simulated node (io/nodesim.h) that
  * plays a bundled recording as protocol v1 frames on a pseudo-terminal,
  * from a worker thread: the screen only sees the port.
@@ -47,6 +55,8 @@
 #include "tui/live_history.h"
 #include "tui/live_swing.h"
 #include "tui/keys.h"
+#include "tui/ports_live.h"
+#include "tui/ports_session.h"
 
 static void *demo_thread(void *arg)
 {
@@ -88,7 +98,10 @@ static void write_stats(app *a, const struct live_view *s)
 	FILE *fp = a->opt.stats_path ? fopen(a->opt.stats_path, "w") : NULL;
 	if (!fp)
 		return;
-	const protocol_counters *pc = live_counters(s->src);
+	const protocol_counters *pc = s->src ? live_counters(s->src) : NULL;
+	protocol_counters sum;
+	if (s->ps)
+		pc = ports_live_counters(s->ps, &sum);
 	fprintf(fp, "frames_drawn %ld\nlatency_mean_ms %.2f\nlatency_p50_ms %d\nlatency_p95_ms %d\n"
 		"latency_p99_ms %d\nlatency_max_ms %.1f\nframes_ok %llu\ncrc_errors %llu\nlost_samples %llu\n"
 		"samples_written %ld\n",
@@ -102,8 +115,12 @@ static void write_stats(app *a, const struct live_view *s)
 static void live_leave(app *a, void *state)
 {
 	struct live_view *s = state;
-	if (s->src)
+	if (s->src || s->ps)
 		write_stats(a, s);
+	/* The session is the session screen's: it goes on without us. */
+	if (s->ps)
+		ports_session_sink(s->ps, NULL, NULL);
+	s->ps = NULL;
 	if (s->fd >= 0)
 		app_fd_remove(a, s->fd);
 	s->fd = -1;
@@ -137,68 +154,30 @@ static int alloc_node(struct live_node *nd)
 	return nd->t && nd->speed && nd->q && nd->phase && nd->hinge ? 0 : -1;
 }
 
-/* Open the session file in the user's folder, at the first sample, so that
- * its header note can say which wall-clock time t_s 0 is (t0_unix), as
- * record's does. */
-static void open_writer(app *a, struct live_view *s, double t0_unix)
+static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us);
+
+/* The session's samples, in time order with session node ids. */
+static void sink_take(void *user, const swl_sample *smp, int64_t node_us)
 {
-	char stamp[32];
-	time_t now = time(NULL);
-	struct tm tm;
-	localtime_r(&now, &tm);
-	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
-	if (!a->opt.out_dir) {
-		snprintf(s->werr, sizeof s->werr, "no user folder: not recording");
-		return;
-	}
-	char dir[900];
-	snprintf(dir, sizeof dir, "%s", a->opt.out_dir);
-	for (char *p = dir + 1; *p; p++)
-		if (*p == '/') {
-			*p = '\0';
-			mkdir(dir, 0755);
-			*p = '/';
-		}
-	mkdir(dir, 0755);
-	/* The demo's sessions are named apart: a golfer's history is made of
-	 * real ones. */
-	snprintf(s->file, sizeof s->file, "%s/%s-%s.swrec", dir, s->demo_rec ? "demo" : "live", stamp);
-	swl_session ses;
-	swl_session_init(&ses);
-	ses.rate_hz = s->known_rate;
-	ses.handedness = live_swing_handedness(a, s);
-	live_swing_club(a, s, ses.club, sizeof ses.club, &ses.club_length_m);
-	char err[RECORDING_MSG_LEN], note[LIVEREC_NOTE_LEN];
-	liverec_note(note, sizeof note, s->demo_rec ? s->title : s->port, t0_unix);
-	/* The session's own identity, by which the history finds it however
-	 * the file is copied or renamed (liverec_uuid). */
-	char uuid[LIVEREC_UUID_LEN];
-	liverec_uuid(uuid);
-	recording_header_extra extra = {.session = uuid, .golfer = a->opt.golfer, .note = a->opt.note};
-	if (recording_writer_open_extra(s->file, &ses, note, &extra, &s->w, err, sizeof err) != 0) {
-		snprintf(s->werr, sizeof s->werr, "%s", err);
-		s->w = NULL;
-	}
-	snprintf(s->club_written, sizeof s->club_written, "%s", ses.club);
-	s->club_len_written = ses.club_length_m;
-	live_history_start(s);
+	struct live_view *s = user;
+	swl_sample c = *smp;
+	take(s->app, s, &c, node_us);
 }
 
-/* The golfer took another club in the settings during the session: the
- * file says so from now on ("# club_at"), the header keeping the first. */
-static void write_club_change(app *a, struct live_view *s)
+/* The view of a session of several ports: its title and the session
+ * file's note name every port ("tty:a + tty:b", as record's). */
+static void enter_session(struct live_view *s, ports_session *ps)
 {
-	if (!s->w)
-		return;
-	char club[32];
-	double len;
-	live_swing_club(a, s, club, sizeof club, &len);
-	if (strcmp(club, s->club_written) == 0 && len == s->club_len_written)
-		return;
-	if (recording_writer_club_at(s->w, s->t_last, club, len) == 0) {
-		snprintf(s->club_written, sizeof s->club_written, "%s", club);
-		s->club_len_written = len;
+	s->ps = ps;
+	size_t at = 0;
+	int n = ports_session_n_ports(ps);
+	for (int p = 0; p < n && at < sizeof s->port; p++) {
+		int k = snprintf(s->port + at, sizeof s->port - at, "%s%s", p ? " + " : "",
+				 live_port(livesession_port(ports_session_live(ps), p)));
+		at += k > 0 ? (size_t)k : 0;
 	}
+	snprintf(s->title, sizeof s->title, "%d ports", n);
+	ports_session_sink(ps, sink_take, s);
 }
 
 static int live_enter(app *a, void *state, const void *arg)
@@ -212,6 +191,11 @@ static int live_enter(app *a, void *state, const void *arg)
 	s->window = 4;
 	char err[LIVE_MSG_LEN];
 	const char *port = la->port;
+	if (la->session) {
+		enter_session(s, la->session);
+		app_want_ticks(a, 1);
+		return 0;
+	}
 	if (la->demo) {
 		char rerr[RECORDING_MSG_LEN];
 		if (recording_load(la->demo, &s->demo_rec, rerr, sizeof rerr) != 0) {
@@ -303,31 +287,6 @@ static void hist_make_room(struct live_node *nd)
 	nd->n = h;
 }
 
-/* The sample into the session file; its node declared (again) as soon
- * as its INFO is known: placement and ranges come with INFO, which may
- * follow the first samples. */
-static void write_sample(app *a, struct live_view *s, struct live_node *nd, const swl_sample *smp)
-{
-	if (s->w && !nd->declared) {
-		const protocol_node *pn = live_node(s->src, nd->id);
-		if (pn && pn->info_seen) {
-			swl_node_info ni = pn->info;
-			swl_node_info_take_calibration(&ni, live_swing_calibration(a, s, nd->id));
-			if (recording_writer_node(s->w, &ni) == 0)
-				nd->declared = 1;
-		}
-	}
-	if (!s->w)
-		return;
-	if (recording_writer_add(s->w, smp) == 0) {
-		s->written++;
-	} else {
-		snprintf(s->werr, sizeof s->werr, "%s", recording_writer_error(s->w));
-		recording_writer_close(s->w);
-		s->w = NULL;
-	}
-}
-
 /* One sample: file, history, and the analysis (fusion, detector, joints,
  * metrics: core/swing/analysis.h), whose events come back through
  * live_swing.c's callbacks. */
@@ -337,7 +296,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 		s->t0 = smp->t;
 		struct timespec rt;
 		clock_gettime(CLOCK_REALTIME, &rt);
-		open_writer(a, s, (double)rt.tv_sec + rt.tv_nsec * 1e-9 - (live_now() - s->t0));
+		live_record_open(a, s, (double)rt.tv_sec + rt.tv_nsec * 1e-9 - (live_now() - s->t0));
 	}
 	if (smp->t > s->newest_host)
 		s->newest_host = smp->t;
@@ -368,7 +327,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 		sqrt(smp->gyro[0] * smp->gyro[0] + smp->gyro[1] * smp->gyro[1] + smp->gyro[2] * smp->gyro[2]);
 	if (smp->flags & SWL_FLAG_SAT_ANY)
 		nd->saturated++;
-	write_sample(a, s, nd, smp);
+	live_record_sample(a, s, nd, smp);
 	if (nd->ai >= 0 && live_swing_feed(s, k, smp, &nd->q[j]) < 0 && !s->an_failed) {
 		s->an_failed = 1;
 		app_message(a, "live: out of memory: the analysis stops (the recording goes on)");
@@ -386,6 +345,11 @@ static void live_fd_ready(app *a, void *user, short revents);
 static void service(app *a, struct live_view *s)
 {
 	double now = live_now();
+	if (s->ps) {
+		/* Its descriptors are the session's own (ports_session.h). */
+		ports_session_service(a, s->ps, now);
+		return;
+	}
 	unsigned evs = live_service(s->src, now);
 	if (evs & LIVE_EV_GONE)
 		app_message(a, "%s", live_message(s->src));
@@ -422,7 +386,7 @@ static void live_tick(app *a, void *state, double now)
 	(void)now;
 	/* Held samples and reconnects are due without input. */
 	service(a, state);
-	write_club_change(a, state);
+	live_record_club_change(a, state);
 	live_swing_club_follow(a, state);
 }
 
@@ -524,13 +488,19 @@ static void node_line(app *a, const struct live_view *s, plot_grid *g, int x, in
 	static const int zyx[3] = {2, 1, 0};
 	if (nd->n > 0 && nd->fused)
 		swl_quat_to_euler(nd->q[nd->n - 1], zyx, e);
-	const protocol_node *pn = live_node(s->src, nd->id);
+	const protocol_node *pn = s->src ? live_node(s->src, nd->id) : NULL;
 	char batt[16] = "-- V", sig[16] = "--";
 	int dec = as == 1.0 ? 2 : 0;
+	long got = pn ? pn->samples : 0, lost = pn ? pn->lost : 0;
+	for (int i = 0; s->ps && i < ports_session_n_nodes(s->ps); i++)
+		if (ports_session_node_at(s->ps, i)->id == nd->id) {
+			got = ports_session_node_at(s->ps, i)->samples;
+			lost = ports_session_node_at(s->ps, i)->lost;
+		}
 	if (pn && pn->status_seen)
 		snprintf(batt, sizeof batt, "%.2f V", pn->battery_v);
-	if (pn && pn->samples + pn->lost > 0)
-		snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)pn->samples / (double)(pn->samples + pn->lost));
+	if (got + lost > 0)
+		snprintf(sig, sizeof sig, "%.0f%%", 100.0 * (double)got / (double)(got + lost));
 	app_printf(g, x, y, w, role, "node %d %-11s r%5.*f p%4.*f h%5.*f %s %4.0f Hz %s %s", nd->id,
 		   swl_placement_name(live_swing_placement(s, nd->id)), dec, no_neg_zero(e[2] * as, dec), dec,
 		   no_neg_zero(e[1] * as, dec), dec, no_neg_zero(e[0] * as, dec), as == 1.0 ? "rad" : "deg",
@@ -566,11 +536,22 @@ static void draw_node_rows(app *a, const struct live_view *s, plot_grid *g, plot
  * the golfer above the card. */
 static void draw_head(app *a, const struct live_view *s, plot_grid *g, int card_w)
 {
-	int W = g->w;
-	int gone = live_state(s->src) == LIVE_GONE;
-	/* A long port path keeps its end and leaves room for the state. */
-	int x = 1 + app_text_tail(g, 1, 1, W / 2, gone ? THEME_BAD : THEME_GOOD, live_port(s->src));
-	x += app_printf(g, x, 1, 0, gone ? THEME_BAD : THEME_GOOD, " %s", gone ? "GONE, reconnecting" : "connected");
+	int W = g->w, x;
+	if (s->ps) {
+		int n = ports_session_n_ports(s->ps), gone = 0;
+		for (int p = 0; p < n; p++)
+			gone += live_state(livesession_port(ports_session_live(s->ps), p)) == LIVE_GONE;
+		x = 1 + app_printf(g, 1, 1, W / 2, gone ? THEME_BAD : THEME_GOOD, "%d ports, %d connected", n,
+				   n - gone);
+		if (gone)
+			x += app_printf(g, x, 1, 0, THEME_BAD, " (%d GONE, reconnecting)", gone);
+	} else {
+		int gone = live_state(s->src) == LIVE_GONE;
+		/* A long port path keeps its end and leaves room for the state. */
+		x = 1 + app_text_tail(g, 1, 1, W / 2, gone ? THEME_BAD : THEME_GOOD, live_port(s->src));
+		x += app_printf(g, x, 1, 0, gone ? THEME_BAD : THEME_GOOD, " %s",
+				gone ? "GONE, reconnecting" : "connected");
+	}
 	app_printf(g, x + 1, 1, W - x - 2, THEME_DIM, "t %.1f s   nodes %d   swings %d   rejected %d", s->t_last,
 		   s->n_nodes, s->n_swings, s->n_rejected);
 	big_phase(g, W - card_w + 1, 2, card_w - 2, s->phase);
@@ -668,10 +649,33 @@ static void count_latency(struct live_view *s)
 	s->lat_hist[ms]++;
 }
 
+/* The file's line and the keys (one port or several). */
+static void draw_file_and_keys(const struct live_view *s, plot_grid *g)
+{
+	int W = g->w, H = g->h;
+	if (s->w)
+		app_printf(g, 1, H - 2, W - 2, THEME_NORMAL, "recording %ld samples to %s", s->written, s->file);
+	else
+		app_printf(g, 1, H - 2, W - 2, THEME_BAD, "not recording: %s", s->werr);
+	app_fill_row(g, H - 1, THEME_STATUS);
+	int x = 1;
+	x = app_hint(g, x, H - 1, "b", s->bell ? "bell on" : "bell off");
+	x = app_hint(g, x, H - 1, "z/Z", "window");
+	if (s->ps)
+		x = app_hint(g, x, H - 1, "p", "ports, placements");
+	x = app_hint(g, x, H - 1, "?", "help");
+	app_hint(g, x, H - 1, "q", "stop and back");
+}
+
 /* The status lines: counters, the file, the keys. */
 static void draw_status(const struct live_view *s, plot_grid *g)
 {
 	int W = g->w, H = g->h;
+	if (s->ps) {
+		ports_live_status(s->ps, g, H - 3, lat_quantile(s, 0.95));
+		draw_file_and_keys(s, g);
+		return;
+	}
 	const protocol_counters *pc = live_counters(s->src);
 	int p95 = lat_quantile(s, 0.95);
 	long lost = pc ? (long)pc->lost_samples : 0, sat = 0;
@@ -682,16 +686,7 @@ static void draw_status(const struct live_view *s, plot_grid *g)
 		   pc ? (unsigned long long)pc->frames_ok : 0ULL, pc ? (unsigned long long)pc->crc_errors : 0ULL,
 		   lost, sat, live_reconnects(s->src), s->lat_n ? 1000 * s->lat_sum / s->lat_n : 0.0,
 		   p95, 1000 * s->lat_max);
-	if (s->w)
-		app_printf(g, 1, H - 2, W - 2, THEME_NORMAL, "recording %ld samples to %s", s->written, s->file);
-	else
-		app_printf(g, 1, H - 2, W - 2, THEME_BAD, "not recording: %s", s->werr);
-	app_fill_row(g, H - 1, THEME_STATUS);
-	int x = 1;
-	x = app_hint(g, x, H - 1, "b", s->bell ? "bell on" : "bell off");
-	x = app_hint(g, x, H - 1, "z/Z", "window");
-	x = app_hint(g, x, H - 1, "?", "help");
-	app_hint(g, x, H - 1, "q", "stop and back");
+	draw_file_and_keys(s, g);
 }
 
 static void live_draw(app *a, void *state, plot_grid *g)
@@ -756,6 +751,14 @@ static int live_key(app *a, void *state, int action, int ch)
 		if (s->window < 32)
 			s->window *= 2;
 		break;
+	case KEYS_PORTS_VIEW:
+		/* The session screen over this view, on the same session. */
+		if (s->ps) {
+			app_ports_arg pa = {.session = s->ps};
+			app_push(a, APP_SCREEN_PORTS, &pa);
+			return 1;
+		}
+		return 0;
 	case KEYS_NEXT_NODE:
 		/* More nodes than plots: the plots move on to the next ones. */
 		if (s->n_nodes > LIVE_PANELS)
