@@ -44,8 +44,10 @@ static const cmdtable_opt tui_opts[] = {
 	{CT_STRING("--port", "PORT[=PLACEMENT][,device=D][,baud=N][,configure=no]", NULL,
 		   "live on PORT (/dev/ttyUSB0, serial:NAME, tty:PATH for pseudo-terminals). Repeat for "
 		   "several ports, one live session of all of them on the session screen (a row per port "
-		   "and per node; Enter places a node). =PLACEMENT places the port's node; device=, baud=, "
-		   "configure=no set this port alone"), .short_name = 'p', .repeat = 1},
+		   "and per node; Enter places a node); v there opens its live view, every node of every port "
+		   "with its own rate in the plots, phases, card, history and session file (p comes back to "
+		   "the rows). =PLACEMENT places the port's node; device=, baud=, configure=no set this port "
+		   "alone"), .short_name = 'p', .repeat = 1},
 	{CT_STRING("--device", "D", "auto", "what ports that do not say speak: auto (recognised from the bytes) or "
 					  "a device name of the port syntax")},
 	{CT_INT("--baud", "N", 50, 20000000L, CMDTABLE_STR(TRANSPORT_DEFAULT_BAUD), "baud",
