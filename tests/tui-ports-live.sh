@@ -8,10 +8,11 @@
 # all (a swing's card), the status line has a counter group per port; p
 # shows the session screen over it and v comes back; one port goes away
 # and comes back while the other goes on. The session file is record's:
-# a session UUID, every node with its port's device and its own rate.
+# a session UUID, every node with its port's device and its own rate;
+# the swings are in the history.
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
-n_tests=8
+n_tests=9
 plan $n_tests
 demo="$top_srcdir/recordings/demo.swrec"
 # Without the demo recording (a partial tree) every test is skipped.
@@ -28,7 +29,8 @@ v1
 wm_pid=$!
 wait_for 10 test -e "$scratch/wm"
 
-tui_start "$SWINGLAB --recordings $scratch -p tty:$scratch/v1 -p tty:$scratch/wm=pelvis,device=witmotion"
+db=$scratch/h.db
+tui_start "SWINGLAB_HISTORY=$db $SWINGLAB --recordings $scratch -p tty:$scratch/v1 -p tty:$scratch/wm=pelvis,device=witmotion"
 screen_re "port 2 tty:$scratch/wm: witmotion, connected" >/dev/null
 keys v
 if screen_is "Live" "2 ports, 2 connected" "nodes 5" && screen_re "node [0-9] lead_wrist" &&
@@ -87,4 +89,9 @@ if [ -n "$f" ] && grep -q '^# event impact ' "$f" && "$SWINGLAB" analyze "$f" > 
 	grep -Eq '^[1-9][0-9]* swings?' "$scratch/an.txt"; then
 	ok "the session file has the impact events and analyses to swings"
 else fail "the session file has the impact events and analyses to swings"; sed 's/^/# /' "$scratch/an.txt"; fi
+uuid=$(sed -n 's/^# session //p' "$f" 2>/dev/null)
+if [ -n "$uuid" ] && command -v sqlite3 >/dev/null &&
+	[ "$(sqlite3 "$db" "SELECT count(*) FROM swing w JOIN session s ON s.id = w.session_id WHERE s.uuid = '$uuid'" 2>/dev/null)" -ge 1 ]; then
+	ok "the swings are in the history under the session's UUID"
+else fail "the swings are in the history under the session's UUID"; fi
 kill "$wm_pid" "$(cat "$scratch/v1.pid")" 2>/dev/null
