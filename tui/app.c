@@ -655,7 +655,7 @@ int app_run(const app_opts *opt)
 	if (!a->opt.demo && !a->opt.port && a->opt.n_port_specs > 0 && app_push(a, APP_SCREEN_PORTS, NULL) != 0)
 		status = 1;
 	if (a->opt.demo || a->opt.port) {
-		app_live_arg la = {a->opt.port, a->opt.demo};
+		app_live_arg la = {.port = a->opt.port, .demo = a->opt.demo};
 		if (app_push(a, APP_SCREEN_LIVE, &la) != 0 && !a->opt.port_auto)
 			status = 1;
 	}

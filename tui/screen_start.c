@@ -633,7 +633,7 @@ static int open_marked(app *a, struct start_state *s)
 	probes_close(a, s);
 	s->reprobe = s->n_probes > 0;
 	app_want_ticks(a, 1);
-	app_ports_arg pa = {ports, n};
+	app_ports_arg pa = {.ports = ports, .n = n};
 	app_push(a, APP_SCREEN_PORTS, &pa);
 	return 1;
 }
@@ -676,8 +676,8 @@ static int start_key(app *a, void *state, int action, int ch)
 		case ITEM_DEMO:
 		case ITEM_PORT: {
 			const struct item *it = &s->items[s->sel];
-			app_live_arg la = {it->kind == ITEM_PORT ? it->path : NULL,
-					   it->kind == ITEM_DEMO ? it->path : NULL};
+			app_live_arg la = {.port = it->kind == ITEM_PORT ? it->path : NULL,
+					   .demo = it->kind == ITEM_DEMO ? it->path : NULL};
 			app_push(a, APP_SCREEN_LIVE, &la);
 			break;
 		}
