@@ -611,6 +611,7 @@ int app_run(const app_opts *opt)
 	a->screens[APP_SCREEN_SIMULATE] = &screen_simulate;
 	a->screens[APP_SCREEN_LIVE] = &screen_live;
 	a->screens[APP_SCREEN_PORTS] = &screen_ports;
+	a->screens[APP_SCREEN_HISTORY] = &screen_history;
 	int status = 1;
 	for (int i = 0; i < APP_SCREEN_COUNT; i++) {
 		a->state[i] = calloc(1, a->screens[i]->state_size ? a->screens[i]->state_size : 1);

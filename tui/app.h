@@ -47,6 +47,7 @@ enum app_screen_id {
 	APP_SCREEN_SIMULATE,
 	APP_SCREEN_LIVE,
 	APP_SCREEN_PORTS,  /* the session of several ports (tui/ports_screen.c) */
+	APP_SCREEN_HISTORY, /* the swing history (tui/screen_history.c) */
 	APP_SCREEN_COUNT
 };
 
@@ -191,6 +192,7 @@ extern const app_screen screen_settings;
 extern const app_screen screen_simulate;
 extern const app_screen screen_live;
 extern const app_screen screen_ports;
+extern const app_screen screen_history;
 
 /* Set up the terminal and the screens, run the loop until quit, restore
  * the terminal. Blocks until the user quits. Returns the exit status (0,

@@ -16,6 +16,7 @@
 #define C KEYS_CTX_CONFIRM
 #define SI KEYS_CTX_SIMULATE
 #define LV KEYS_CTX_LIVE
+#define HI KEYS_CTX_HISTORY
 
 /* Screen rows first, then shared lists, then global keys: keys_lookup
  * takes the first match, so a screen may rebind a global key. A row is
@@ -27,6 +28,7 @@ static const keys_binding table[] = {
 	{SI, KEYS_CANCEL, "cancel a running sweep or tuning", {'x'}},
 
 	{ST, KEYS_RESCAN, "look for ports and recordings again", {'r'}},
+	{ST | R, KEYS_HISTORY, "the history: per-club table, trends, the swing list", {'H'}},
 	{ST, KEYS_MARK, "pick the port (again: unpick) for a session of several; Enter opens them", {' '}},
 
 	{R, KEYS_PLAY, "play / pause", {' '}},
@@ -49,6 +51,12 @@ static const keys_binding table[] = {
 	{R, KEYS_ZOOM_OUT, "longer plot window (zoom out)", {'Z'}},
 	{R, KEYS_CHANNEL, "plot angular speed / acceleration / field", {'c'}},
 	{R, KEYS_NEXT_NODE, "next node in the readout", {'\t'}},
+
+	{HI, KEYS_NEXT_NODE, "next view: per-club table, trends, swing list", {'\t'}},
+	{HI, KEYS_CHANNEL, "trends: plot the next metric", {'c'}},
+	{HI, KEYS_PERIOD, "trends: per session / per week", {'w'}},
+	{HI, KEYS_EXCLUDE, "list: leave the swing out of the statistics (again: count it)", {'x'}},
+	{HI, KEYS_BENCHMARK, "list: make the swing its club's benchmark", {'b'}},
 
 	{LV, KEYS_NEXT_NODE, "plot the next nodes (more nodes than plots)", {'\t'}},
 	{LV, KEYS_BELL_TOGGLE, "bell at impact and flash when a check fails, on/off", {'b'}},
@@ -186,6 +194,7 @@ const char *keys_context_name(unsigned ctx)
 	case KEYS_CTX_CONFIRM: return "Questions";
 	case KEYS_CTX_SIMULATE: return "Simulate";
 	case KEYS_CTX_LIVE: return "Live";
+	case KEYS_CTX_HISTORY: return "History";
 	default: return "?";
 	}
 }

@@ -26,6 +26,7 @@ enum keys_context {
 	KEYS_CTX_CONFIRM  = 1u << 6,
 	KEYS_CTX_SIMULATE = 1u << 7,
 	KEYS_CTX_LIVE     = 1u << 8,
+	KEYS_CTX_HISTORY  = 1u << 9,
 };
 
 enum keys_action {
@@ -72,6 +73,10 @@ enum keys_action {
 	KEYS_BELL_TOGGLE, /* live: bell at impact, flash when a check fails */
 	KEYS_TUNE,        /* robot: tune the controller for the target speed */
 	KEYS_MARK,        /* start screen: pick a port for a session of several */
+	KEYS_HISTORY,     /* start and replay: open the history screen */
+	KEYS_PERIOD,      /* history: trends per session / per week */
+	KEYS_EXCLUDE,     /* history: leave the swing out of the statistics, or take it back */
+	KEYS_BENCHMARK,   /* history: make the swing its club's benchmark */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT

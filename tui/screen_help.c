@@ -19,7 +19,7 @@ struct help_state {
 /* The contexts of the help, in the order of the sections (after the
  * screen the help came from). */
 static const unsigned sections[] = {
-	KEYS_CTX_GLOBAL, KEYS_CTX_START, KEYS_CTX_LIVE, KEYS_CTX_REPLAY, KEYS_CTX_SIMULATE, KEYS_CTX_SETTINGS,
+	KEYS_CTX_GLOBAL, KEYS_CTX_START, KEYS_CTX_LIVE, KEYS_CTX_REPLAY, KEYS_CTX_SIMULATE, KEYS_CTX_HISTORY, KEYS_CTX_SETTINGS,
 	KEYS_CTX_LIST, KEYS_CTX_CONFIRM,
 };
 #define N_SECTIONS (int)(sizeof sections / sizeof sections[0])

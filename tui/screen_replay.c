@@ -654,6 +654,14 @@ static void key_summary(app *a, struct replay_state *r, int dir)
 	r->summary = !r->summary;
 }
 
+/* H: the history screen over this one (q comes back here). */
+static void key_history_open(app *a, struct replay_state *r, int dir)
+{
+	(void)r;
+	(void)dir;
+	app_push(a, APP_SCREEN_HISTORY, NULL);
+}
+
 static void key_history_add(app *a, struct replay_state *r, int dir)
 {
 	(void)dir;
@@ -714,6 +722,7 @@ static const struct replay_binding {
 	{KEYS_COMPARE, key_compare, 0},
 	{KEYS_SUMMARY, key_summary, 0},
 	{KEYS_HISTORY_ADD, key_history_add, 0},
+	{KEYS_HISTORY, key_history_open, 0},
 	{KEYS_START_OF, key_end, -1}, {KEYS_END_OF, key_end, 1},
 	{KEYS_ZOOM_IN, key_zoom, -1}, {KEYS_ZOOM_OUT, key_zoom, 1},
 	{KEYS_CHANNEL, key_channel, 0},

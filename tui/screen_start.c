@@ -596,6 +596,7 @@ static void start_draw(app *a, void *state, plot_grid *g)
 	x = app_hint(g, x, g->h - 1, "Up/Down", "choose");
 	x = app_hint(g, x, g->h - 1, "Space", "pick ports");
 	x = app_hint(g, x, g->h - 1, "r", "rescan");
+	x = app_hint(g, x, g->h - 1, "H", "history");
 	x = app_hint(g, x, g->h - 1, "o", "settings");
 	x = app_hint(g, x, g->h - 1, "?", "help");
 	app_hint(g, x, g->h - 1, "q", "quit");
@@ -657,6 +658,7 @@ static int start_key(app *a, void *state, int action, int ch)
 	case KEYS_MARK:
 		mark_port(a, s);
 		break;
+	case KEYS_HISTORY: app_push(a, APP_SCREEN_HISTORY, NULL); break;
 	case KEYS_OPEN:
 		if (s->sel < 0 || s->sel >= s->n_items)
 			break;
