@@ -4,8 +4,9 @@
  * history (history_default_path: $SWINGLAB_HISTORY, else the XDG data
  * folder) in three views that Tab cycles: the per-club table, the trend
  * of one metric per session or week, and the list of swings, newest
- * first, where x excludes (or takes back) a swing and b makes it its
- * club's benchmark.
+ * first, where x excludes (or takes back) a swing, b makes it its
+ * club's benchmark and Enter compares it with the benchmark
+ * (screen_history_compare.c).
  */
 #include <config.h>
 
@@ -103,6 +104,7 @@ static void history_leave(app *a, void *state)
 	struct history_screen *s = state;
 	history_close(s->h);
 	s->h = NULL;
+	history_screen_compare_free(s);
 	free(s->swings);
 	free(s->clubs);
 	free(s->periods);
@@ -180,6 +182,20 @@ static int history_key(app *a, void *state, int action, int ch)
 	case KEYS_FIRST: s->sel = 0; s->table_top = 0; break;
 	case KEYS_LAST: move(s, s->n_swings + 1000); break;
 	case KEYS_NEXT_NODE: s->view = (s->view + 1) % HISTORY_VIEW_COUNT; break;
+	case KEYS_OPEN:
+		if (s->view == HISTORY_VIEW_LIST && selected(s)) {
+			if (history_screen_compare_open(a, s, selected(s), msg, sizeof msg) == 0)
+				s->view = HISTORY_VIEW_COMPARE;
+			else
+				app_message(a, "%s", msg);
+		}
+		break;
+	case KEYS_QUIT:
+		if (s->view != HISTORY_VIEW_COMPARE)
+			return 0; /* the global q: back to the screen below */
+		history_screen_compare_free(s);
+		s->view = HISTORY_VIEW_LIST;
+		break;
 	case KEYS_CHANNEL: s->trend_metric = (s->trend_metric + 1) % HISTORY_SCREEN_N_METRICS; break;
 	case KEYS_PERIOD:
 		s->trend_by = s->trend_by == HISTORY_BY_WEEK ? HISTORY_BY_SESSION : HISTORY_BY_WEEK;
@@ -234,7 +250,8 @@ static void draw_list(app *a, struct history_screen *s, plot_grid *g, int y0, in
 		plot_text(g, 1, y0 + 1, g->w - 2, "No swings yet (swinglab history add FILE, or replay's a)", THEME_DIM);
 }
 
-static const char *const view_names[HISTORY_VIEW_COUNT] = {"per-club table", "trends", "swings"};
+static const char *const view_names[HISTORY_VIEW_COUNT + 1] = {"per-club table", "trends", "swings",
+								     "compare with the benchmark"};
 
 static void history_draw(app *a, void *state, plot_grid *g)
 {
@@ -246,11 +263,14 @@ static void history_draw(app *a, void *state, plot_grid *g)
 		history_screen_draw_table(a, s, g, y0, y1);
 	else if (s->view == HISTORY_VIEW_TRENDS)
 		history_screen_draw_trends(a, s, g, y0, y1);
+	else if (s->view == HISTORY_VIEW_COMPARE)
+		history_screen_draw_compare(a, s, g, y0, y1);
 	else
 		draw_list(a, s, g, y0, y1);
 	app_fill_row(g, g->h - 1, THEME_STATUS);
 	static const char *const hints[] = {"Tab", "view", "Up/Down", "move", "c", "metric", "w", "session/week",
-					    "x", "exclude", "b", "benchmark", "q", "back", NULL};
+					    "x", "exclude", "b", "benchmark", "Enter", "compare",
+					    "q", "back", NULL};
 	app_hints(g, 1, g->h - 1, hints);
 }
 

@@ -17,7 +17,20 @@
 #include "io/history.h"
 #include "tui/app.h"
 
-enum history_view { HISTORY_VIEW_TABLE = 0, HISTORY_VIEW_TRENDS, HISTORY_VIEW_LIST, HISTORY_VIEW_COUNT };
+/* Tab cycles the first three; Enter on a swing of the list opens the
+ * compare view, q goes back to the list. */
+enum history_view { HISTORY_VIEW_TABLE = 0, HISTORY_VIEW_TRENDS, HISTORY_VIEW_LIST, HISTORY_VIEW_COUNT,
+		    HISTORY_VIEW_COMPARE = HISTORY_VIEW_COUNT };
+
+/* One swing of the compare view: its row, and the driver node's angular
+ * speed (rad/s) against the time from its impact, from its recording
+ * analysed again; n 0 with why set when the recording cannot be read. */
+struct history_curve {
+	history_swing sw;
+	double *t, *w;
+	size_t n;
+	char why[320];
+};
 
 /* The metrics of the table and the trends, in the order. */
 #define HISTORY_SCREEN_N_METRICS 7
@@ -37,6 +50,8 @@ struct history_screen {
 	int trend_metric;       /* index into history_screen_metrics */
 	int sel, top;           /* the list's selection (0: newest) and scroll */
 	int table_top;          /* the table's first row shown */
+	int n_cmp;              /* 2 in the compare view: the swing, its benchmark */
+	struct history_curve cmp[2];
 };
 
 /* Read the swings and the statistics again. Returns 0, or -1 with the
@@ -49,6 +64,12 @@ double history_screen_value(const app *a, int id, double v, const char **unit);
 
 /* Draw the per-club table and the trend plot into rows y0..y1-1. */
 void history_screen_draw_table(app *a, struct history_screen *s, plot_grid *g, int y0, int y1);
+/* The compare view of the selected swing and its club's benchmark:
+ * loads both recordings (looked for in the recordings folders). Returns
+ * 0, or -1 with msg (no benchmark). Blocks for two analyses. */
+int history_screen_compare_open(app *a, struct history_screen *s, const history_swing *sw, char *msg, size_t len);
+void history_screen_compare_free(struct history_screen *s);
+void history_screen_draw_compare(app *a, struct history_screen *s, plot_grid *g, int y0, int y1);
 void history_screen_draw_trends(app *a, struct history_screen *s, plot_grid *g, int y0, int y1);
 
 #endif
