@@ -57,6 +57,7 @@ static const keys_binding table[] = {
 	{HI, KEYS_PERIOD, "trends: per session / per week", {'w'}},
 	{HI, KEYS_EXCLUDE, "list: leave the swing out of the statistics (again: count it)", {'x'}},
 	{HI, KEYS_BENCHMARK, "list: make the swing its club's benchmark", {'b'}},
+	{HI, KEYS_OPEN, "list: compare the swing with its club's benchmark (q: back)", {'\n', KEY_ENTER}},
 
 	{LV, KEYS_NEXT_NODE, "plot the next nodes (more nodes than plots)", {'\t'}},
 	{LV, KEYS_BELL_TOGGLE, "bell at impact and flash when a check fails, on/off", {'b'}},
