@@ -27,6 +27,7 @@ enum keys_context {
 	KEYS_CTX_SIMULATE = 1u << 7,
 	KEYS_CTX_LIVE     = 1u << 8,
 	KEYS_CTX_PORTS    = 1u << 9, /* the session screen of several ports */
+	KEYS_CTX_HISTORY  = 1u << 10,
 };
 
 enum keys_action {
@@ -75,6 +76,10 @@ enum keys_action {
 	KEYS_MARK,        /* start screen: pick a port for a session of several */
 	KEYS_LIVE_VIEW,   /* session screen: the live view of the session */
 	KEYS_PORTS_VIEW,  /* live view of several ports: their rows and the placement menu */
+	KEYS_HISTORY,     /* start and replay: open the history screen */
+	KEYS_PERIOD,      /* history: trends per session / per week */
+	KEYS_EXCLUDE,     /* history: leave the swing out of the statistics, or take it back */
+	KEYS_BENCHMARK,   /* history: make the swing its club's benchmark */
 	KEYS_YES,
 	KEYS_NO,
 	KEYS_ACTION_COUNT
