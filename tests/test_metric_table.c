@@ -37,6 +37,85 @@ START_TEST(every_row_is_complete_and_keys_unique)
 }
 END_TEST
 
+/* Each check's verdict follows the value's side of the band, and a value
+ * inside it (edges included) has none. */
+START_TEST(verdicts_name_the_side_of_the_band)
+{
+	ck_assert_str_eq(swl_check_verdict("hip_turn_45", 74.0, 45.0, 12.0), "over-rotating");
+	ck_assert_str_eq(swl_check_verdict("hip_turn_45", 20.0, 45.0, 12.0), "hips not turning enough");
+	ck_assert_ptr_null(swl_check_verdict("hip_turn_45", 57.0, 45.0, 12.0));
+	ck_assert_ptr_null(swl_check_verdict("hip_turn_45", 33.0, 45.0, 12.0));
+	ck_assert_ptr_null(swl_check_verdict("hip_turn_45", NAN, 45.0, 12.0));
+	ck_assert_str_eq(swl_check_verdict("tempo_3_to_1", 4.2, 3.0, 0.75), "rushed downswing");
+	ck_assert_str_eq(swl_check_verdict("tempo_3_to_1", 1.9, 3.0, 0.75), "slow downswing");
+	ck_assert_str_eq(swl_check_verdict("sway_small", 25.0, 0.0, 10.0), "swaying off the ball");
+	ck_assert_str_eq(swl_check_verdict("sequence_proximal_to_distal", 0.0, 1.0, 0.0), "out of order");
+	ck_assert_ptr_null(swl_check_verdict("no_such_check", 100.0, 0.0, 1.0));
+	/* The metric rows reach the same words through their check. */
+	ck_assert_str_eq(swl_metric_verdict(SWL_METRIC_SHOULDER_TURN, 60.0, 90.0, 15.0), "short shoulder turn");
+	ck_assert_str_eq(swl_metric_verdict(SWL_METRIC_BACKSWING, 0.95, 0.75, 0.075), "slow backswing");
+	ck_assert_str_eq(swl_metric_verdict(SWL_METRIC_BACKSWING, 0.50, 0.75, 0.075), "quick backswing");
+	ck_assert_ptr_null(swl_metric_verdict(SWL_METRIC_X_FACTOR, 10.0, 0.0, 1.0));
+	/* Every check the metrics compute has words: no id is left to show. */
+	static const char *const ids[] = {"shoulder_turn_90", "hip_turn_45", "thigh_turn_45", "turn_ratio_half",
+					  "tempo_3_to_1", "speed_gain_1_5", "sequence_proximal_to_distal",
+					  "sway_small"};
+	for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
+		const swl_check_words *w = swl_check_words_get(ids[i]);
+		ck_assert_ptr_nonnull(w);
+		ck_assert_uint_le(strlen(w->label), 13);
+		ck_assert_ptr_null(strchr(w->label, '_'));
+		ck_assert_ptr_nonnull(w->under);
+		ck_assert_ptr_nonnull(w->over);
+		ck_assert_ptr_nonnull(w->tag);
+	}
+}
+END_TEST
+
+/* Blast's backswing times by club group; the tolerance widens with the
+ * level; the other metrics keep their check's band whatever the club. */
+START_TEST(backswing_band_follows_the_club)
+{
+	static const struct { const char *club; double t; } cases[] = {
+		{"wedge", 0.60}, {"iron9", 0.60}, {"iron8", 0.60}, {"iron7", 0.68}, {"iron5", 0.68},
+		{"iron4", 0.75}, {"wood3", 0.75}, {"driver", 0.75},
+	};
+	double t, tol;
+	const char *src;
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		ck_assert_int_eq(swl_metric_band_club(SWL_METRIC_BACKSWING, SWL_LEVEL_MID, cases[i].club, &t, &tol, &src), 1);
+		ck_assert_double_eq_tol(t, cases[i].t, 1e-12);
+		ck_assert_double_eq_tol(tol, 0.075, 1e-12);
+		ck_assert_ptr_nonnull(strstr(src, "Blast"));
+	}
+	double tour, novice;
+	swl_metric_band_club(SWL_METRIC_BACKSWING, SWL_LEVEL_TOUR, "driver", &t, &tour, &src);
+	swl_metric_band_club(SWL_METRIC_BACKSWING, SWL_LEVEL_NOVICE, "driver", &t, &novice, &src);
+	/* At tour level the band is narrower than the step between groups. */
+	ck_assert_double_lt(tour, 0.68 - 0.60);
+	ck_assert_double_gt(novice, tour);
+	ck_assert_int_eq(swl_metric_band_club(SWL_METRIC_BACKSWING, SWL_LEVEL_MID, "putter", &t, &tol, &src), 0);
+	ck_assert_int_eq(swl_metric_band_club(SWL_METRIC_BACKSWING, SWL_LEVEL_MID, NULL, &t, &tol, &src), 0);
+	ck_assert_int_eq(swl_metric_band_club(SWL_METRIC_TEMPO, SWL_LEVEL_MID, "wedge", &t, &tol, &src), 1);
+	ck_assert_double_eq_tol(t, 3.0, 1e-12);
+	ck_assert_double_eq_tol(tol, 0.75, 1e-12);
+}
+END_TEST
+
+/* The thesis' observed ratios are references for mid and novice only. */
+START_TEST(observed_ratios_are_the_thesis)
+{
+	double v;
+	const char *src;
+	ck_assert_int_eq(swl_metric_observed(SWL_METRIC_TURN_RATIO, SWL_LEVEL_MID, &v, &src), 1);
+	ck_assert_double_eq_tol(v, 36.0 / 83.0, 0.005);
+	ck_assert_int_eq(swl_metric_observed(SWL_METRIC_TURN_RATIO, SWL_LEVEL_NOVICE, &v, &src), 1);
+	ck_assert_double_eq_tol(v, 71.0 / 89.0, 0.005);
+	ck_assert_int_eq(swl_metric_observed(SWL_METRIC_TURN_RATIO, SWL_LEVEL_TOUR, &v, &src), 0);
+	ck_assert_int_eq(swl_metric_observed(SWL_METRIC_HIP_TURN, SWL_LEVEL_MID, &v, &src), 0);
+}
+END_TEST
+
 /* analyze --json's "session" object: these keys in this order (cli.md). */
 START_TEST(session_keys_are_the_contract)
 {
@@ -173,6 +252,9 @@ static Suite *metric_table_suite(void)
 	tcase_add_test(tc, value_reads_its_own_field);
 	tcase_add_test(tc, bands_come_from_the_checks);
 	tcase_add_test(tc, format_uses_the_screen_decimals);
+	tcase_add_test(tc, verdicts_name_the_side_of_the_band);
+	tcase_add_test(tc, backswing_band_follows_the_club);
+	tcase_add_test(tc, observed_ratios_are_the_thesis);
 	suite_add_tcase(s, tc);
 	TCase *tr = tcase_create("rate");
 	tcase_add_test(tr, rate_is_the_median_interval);

@@ -65,6 +65,68 @@ int swl_metric_band(int id, int level, double *target, double *tolerance, const 
 	return d && d->check_id ? swl_metrics_band(d->check_id, level, target, tolerance, source) : 0;
 }
 
+/* Blast's club groups, from the name the settings and recordings use.
+ * Returns the backswing target in s, 0 for a name it does not know. */
+static double club_backswing_s(const char *club)
+{
+	if (!club)
+		return 0.0;
+	int n = 0;
+	if (strcmp(club, "driver") == 0 || strncmp(club, "wood", 4) == 0 || strncmp(club, "hybrid", 6) == 0)
+		return 0.75;
+	if (strcmp(club, "wedge") == 0 || strcmp(club, "pw") == 0 || strcmp(club, "gw") == 0 ||
+	    strcmp(club, "sw") == 0 || strcmp(club, "lw") == 0)
+		return 0.60;
+	if (sscanf(club, "iron%d", &n) == 1 && n >= 1 && n <= 9)
+		return n <= 4 ? 0.75 : n <= 7 ? 0.68 : 0.60;
+	return 0.0;
+}
+
+/* The backswing's tolerance per level (tour, mid, novice). At tour level
+ * it is 0.05 s, less than the 0.07-0.08 s step between Blast's club
+ * groups, so the band still tells a wedge from a driver; the wider levels
+ * scale as the tempo check's tolerances do (0.5 : 0.75 : 1.0). */
+static const double backswing_tol[SWL_LEVEL_COUNT] = {0.05, 0.075, 0.10};
+
+static const swl_check_words backswing_words = {"backswing", "backswing took", "quick backswing",
+						 "slow backswing", "Blast"};
+
+int swl_metric_band_club(int id, int level, const char *club, double *target, double *tolerance,
+			 const char **source)
+{
+	if (id != SWL_METRIC_BACKSWING)
+		return swl_metric_band(id, level, target, tolerance, source);
+	double t = club_backswing_s(club);
+	if (t <= 0.0 || level < 0 || level >= SWL_LEVEL_COUNT)
+		return 0;
+	*target = t;
+	*tolerance = backswing_tol[level];
+	*source = "Blast Motion, backswing time by club";
+	return 1;
+}
+
+const swl_check_words *swl_metric_words(int id)
+{
+	const swl_metric_desc *d = swl_metric_get(id);
+	if (id == SWL_METRIC_BACKSWING)
+		return &backswing_words;
+	return d && d->check_id ? swl_check_words_get(d->check_id) : NULL;
+}
+
+const char *swl_metric_verdict(int id, double v, double target, double tolerance)
+{
+	return swl_check_words_verdict(swl_metric_words(id), v, target, tolerance);
+}
+
+int swl_metric_observed(int id, int level, double *value, const char **source)
+{
+	if (id != SWL_METRIC_TURN_RATIO || (level != SWL_LEVEL_MID && level != SWL_LEVEL_NOVICE))
+		return 0;
+	*value = level == SWL_LEVEL_MID ? 0.43 : 0.80;
+	*source = "Lee 2015, fig. 6.19";
+	return 1;
+}
+
 double swl_metric_target(int id)
 {
 	const swl_metric_desc *d = swl_metric_get(id);

@@ -71,6 +71,30 @@ double swl_metric_value(const swl_swing_metrics *m, int id);
  * tolerance and source (static text), 0 when it has none. */
 int swl_metric_band(int id, int level, double *target, double *tolerance, const char **source);
 
+/* The band of metric id for the golfer's club (the recording's club
+ * line or club_at, else the settings': "driver", "wood3", "iron7",
+ * "wedge"): the backswing time has one per club group, Blast Motion's
+ * published tour averages (0.60 s wedge to 8 iron, 0.68 s 7 to 5 iron,
+ * 0.75 s 4 iron to driver); every other metric has swl_metric_band's.
+ * Returns 1 with target, tolerance and source (static), 0 when there is
+ * no band (also for the backswing of an unknown or NULL club). */
+int swl_metric_band_club(int id, int level, const char *club, double *target, double *tolerance,
+			 const char **source);
+
+/* The words of metric id (its check's; the backswing has its own), or
+ * NULL for a metric without a band. */
+const swl_check_words *swl_metric_words(int id);
+
+/* The plain-language verdict of v against a band of metric id: NULL
+ * inside it, else the words' under or over text (static). */
+const char *swl_metric_verdict(int id, double v, double target, double tolerance);
+
+/* What players of level are observed to do (Lee 2015, fig. 6.19: the
+ * thigh-to-shoulder turn ratio 0.43 of a mid-level golfer, 0.80 of a
+ * novice): a reference shown beside the textbook target, never a
+ * target. Returns 1 with the value and its source, 0 where none is. */
+int swl_metric_observed(int id, int level, double *value, const char **source);
+
 /* The value `best` is closest to in the statistics: the target of the
  * metric's check at the default level, NAN where it has none (then the
  * best is the largest). */

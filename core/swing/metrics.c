@@ -338,6 +338,45 @@ double swl_check_target(const char *id)
 	return b ? b->target : NAN;
 }
 
+/* The words a golfer reads for each check (issue 20: no ids on screen).
+ * Over/under follow the value's direction: a tempo above 3:1 means the
+ * downswing took less than a third of the backswing's time (rushed). */
+static const struct words_row { const char *id; swl_check_words w; } words[] = {
+	{"shoulder_turn_90", {"shoulder turn", "shoulders turned", "short shoulder turn", "shoulders over-turning",
+			      "Hogan"}},
+	{"hip_turn_45", {"hip turn", "hips turned", "hips not turning enough", "over-rotating", "Hogan"}},
+	{"thigh_turn_45", {"thigh turn", "thighs turned", "legs not turning enough", "legs over-rotating",
+			   "Lee 2015"}},
+	{"turn_ratio_half", {"turn ratio", "lower body turned", "lower body held back", "lower body turning too much",
+			     "Hogan"}},
+	{"tempo_3_to_1", {"tempo", "tempo was", "slow downswing", "rushed downswing", "Tour Tempo"}},
+	{"speed_gain_1_5", {"speed gain", "speed grew", "speed lost between segments", "uneven hand-off",
+			    "Cheetham"}},
+	{"sequence_proximal_to_distal", {"sequence", "sequence was", "out of order", "out of order",
+					 "Cheetham"}},
+	{"sway_small", {"hip sway", "hips swayed", "hips swayed", "swaying off the ball", "Hogan"}},
+};
+
+const swl_check_words *swl_check_words_get(const char *check_id)
+{
+	for (size_t i = 0; check_id && i < sizeof words / sizeof words[0]; i++)
+		if (strcmp(words[i].id, check_id) == 0)
+			return &words[i].w;
+	return NULL;
+}
+
+const char *swl_check_words_verdict(const swl_check_words *w, double value, double target, double tolerance)
+{
+	if (!w || !isfinite(value) || fabs(value - target) <= tolerance)
+		return NULL;
+	return value < target ? w->under : w->over;
+}
+
+const char *swl_check_verdict(const char *check_id, double value, double target, double tolerance)
+{
+	return swl_check_words_verdict(swl_check_words_get(check_id), value, target, tolerance);
+}
+
 static void check_band(swl_swing_metrics *m, int level, const char *id, double value)
 {
 	const struct band *b = band(id);

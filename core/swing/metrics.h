@@ -125,6 +125,26 @@ int swl_metrics_compute(const swl_swing *sw, const swl_track *tracks, int n_trac
  * level. */
 int swl_metrics_band(const char *check_id, int level, double *target, double *tolerance, const char **source);
 
+/* A check in a golfer's words, for every renderer (the cards, analyze's
+ * text and JSON): all static text. */
+typedef struct swl_check_words {
+	const char *label;      /* the quantity: "hip turn" */
+	const char *did;        /* what the body did: "hips turned" */
+	const char *under;      /* verdict below the band: "not turning enough" */
+	const char *over;       /* verdict above it: "over-rotating" */
+	const char *tag;        /* the band's source, short: "Hogan" */
+} swl_check_words;
+
+/* The words of the check check_id, or NULL for an id no check has. */
+const swl_check_words *swl_check_words_get(const char *check_id);
+
+/* The plain-language verdict of value against target +- tolerance: NULL
+ * inside the band (and for a NAN value or an unknown id), else the
+ * words' under or over text. */
+const char *swl_check_verdict(const char *check_id, double value, double target, double tolerance);
+/* The same with the words w (NULL: NULL). */
+const char *swl_check_words_verdict(const swl_check_words *w, double value, double target, double tolerance);
+
 /* The wrist hinge's rule, for the metrics and the live view's hinge
  * panel alike. Its nodes among n placements (enum swl_placement, one per
  * node; SWL_PLACE_UNKNOWN for a node to pass over): *arm the lead wrist,
