@@ -102,6 +102,23 @@ START_TEST(backswing_band_follows_the_club)
 }
 END_TEST
 
+/* The bar's mark: in the band's five cells exactly when in the band. */
+START_TEST(range_bar_places_the_value)
+{
+	static const struct { double v, target, tol; const char *bar; } cases[] = {
+		{45.0, 45.0, 12.0, "[---|--*--|---]"}, {33.0, 45.0, 12.0, "[---|*----|---]"},
+		{57.0, 45.0, 12.0, "[---|----*|---]"}, {58.0, 45.0, 12.0, "[---|-----|*--]"},
+		{74.0, 45.0, 12.0, "[---|-----|-->]"}, {10.0, 45.0, 12.0, "[<--|-----|---]"},
+		{NAN, 45.0, 12.0, ""}, {1.0, 1.0, 0.0, ""},
+	};
+	char b[20];
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		swl_metric_range_bar(cases[i].v, cases[i].target, cases[i].tol, b, sizeof b);
+		ck_assert_str_eq(b, cases[i].bar);
+	}
+}
+END_TEST
+
 /* The thesis' observed ratios are references for mid and novice only. */
 START_TEST(observed_ratios_are_the_thesis)
 {
@@ -255,6 +272,7 @@ static Suite *metric_table_suite(void)
 	tcase_add_test(tc, verdicts_name_the_side_of_the_band);
 	tcase_add_test(tc, backswing_band_follows_the_club);
 	tcase_add_test(tc, observed_ratios_are_the_thesis);
+	tcase_add_test(tc, range_bar_places_the_value);
 	suite_add_tcase(s, tc);
 	TCase *tr = tcase_create("rate");
 	tcase_add_test(tr, rate_is_the_median_interval);

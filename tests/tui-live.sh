@@ -24,7 +24,8 @@ if screen_re "frames [1-9][0-9]*  CRC errors 0  lost 0 .*latency [0-9]+ ms"; the
 if screen_re "wrist flex -?[0-9]+ ulna -?[0-9]+ pron -?[0-9]+  hip flex -?[0-9]+ addu -?[0-9]+ rota -?[0-9]+  deg( |$)" && pane_lacks "not calibrated"; then
 	ok "joint angles of the wrist and the hip from node pairs, calibrated at address"
 else fail "joint angles of the wrist and the hip from node pairs, calibrated at address"; fi
-if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "PASS shoulder_turn_90" "swings 1" &&
+if wait_for 30 pane_has "Swing 1  (mid)" && screen_is "tempo" "shoulder turn" "90+-15" "checks in their band" "swings 1" &&
+	pane_lacks "shoulder_turn_90" &&
 	screen_re "phase +A*B+D+F+=*"; then
 	ok "the demo shows a detected swing's card with its checks, and its phases in the band"
 else fail "the demo shows a detected swing's card with its checks, and its phases in the band"; pane | sed 's/^/# | /'; fi

@@ -81,7 +81,8 @@ if [ -f "$demo" ] && [ -n "$PYTHON3" ]; then
 	tui_start "$SWINGLAB replay $demo"
 	screen_is "demo.swrec" >/dev/null
 	keys '>'
-	if screen_is "t    $imp s" "event: impact (swing 1)" "Swing 1 of " "PASS shoulder_turn_90" &&
+	if screen_is "t    $imp s" "event: impact (swing 1)" "Swing 1 of " "90+-15" "checks in their band" &&
+		pane_lacks "shoulder_turn_90" &&
 		screen_re "phase +B+D+F+"; then
 		ok "> jumps to the first swing's impact ($imp s, as analyze) and shows its card and phases"
 	else fail "> jumps to the first swing's impact ($imp s, as analyze) and shows its card and phases"; fi

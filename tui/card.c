@@ -2,43 +2,199 @@
 /* swinglab tui: the swing card's rows (see card.h). */
 #include <config.h>
 
+#include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "core/swing/metric_table.h"
 #include "tui/card.h"
 #include "tui/theme.h"
 
 #define MPS_TO_MPH 2.2369362920544
+#define DEG_TO_RAD (M_PI / 180.0)
+
+/* The parts of a row, dropped from the right as the column narrows so
+ * the value and its target survive longest. */
+#define CARD_W_TARGET 41  /* label, value, unit and "target 90 +- 15" */
+#define CARD_W_BAR 57     /* and the range bar */
+#define CARD_W_TAG 68     /* and the band's source */
+
+/* A value in the user's units: how to turn the table's SI value into it. */
+struct shown_unit {
+	double scale;
+	int decimals;
+	const char *unit;
+};
+
+static struct shown_unit unit_for(const app *a, int id)
+{
+	const swl_metric_desc *d = swl_metric_get(id);
+	struct shown_unit u = {1.0, d->decimals, d->unit};
+	if (d->kind == SWL_METRIC_KIND_SPEED && a->set.speed_unit == APP_MPH) {
+		u.scale = MPS_TO_MPH;
+		u.unit = "mph";
+	} else if (d->kind == SWL_METRIC_KIND_ANGLE && a->set.angle_unit == APP_RAD) {
+		/* 0.1 deg is 0.0017 rad: two more decimals keep the same
+		 * resolution instead of rounding 92.3 deg to "2 rad". */
+		u.scale = DEG_TO_RAD;
+		u.decimals = d->decimals + 2;
+		u.unit = "rad";
+	}
+	return u;
+}
+
+/* v with at most `decimals` decimals, trailing zeros dropped: a target
+ * reads "45 +- 12", not "45.0 +- 12.0". */
+static const char *short_num(double v, int decimals, char *buf, size_t len)
+{
+	snprintf(buf, len, "%.*f", decimals, v);
+	if (strchr(buf, '.')) {
+		char *e = buf + strlen(buf) - 1;
+		while (*e == '0')
+			*e-- = '\0';
+		if (*e == '.')
+			*e = '\0';
+	}
+	return buf;
+}
+
+/* One metric or check on a row: what the card needs to draw it. */
+struct card_row {
+	const char *label;
+	double value;           /* in the shown unit */
+	int decimals;
+	const char *unit;
+	int has_band;
+	double target, tol;     /* in the shown unit */
+	const char *tag;        /* short source of the band */
+	const char *verdict;    /* NULL: in the band or no band */
+	const char *did;        /* "hips turned" */
+	const char *note;       /* "est. from ...", NULL */
+};
+
+/* The row and, when its check fails, the plain-language line under it.
+ * Returns the next free row. */
+static int row_draw(plot_grid *g, int x, int y, int w, int y_end, const struct card_row *r)
+{
+	char val[32], tg[24], tl[24], bar[20], line[160];
+	if (isfinite(r->value))
+		snprintf(val, sizeof val, "%.*f", r->decimals, r->value);
+	else
+		snprintf(val, sizeof val, "--");
+	int role = !r->has_band || !isfinite(r->value) ? THEME_NORMAL : r->verdict ? THEME_BAD : THEME_GOOD;
+	short_num(r->target, r->decimals, tg, sizeof tg);
+	short_num(r->tol, r->decimals, tl, sizeof tl);
+	int wide = w >= CARD_W_TARGET;
+	int n = snprintf(line, sizeof line, wide ? "%-13s%7s %-4s" : "%-13s%6s %s", r->label, val, r->unit);
+	/* A narrow column (the cards beside the plots) keeps the band as
+	 * "90+-15"; a wide one spells it out. */
+	int band_below = 0;
+	if (r->has_band) {
+		int b = snprintf(line + n, sizeof line - n, wide ? " target %s +- %s" : " %s+-%s", tg, tl);
+		/* Rather than cut the band ("1.571+-0."), give it its own line. */
+		band_below = n + b > w;
+		if (band_below)
+			line[n] = '\0';
+		else
+			n += b;
+	}
+	app_printf(g, x, y, w, role, "%s", line);
+	if (band_below && y + 1 < y_end)
+		app_printf(g, x + 2, ++y, w - 2, THEME_DIM, "target %s +- %s", tg, tl);
+	int cx = x + (int)strlen(line);
+	if (r->has_band && w >= CARD_W_BAR) {
+		swl_metric_range_bar(r->value, r->target, r->tol, bar, sizeof bar);
+		/* The bars line up in one column on a wide card. */
+		cx = cx < x + CARD_W_BAR - 15 ? x + CARD_W_BAR - 15 : cx + 1;
+		cx += app_printf(g, cx, y, w - (cx - x), role, "%s", bar);
+		if (w >= CARD_W_TAG && r->tag)
+			app_printf(g, cx + 1, y, w - (cx + 1 - x), THEME_DIM, "%s", r->tag);
+	} else if (r->note) {
+		app_printf(g, cx + 1, y, w - (cx + 1 - x), THEME_DIM, "%s", wide ? r->note : "est.");
+	}
+	y++;
+	if (r->verdict && y < y_end) {
+		/* "hips turned 74.0 deg, target 45 +- 12: over-rotating"; in a
+		 * narrow column the row above has the numbers already. */
+		if (wide)
+			app_printf(g, x + 2, y++, w - 2, THEME_BAD, "%s %s %s, target %s +- %s: %s", r->did, val, r->unit,
+				   tg, tl, r->verdict);
+		else
+			app_printf(g, x + 2, y++, w - 2, THEME_BAD, "%s", r->verdict);
+	}
+	return y;
+}
+
+/* The row of metric k: the band of the swing's own check where it has
+ * one (the level the swing was analysed at), else the table's band for
+ * the club and the settings' level (the backswing's per-club band). */
+static struct card_row metric_row(const app *a, const swl_swing_metrics *m, int k, const char *club)
+{
+	const swl_metric_desc *d = swl_metric_get(k);
+	struct shown_unit u = unit_for(a, k);
+	const swl_check_words *words = swl_metric_words(k);
+	struct card_row r = {d->label, swl_metric_value(m, k) * u.scale, u.decimals, u.unit, 0, 0, 0, NULL, NULL,
+			     words ? words->did : d->label, NULL};
+	const char *src;
+	r.has_band = swl_metric_swing_band(m, k, a->set.level, club, &r.target, &r.tol, &src);
+	r.target *= u.scale;
+	r.tol *= u.scale;
+	r.tag = words ? words->tag : NULL;
+	if (r.has_band)
+		r.verdict = swl_check_words_verdict(words, r.value, r.target, r.tol);
+	if (d->estimate)
+		r.note = m->club_speed_from_hand ? "est. from hand speed and club length"
+						 : "est. from arm speed and club length";
+	return r;
+}
+
+int card_metrics_draw_club(const app *a, plot_grid *g, int x, int y, int w, int y_end, const swl_swing_metrics *m,
+			   const char *club)
+{
+	for (int k = 0; k < SWL_METRIC_COUNT && y < y_end; k++) {
+		if (!swl_metric_get(k)->shown)
+			continue;
+		struct card_row r = metric_row(a, m, k, club);
+		y = row_draw(g, x, y, w, y_end, &r);
+		double seen;
+		const char *src;
+		if (y < y_end && swl_metric_observed(k, a->set.level, &seen, &src))
+			app_printf(g, x + 2, y++, w - 2, THEME_DIM, w >= CARD_W_TARGET ?
+				   "%s players turn %.2f (%s), not a target" : "%s players: %.2f (seen)",
+				   swl_level_name(a->set.level), seen, src);
+	}
+	return y;
+}
 
 int card_metrics_draw(const app *a, plot_grid *g, int x, int y, int w, int y_end, const swl_swing_metrics *m)
 {
-	for (int k = 0; k < SWL_METRIC_COUNT && y < y_end; k++) {
-		const swl_metric_desc *d = swl_metric_get(k);
-		if (!d->shown)
-			continue;
-		double v = swl_metric_value(m, k);
-		const char *unit = d->unit;
-		if (d->kind == SWL_METRIC_KIND_SPEED && a->set.speed_unit == APP_MPH) {
-			v *= MPS_TO_MPH;
-			unit = "mph";
-		}
-		char buf[32];
-		app_printf(g, x, y++, w, THEME_NORMAL, "%-13s%7s %s", d->label, swl_metric_format(k, v, buf, sizeof buf),
-			   unit);
-	}
-	return y;
+	return card_metrics_draw_club(a, g, x, y, w, y_end, m, a->set.club);
 }
 
 int card_checks_draw(plot_grid *g, int x, int y, int w, int y_end, const swl_swing_metrics *m)
 {
 	if (y < y_end)
 		app_printf(g, x, y++, w, m->sequence_ok == 1 ? THEME_GOOD : m->sequence_ok == 0 ? THEME_BAD : THEME_DIM,
-			   "%-13s%s", "sequence", m->sequence_ok == 1 ? "proximal->distal" :
+			   "%-13s%s", "sequence", m->sequence_ok == 1 ? "in order, hips first" :
 			   m->sequence_ok == 0 ? "out of order" : "unknown");
-	for (int c = 0; c < m->n_checks && y < y_end; c++) {
+	int pass = 0;
+	for (int c = 0; c < m->n_checks; c++) {
 		const swl_check *ck = &m->checks[c];
-		int cx = x + app_printf(g, x, y, 6, ck->pass ? THEME_GOOD : THEME_BAD, "%s", ck->pass ? "PASS" : "FAIL") + 1;
-		app_printf(g, cx, y++, w - (cx - x), THEME_NORMAL, "%s %.4g", ck->id, ck->value);
+		const swl_check_words *words = swl_check_words_get(ck->id);
+		pass += ck->pass;
+		/* The sequence has its line above; the turns and the tempo
+		 * have their metric's row. */
+		if (!words || swl_metric_check_on_row(ck->id) || strcmp(ck->id, "sequence_proximal_to_distal") == 0 || y >= y_end)
+			continue;
+		struct card_row r = {words->label, ck->value, 2, ck->unit, 1, ck->target, ck->tolerance, words->tag,
+				     ck->pass ? NULL : swl_check_words_verdict(words, ck->value, ck->target, ck->tolerance),
+				     words->did, NULL};
+		if (strcmp(ck->unit, "ratio") == 0)
+			r.unit = "";
+		y = row_draw(g, x, y, w, y_end, &r);
 	}
+	if (y < y_end && m->n_checks > 0)
+		app_printf(g, x, y++, w, pass == m->n_checks ? THEME_GOOD : THEME_NORMAL, "%d of %d checks in their band",
+			   pass, m->n_checks);
 	return y;
 }

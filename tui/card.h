@@ -3,7 +3,8 @@
  * swinglab tui: the swing card that the live and the replay screens show
  * beside their plots: the metrics of core/swing/metric_table.h (one row
  * each, in the table's order, the speed in the unit the settings chose),
- * then the kinematic sequence and every check, PASS green, FAIL red.
+ * then the kinematic sequence and the checks no metric row carries, in
+ * band green, outside red, in words (no check ids on screen).
  * Draws into the off-screen grid only; the swing is borrowed for the call.
  */
 #ifndef SWL_TUI_CARD_H
@@ -14,8 +15,18 @@
 #include "tui/plot.h"
 
 /* The metric rows of m at (x, y), w cells wide, rows below y_end left
- * out. Returns the next free row. */
+ * out: each row its label in words, the value in the settings' units
+ * (deg or rad, m/s or mph), its band ("target 45 +- 12"), a range bar
+ * and the band's source as far as w allows (80 columns hold it all),
+ * "est. ..." on an estimate, and under a value outside its band the
+ * verdict in plain words. The backswing's band is the club's (NULL: no
+ * band). Returns the next free row. */
+int card_metrics_draw_club(const app *a, plot_grid *g, int x, int y, int w, int y_end, const swl_swing_metrics *m,
+			   const char *club);
+
+/* card_metrics_draw_club with the settings' club. */
 int card_metrics_draw(const app *a, plot_grid *g, int x, int y, int w, int y_end, const swl_swing_metrics *m);
+
 
 /* The sequence row and the checks of m, as card_metrics_draw. */
 int card_checks_draw(plot_grid *g, int x, int y, int w, int y_end, const swl_swing_metrics *m);

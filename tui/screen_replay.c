@@ -315,8 +315,9 @@ static void draw_card(app *a, struct replay_state *r, plot_grid *g, int x, int y
 	const swl_swing_metrics *m = &r->an->swings[k];
 	app_printf(g, x, y++, w, THEME_HEADING, "Swing %d of %d  (%s)", k + 1, r->an->n_swings,
 		   swl_level_name(r->an_level));
-	y = card_metrics_draw(a, g, x, y, w, y_end, m);
 	const swl_session *ses = &r->rec->session;
+	/* The backswing's band is the recording's club's, else the settings'. */
+	y = card_metrics_draw_club(a, g, x, y, w, y_end, m, ses->club[0] ? ses->club : a->set.club);
 	if (ses->club_length_m > 0)
 		app_printf(g, x, y++, w, THEME_DIM, "%-13s%s %.3f m", "club", ses->club[0] ? ses->club : "?",
 			   ses->club_length_m);

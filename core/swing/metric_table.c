@@ -105,6 +105,35 @@ int swl_metric_band_club(int id, int level, const char *club, double *target, do
 	return 1;
 }
 
+const swl_check *swl_metric_find_check(const swl_swing_metrics *m, const char *check_id)
+{
+	for (int c = 0; m && check_id && c < m->n_checks; c++)
+		if (strcmp(m->checks[c].id, check_id) == 0)
+			return &m->checks[c];
+	return NULL;
+}
+
+int swl_metric_swing_band(const swl_swing_metrics *m, int id, int level, const char *club, double *target,
+			  double *tolerance, const char **source)
+{
+	const swl_metric_desc *d = swl_metric_get(id);
+	const swl_check *ck = d ? swl_metric_find_check(m, d->check_id) : NULL;
+	if (!ck)
+		return swl_metric_band_club(id, level, club, target, tolerance, source);
+	*target = ck->target;
+	*tolerance = ck->tolerance;
+	*source = ck->source;
+	return 1;
+}
+
+int swl_metric_check_on_row(const char *check_id)
+{
+	for (int k = 0; check_id && k < SWL_METRIC_COUNT; k++)
+		if (rows[k].shown && rows[k].check_id && strcmp(rows[k].check_id, check_id) == 0)
+			return 1;
+	return 0;
+}
+
 const swl_check_words *swl_metric_words(int id)
 {
 	const swl_metric_desc *d = swl_metric_get(id);
@@ -141,4 +170,40 @@ char *swl_metric_format(int id, double v, char *buf, size_t len)
 	else
 		snprintf(buf, len, "--");
 	return buf;
+}
+
+void swl_metric_range_bar(double v, double target, double tol, char *buf, size_t len)
+{
+	/* The middle five cells are the band, three on each side one more
+	 * tolerance beyond it; a value further out sits on the end, drawn
+	 * '<' or '>' so it does not read as just outside. */
+	char bar[] = "[---|-----|---]";
+	if (!(tol > 0) || !isfinite(v)) {
+		snprintf(buf, len, "%s", "");
+		return;
+	}
+	/* Cells 0-2 | 4-8 | 10-12 inside the brackets: the '|' are the band's
+	 * edges, never a position, so a mark is clearly in or out. */
+	double lo = target - tol, hi = target + tol;
+	int cell;
+	char mark = '*';
+	if (v >= lo && v <= hi) {
+		cell = 4 + (int)floor((v - lo) / (hi - lo) * 5.0);
+		if (cell > 8)
+			cell = 8;
+	} else if (v < lo) {
+		cell = 2 - (int)floor((lo - v) / tol * 3.0);
+		if (cell < 0) {
+			cell = 0;
+			mark = '<';
+		}
+	} else {
+		cell = 10 + (int)floor((v - hi) / tol * 3.0);
+		if (cell > 12) {
+			cell = 12;
+			mark = '>';
+		}
+	}
+	bar[1 + cell] = mark;
+	snprintf(buf, len, "%s", bar);
 }

@@ -81,6 +81,19 @@ int swl_metric_band(int id, int level, double *target, double *tolerance, const 
 int swl_metric_band_club(int id, int level, const char *club, double *target, double *tolerance,
 			 const char **source);
 
+/* The band metric id is held against in the swing m: its own check's
+ * (the level m was analysed at) where m has it, else
+ * swl_metric_band_club's at level for club. Returns 1 or 0 as that. */
+int swl_metric_swing_band(const swl_swing_metrics *m, int id, int level, const char *club, double *target,
+			  double *tolerance, const char **source);
+
+/* The check of m with this id, or NULL. */
+const swl_check *swl_metric_find_check(const swl_swing_metrics *m, const char *check_id);
+
+/* Whether a shown metric row carries the check with this id (the others
+ * are listed as checks of their own). */
+int swl_metric_check_on_row(const char *check_id);
+
 /* The words of metric id (its check's; the backswing has its own), or
  * NULL for a metric without a band. */
 const swl_check_words *swl_metric_words(int id);
@@ -103,5 +116,10 @@ double swl_metric_target(int id);
 /* v with the row's screen decimals into buf (len bytes), "--" when not
  * finite, as the cards and the text show it. Returns buf. */
 char *swl_metric_format(int id, double v, char *buf, size_t len);
+
+/* "[---|--*--|---]" into buf (len >= 16): the middle five cells are
+ * target +- tol, each side one tolerance more; '<' or '>' on an end for a
+ * value beyond that. Empty for a NAN value or a zero tolerance. */
+void swl_metric_range_bar(double v, double target, double tol, char *buf, size_t len);
 
 #endif

@@ -225,20 +225,70 @@ static void print_json(const char *path, const recording *rec, const swl_analysi
 	json_finish(&j);
 }
 
-/* The shown rows of the metric table, "label value unit" ("--" where the
- * nodes cannot give it); an estimate says so after its label. */
-static void print_metrics(const swl_swing_metrics *m)
+/* One line in words: "label value unit  target T +- B  [bar]  (source)",
+ * then, outside the band, "did value unit, target T +- B: verdict" (the
+ * cards' words: core/swing/metric_table.h). */
+static void print_worded(const char *label, const char *val, const char *unit, int has_band, double target,
+			 double tol, const char *source, const swl_check_words *w, double v, const char *note)
+{
+	char bar[20];
+	printf("    %-22s %7s %-4s", label, val, isfinite(v) ? unit : "");
+	if (has_band) {
+		swl_metric_range_bar(v, target, tol, bar, sizeof bar);
+		printf("  target %.3g +- %.3g  %-15s  (%s)", target, tol, bar, source);
+	}
+	if (note)
+		printf("  %s", note);
+	printf("\n");
+	const char *verdict = has_band ? swl_check_words_verdict(w, v, target, tol) : NULL;
+	if (verdict)
+		printf("      %s %s %s, target %.3g +- %.3g: %s\n", w->did, val, unit, target, tol, verdict);
+}
+
+/* The shown rows of the metric table ("--" where the nodes cannot give
+ * it), with the band of the swing's check or the club's backswing band;
+ * an estimate says so. */
+static void print_metrics(const swl_swing_metrics *m, int level, const char *club)
 {
 	for (int k = 0; k < SWL_METRIC_COUNT; k++) {
 		const swl_metric_desc *d = swl_metric_get(k);
 		if (!d->shown)
 			continue;
-		char label[40], val[32];
-		snprintf(label, sizeof label, "%s%s", d->label, d->estimate ? " (estimate)" : "");
-		double v = swl_metric_value(m, k);
-		printf("    %-22s %s%s%s\n", label, swl_metric_format(k, v, val, sizeof val),
-		       isfinite(v) && *d->unit ? " " : "", isfinite(v) ? d->unit : "");
+		char val[32];
+		double v = swl_metric_value(m, k), target = 0, tol = 0, seen;
+		const char *src = NULL;
+		int has = swl_metric_swing_band(m, k, level, club, &target, &tol, &src);
+		const char *note = !d->estimate ? NULL : m->club_speed_from_hand ? "estimate from hand speed and club length"
+										   : "estimate from arm speed and club length";
+		print_worded(d->label, swl_metric_format(k, v, val, sizeof val), d->unit, has, target, tol, src,
+			     swl_metric_words(k), v, note);
+		if (swl_metric_observed(k, level, &seen, &src))
+			printf("      %s players turn %.2f (%s): what they do, not a target\n", swl_level_name(level), seen,
+			       src);
 	}
+}
+
+/* The checks no metric row carries (speed gain, sequence, sway). */
+static void print_checks(const swl_swing_metrics *m)
+{
+	int pass = 0;
+	for (int k = 0; k < m->n_checks; k++) {
+		const swl_check *c = &m->checks[k];
+		const swl_check_words *w = swl_check_words_get(c->id);
+		pass += c->pass;
+		if (!w || swl_metric_check_on_row(c->id))
+			continue;
+		char val[32];
+		if (strcmp(c->unit, "bool") == 0) {
+			printf("    %-22s %s  (%s)\n", w->label, c->pass ? "in order" : w->under, c->source);
+			continue;
+		}
+		snprintf(val, sizeof val, "%.2f", c->value);
+		print_worded(w->label, val, strcmp(c->unit, "ratio") == 0 ? "" : c->unit, 1, c->target, c->tolerance,
+			     c->source, w, c->value, NULL);
+	}
+	if (m->n_checks > 0)
+		printf("    %d of %d checks in their band\n", pass, m->n_checks);
 }
 
 static void print_text(const char *path, const recording *rec, const swl_analysis *a, int level)
@@ -257,7 +307,7 @@ static void print_text(const char *path, const recording *rec, const swl_analysi
 			printf("%.3f s\n", m->ev.finish);
 		else
 			printf("-\n");
-		print_metrics(m);
+		print_metrics(m, level, a->session.club[0] ? a->session.club : NULL);
 		if (m->n_peaks > 0) {
 			printf("    %-22s", "sequence");
 			for (int k = 0; k < m->n_peaks; k++)
@@ -265,11 +315,7 @@ static void print_text(const char *path, const recording *rec, const swl_analysi
 				       m->peaks[k].speed_dps);
 			printf(" deg/s\n");
 		}
-		for (int k = 0; k < m->n_checks; k++) {
-			const swl_check *c = &m->checks[k];
-			printf("    [%s] %-28s %.2f (target %g +- %g %s; %s)\n", c->pass ? "pass" : "FAIL",
-			       c->id, c->value, c->target, c->tolerance, c->unit, c->source);
-		}
+		print_checks(m);
 	}
 	for (int l = 0; l < a->n_legs; l++) {
 		const swl_leg_gait *g = &a->legs[l];
