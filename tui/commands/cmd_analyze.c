@@ -231,15 +231,17 @@ static void print_json(const char *path, const recording *rec, const swl_analysi
 static void print_worded(const char *label, const char *val, const char *unit, int has_band, double target,
 			 double tol, const char *source, const swl_check_words *w, double v, const char *note)
 {
-	char bar[20];
-	printf("    %-22s %7s %-4s", label, val, isfinite(v) ? unit : "");
+	char bar[20], line[320];
+	int n = snprintf(line, sizeof line, "    %-22s %7s %-4s", label, val, isfinite(v) ? unit : "");
 	if (has_band) {
 		swl_metric_range_bar(v, target, tol, bar, sizeof bar);
-		printf("  target %.3g +- %.3g  %-15s  (%s)", target, tol, bar, source);
+		n += snprintf(line + n, sizeof line - n, "  target %.3g +- %.3g  %-15s  (%s)", target, tol, bar, source);
 	}
 	if (note)
-		printf("  %s", note);
-	printf("\n");
+		n += snprintf(line + n, sizeof line - n, "  %s", note);
+	while (n > 0 && (size_t)n < sizeof line && line[n - 1] == ' ')
+		line[--n] = '\0'; /* no trailing blanks after a row without a band */
+	printf("%s\n", line);
 	const char *verdict = has_band ? swl_check_words_verdict(w, v, target, tol) : NULL;
 	if (verdict)
 		printf("      %s %s %s, target %.3g +- %.3g: %s\n", w->did, val, unit, target, tol, verdict);
