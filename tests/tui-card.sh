@@ -68,6 +68,8 @@ if ! grep -Eq "shoulder_turn_90|sway_small|tempo_3_to_1|\[pass\]|\[FAIL\]" "$scr
 else fail "analyze's text has no check ids"; fi
 # The JSON keeps its contract: the same check ids.
 ck=$("$PYTHON3" -c 'import json,sys; print(" ".join(c["id"] for c in json.load(open(sys.argv[1]))["swings"][0]["checks"]))' "$scratch/demo.json")
-if [ "$ck" = "shoulder_turn_90 hip_turn_45 thigh_turn_45 turn_ratio_half tempo_3_to_1 speed_gain_1_5 sequence_proximal_to_distal sway_small" ]; then
-	ok "analyze --json keeps its check ids"
+words=$("$PYTHON3" -c 'import json,sys; c=json.load(open(sys.argv[1]))["swings"][0]["checks"][1]; print(c["label"], c["verdict"])' "$scratch/demo.json")
+if [ "$ck" = "shoulder_turn_90 hip_turn_45 thigh_turn_45 turn_ratio_half tempo_3_to_1 speed_gain_1_5 sequence_proximal_to_distal sway_small" ] &&
+	[ "$words" = "hip turn None" ]; then
+	ok "analyze --json keeps its check ids and adds the words (a passing check's verdict is null)"
 else fail "analyze --json keeps its check ids ($ck)"; fi

@@ -142,6 +142,11 @@ static void json_swing(json_out *j, const swl_swing_metrics *m)
 		json_bool(j, "pass", c->pass);
 		json_str(j, "unit", c->unit);
 		json_str(j, "source", c->source);
+		/* Added keys (readers ignore keys they do not know): the words
+		 * the card shows, the verdict null inside the band. */
+		const swl_check_words *w = swl_check_words_get(c->id);
+		json_str(j, "label", w ? w->label : NULL);
+		json_str(j, "verdict", c->pass ? NULL : swl_check_words_verdict(w, c->value, c->target, c->tolerance));
 		json_obj_begin(j, "bands"); /* every level's band, whichever was chosen */
 		for (int l = 0; l < SWL_LEVEL_COUNT; l++) {
 			json_obj_begin(j, swl_level_name(l));
