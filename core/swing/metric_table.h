@@ -71,6 +71,43 @@ double swl_metric_value(const swl_swing_metrics *m, int id);
  * tolerance and source (static text), 0 when it has none. */
 int swl_metric_band(int id, int level, double *target, double *tolerance, const char **source);
 
+/* The band of metric id for the golfer's club (the recording's club
+ * line or club_at, else the settings': "driver", "wood3", "iron7",
+ * "wedge"): the backswing time has one per club group, Blast Motion's
+ * published tour averages (0.60 s wedge to 8 iron, 0.68 s 7 to 5 iron,
+ * 0.75 s 4 iron to driver); every other metric has swl_metric_band's.
+ * Returns 1 with target, tolerance and source (static), 0 when there is
+ * no band (also for the backswing of an unknown or NULL club). */
+int swl_metric_band_club(int id, int level, const char *club, double *target, double *tolerance,
+			 const char **source);
+
+/* The band metric id is held against in the swing m: its own check's
+ * (the level m was analysed at) where m has it, else
+ * swl_metric_band_club's at level for club. Returns 1 or 0 as that. */
+int swl_metric_swing_band(const swl_swing_metrics *m, int id, int level, const char *club, double *target,
+			  double *tolerance, const char **source);
+
+/* The check of m with this id, or NULL. */
+const swl_check *swl_metric_find_check(const swl_swing_metrics *m, const char *check_id);
+
+/* Whether a shown metric row carries the check with this id (the others
+ * are listed as checks of their own). */
+int swl_metric_check_on_row(const char *check_id);
+
+/* The words of metric id (its check's; the backswing has its own), or
+ * NULL for a metric without a band. */
+const swl_check_words *swl_metric_words(int id);
+
+/* The plain-language verdict of v against a band of metric id: NULL
+ * inside it, else the words' under or over text (static). */
+const char *swl_metric_verdict(int id, double v, double target, double tolerance);
+
+/* What players of level are observed to do (Lee 2015, fig. 6.19: the
+ * thigh-to-shoulder turn ratio 0.43 of a mid-level golfer, 0.80 of a
+ * novice): a reference shown beside the textbook target, never a
+ * target. Returns 1 with the value and its source, 0 where none is. */
+int swl_metric_observed(int id, int level, double *value, const char **source);
+
 /* The value `best` is closest to in the statistics: the target of the
  * metric's check at the default level, NAN where it has none (then the
  * best is the largest). */
@@ -79,5 +116,10 @@ double swl_metric_target(int id);
 /* v with the row's screen decimals into buf (len bytes), "--" when not
  * finite, as the cards and the text show it. Returns buf. */
 char *swl_metric_format(int id, double v, char *buf, size_t len);
+
+/* "[---|--*--|---]" into buf (len >= 16): the middle five cells are
+ * target +- tol, each side one tolerance more; '<' or '>' on an end for a
+ * value beyond that. Empty for a NAN value or a zero tolerance. */
+void swl_metric_range_bar(double v, double target, double tol, char *buf, size_t len);
 
 #endif
