@@ -288,8 +288,12 @@ static void read_frames(const struct ctx *c, swl_markers *m, size_t doff, size_t
 			if (inf->is_float) {
 				for (int k = 0; k < 3; k++)
 					v[k] = rd_f32(c, pa + 4 * (size_t)k);
+				/* only the sign matters; converting a float beyond
+				 * int's range is undefined (fuzz finding), so compare
+				 * instead of converting: (int)r < 0 exactly when
+				 * r <= -1 */
 				float r = rd_f32(c, pa + 12);
-				resid = isfinite(r) ? (int)r : -1;
+				resid = isfinite(r) && r > -1.0f ? 0 : -1;
 			} else {
 				for (int k = 0; k < 3; k++)
 					v[k] = rd_i16(c, pa + 2 * (size_t)k) * s;

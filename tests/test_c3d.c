@@ -7,6 +7,7 @@
 #include <config.h>
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -227,6 +228,34 @@ START_TEST(corrupt_files)
 }
 END_TEST
 
+/* The float residual word decides validity only by its sign. A damaged
+ * word beyond int's range (a fuzz finding: converting it to int is
+ * undefined, UBSan stopped there) is a valid sample like any positive
+ * residual; -0.5 truncates to 0 (valid), -5 marks the sample missing. */
+START_TEST(float_residual_sign)
+{
+	size_t len;
+	unsigned char *b = load("Eb015pr", &len);
+	size_t data = ((size_t)b[16] | (size_t)b[17] << 8) - 1;
+	size_t word = data * 512 + 12; /* frame 1, point 1, residual */
+	const float residual[4] = {1e30f, -0.5f, -5.0f, -1e30f};
+	const int valid[4] = {1, 1, 0, 0};
+	for (int k = 0; k < 4; k++) {
+		uint32_t bits;
+		memcpy(&bits, &residual[k], sizeof bits);
+		for (int i = 0; i < 4; i++) /* the Intel variant: little endian */
+			b[word + (size_t)i] = (unsigned char)(bits >> (8 * i));
+		swl_markers m;
+		c3d_info info;
+		char err[200];
+		ck_assert_int_eq(c3d_parse(b, len, &m, &info, err, sizeof err), 0);
+		ck_assert_msg(m.valid[0] == valid[k], "residual %g: valid %d", residual[k], m.valid[0]);
+		swl_markers_free(&m);
+	}
+	free(b);
+}
+END_TEST
+
 START_TEST(trc_round_trip)
 {
 	swl_markers m, back;
@@ -316,6 +345,7 @@ Suite *c3d_suite(void)
 		tcase_add_test(tc, variants_identical);
 		tcase_add_loop_test(tc, truncated_files, 0, 6);
 		tcase_add_test(tc, corrupt_files);
+		tcase_add_test(tc, float_residual_sign);
 		tcase_add_test(tc, trc_round_trip);
 	}
 	tcase_add_test(tc, trc_hand_written);
