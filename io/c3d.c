@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -363,8 +364,21 @@ int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *in
 		goto done;
 	}
 	int nframes = last >= first ? last - first + 1 : 0;
-	if (last < first && (p = find_param(c, "POINT", "FRAMES")) && p->count >= 1)
-		nframes = (int)(uint16_t)(int)param_num(c, p, 0);
+	if (last < first && (p = find_param(c, "POINT", "FRAMES")) && p->count >= 1) {
+		/* an int16 count above 32767 reads negative; files with more
+		 * frames store a float, which must be a finite count: a NaN
+		 * (or a character parameter's) converted to int is undefined
+		 * (a fuzz finding) */
+		double v = param_num(c, p, 0);
+		if (p->type == 1 || p->type == 2)
+			nframes = (int)(uint16_t)(int)v;
+		else if (v >= 0 && v <= INT_MAX)
+			nframes = (int)v;
+		else {
+			rc = fail(c, SWL_ERR_DATA, p->data, "POINT:FRAMES is not a frame count");
+			goto done;
+		}
+	}
 	inf.header_points = npoints;
 	inf.header_frames = nframes;
 	inf.is_float = scale < 0;
