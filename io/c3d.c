@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -288,8 +289,12 @@ static void read_frames(const struct ctx *c, swl_markers *m, size_t doff, size_t
 			if (inf->is_float) {
 				for (int k = 0; k < 3; k++)
 					v[k] = rd_f32(c, pa + 4 * (size_t)k);
+				/* only the sign matters; converting a float beyond
+				 * int's range is undefined (fuzz finding), so compare
+				 * instead of converting: (int)r < 0 exactly when
+				 * r <= -1 */
 				float r = rd_f32(c, pa + 12);
-				resid = isfinite(r) ? (int)r : -1;
+				resid = isfinite(r) && r > -1.0f ? 0 : -1;
 			} else {
 				for (int k = 0; k < 3; k++)
 					v[k] = rd_i16(c, pa + 2 * (size_t)k) * s;
@@ -359,8 +364,21 @@ int c3d_parse(const unsigned char *buf, size_t len, swl_markers *m, c3d_info *in
 		goto done;
 	}
 	int nframes = last >= first ? last - first + 1 : 0;
-	if (last < first && (p = find_param(c, "POINT", "FRAMES")) && p->count >= 1)
-		nframes = (int)(uint16_t)(int)param_num(c, p, 0);
+	if (last < first && (p = find_param(c, "POINT", "FRAMES")) && p->count >= 1) {
+		/* an int16 count above 32767 reads negative; files with more
+		 * frames store a float, which must be a finite count: a NaN
+		 * (or a character parameter's) converted to int is undefined
+		 * (a fuzz finding) */
+		double v = param_num(c, p, 0);
+		if (p->type == 1 || p->type == 2)
+			nframes = (int)(uint16_t)(int)v;
+		else if (v >= 0 && v <= INT_MAX)
+			nframes = (int)v;
+		else {
+			rc = fail(c, SWL_ERR_DATA, p->data, "POINT:FRAMES is not a frame count");
+			goto done;
+		}
+	}
 	inf.header_points = npoints;
 	inf.header_frames = nframes;
 	inf.is_float = scale < 0;
