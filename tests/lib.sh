@@ -14,8 +14,16 @@ check() {
 	local d=$1; shift
 	if "$@" >/dev/null 2>&1; then ok "$d"; else fail "$d"; fi
 }
-# A private scratch folder, removed at exit.
-scratch=$(mktemp -d "${TMPDIR:-/tmp}/swinglab-test.XXXXXX")
+# A private scratch folder, removed at exit: under $TMPDIR, or under
+# /tmp for a test that sets short_scratch=1 before it sources this file
+# (one whose subject is what the screen shows of its ports' paths, which
+# a long $TMPDIR would push off a 100-column screen; what the screen does
+# with a long path is tests/tui-settings.sh's subject).
+if [ "${short_scratch:-0}" = 1 ]; then
+	scratch=$(mktemp -d /tmp/swinglab-test.XXXXXX)
+else
+	scratch=$(mktemp -d "${TMPDIR:-/tmp}/swinglab-test.XXXXXX")
+fi
 trap 'rm -rf "$scratch"' EXIT
 # wait_for SECONDS COMMAND...: poll until COMMAND succeeds (no fixed sleeps).
 wait_for() {

@@ -10,6 +10,9 @@
 # and comes back while the other goes on. The session file is record's:
 # a session UUID, every node with its port's device and its own rate;
 # the swings are in the history.
+# The ports' paths are read off the screen whole: keep them short
+# whatever $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 n_tests=9

@@ -7,6 +7,9 @@
 # text that is nothing known, and silence, each said under its port.
 # Space picks several ports and Enter opens one live session of them on
 # the session screen.
+# The ports' paths are read off the screen whole: keep them short
+# whatever $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 5

@@ -10,6 +10,9 @@
 # comes back while the other goes on. Six ports of one node each at
 # 100x30: every node has its row, and a silent port is said to be so;
 # a placement a node names itself wins over one only remembered.
+# The ports' paths are read off the screen whole: keep them short
+# whatever $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 9
