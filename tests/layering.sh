@@ -9,7 +9,7 @@
 # physics, kalman, synth) and tui/ keeps its batch commands apart, and a
 # check that read only the top folder would pass on a moved file unseen.
 . "$top_srcdir/tests/lib.sh"
-plan 11
+plan 12
 cd "$top_srcdir" || exit 1
 # The C sources of a layer, every subfolder included, in a stable order.
 sources() { find "$1" -name '*.[ch]' -type f | LC_ALL=C sort; }
@@ -43,6 +43,11 @@ if [ "$n" -gt 0 ]; then ok "the checks read $n sources in core/'s subfolders"; e
 hits=$(code $tui_src | grep -E ':[0-9]+: .*\b(swl_fusion_(new|update|update_raw)|swl_phase_(new|add|finish)|swl_joint_(init|calibrate|shift_address)|swl_metrics_compute)[[:space:]]*\(')
 if [ -z "$hits" ]; then ok "tui/ wires no fusion, detector, joints or metrics (swl_analysis does)"
 else fail "tui/ wires the pipeline itself: $hits"; fi
+# One clock: io/hostclock.c alone reads the host's clocks (core reads
+# none; io/ and tui/ ask hostclock), so a port and a screen see one time.
+hits=$(code $core_src $io_src $tui_src | grep -E ':[0-9]+: .*\b(clock_gettime|gettimeofday)[[:space:]]*\(' | grep -v '^io/hostclock\.c:')
+if [ -z "$hits" ]; then ok "only io/hostclock.c reads the host's clocks"
+else fail "clocks read outside io/hostclock.c: $hits"; fi
 # Every source names its licence (LICENSE: MIT) in its first lines.
 hits=$(for f in $core_src $io_src $tui_src $(find tests -name '*.[ch]' -o -name '*.sh' | LC_ALL=C sort); do
 	head -n 3 "$f" | grep -q 'SPDX-License-Identifier: MIT' || echo "$f"; done)

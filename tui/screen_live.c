@@ -49,6 +49,7 @@
 #include "io/live.h"
 #include "io/liverec.h"
 #include "io/nodesim.h"
+#include "io/hostclock.h"
 #include "io/recording.h"
 #include "tui/app.h"
 #include "tui/card.h"
@@ -294,9 +295,7 @@ static void take(app *a, struct live_view *s, swl_sample *smp, int64_t node_us)
 {
 	if (s->t0 == 0) {
 		s->t0 = smp->t;
-		struct timespec rt;
-		clock_gettime(CLOCK_REALTIME, &rt);
-		live_record_open(a, s, (double)rt.tv_sec + rt.tv_nsec * 1e-9 - (live_now() - s->t0));
+		live_record_open(a, s, hostclock_wall() - (live_now() - s->t0));
 	}
 	if (smp->t > s->newest_host)
 		s->newest_host = smp->t;
