@@ -3,6 +3,10 @@
 # The replay screen's `a` key in tmux: the replayed recording's swings go
 # into the history (the default path, here under XDG_DATA_HOME), once;
 # `swinglab history` then lists the same swings `history add` stores.
+# Paths under the scratch folder are read off the screen whole (ports,
+# the recordings folder, files written): keep them short whatever
+# $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 4

@@ -5,6 +5,10 @@
 # session, and shows a detected swing's card; q asks before it stops the
 # recording, which then analyses like any recording; a port that goes away
 # shows so and comes back.
+# Paths under the scratch folder are read off the screen whole (ports,
+# the recordings folder, files written): keep them short whatever
+# $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 15

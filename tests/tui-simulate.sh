@@ -4,6 +4,10 @@
 # the numbers of `swinglab simulate release --json` (same core, two front
 # ends), a typed value changes the run, the sweep runs and cancels, the
 # CSV export holds the time history, and the robot runs from its form.
+# Paths under the scratch folder are read off the screen whole (ports,
+# the recordings folder, files written): keep them short whatever
+# $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 9

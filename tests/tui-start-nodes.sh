@@ -8,6 +8,10 @@
 # opened says why. The probe is closed before the live view opens the
 # port, and r listens again. The node is `swinglab node-sim` on a
 # pseudo-terminal; ports the system does not list come with --add-port.
+# Paths under the scratch folder are read off the screen whole (ports,
+# the recordings folder, files written): keep them short whatever
+# $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 7

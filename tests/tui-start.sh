@@ -3,6 +3,10 @@
 # The interface in tmux: the start screen with no hardware, the help, the
 # settings, the too-small screen and back, quitting by key and by signal
 # with the terminal restored, --frames, --ascii and NO_COLOR.
+# Paths under the scratch folder are read off the screen whole (ports,
+# the recordings folder, files written): keep them short whatever
+# $TMPDIR is (tests/lib.sh).
+short_scratch=1
 . "$top_srcdir/tests/lib.sh"
 . "$top_srcdir/tests/tuilib.sh"
 plan 12
