@@ -650,12 +650,57 @@ static int same(double x, double y)
 	return memcmp(&x, &y, sizeof x) == 0;
 }
 
+
 static void assert_same_translation(const swl_translation *x, const swl_translation *y, int i)
 {
 	ck_assert_msg(x->placement == y->placement && same(x->sway_cm, y->sway_cm) && same(x->lift_cm, y->lift_cm) &&
 		      same(x->at_impact_cm, y->at_impact_cm) && same(x->error_cm, y->error_cm) &&
 		      same(x->band_cm, y->band_cm) && x->flagged == y->flagged,
 		      "swing %d: translation %.6f vs %.6f cm", i + 1, x->sway_cm, y->sway_cm);
+}
+
+/* Swing i of two analyses, every value a renderer reads, bit for bit
+ * (not the structs' padding or the unused slots past n_peaks and
+ * n_checks, whose bytes are nobody's result). */
+static void assert_same_swing(const swl_swing_metrics *x, const swl_swing_metrics *y, int i)
+{
+	const double vx[] = {x->ev.address, x->ev.takeaway, x->ev.top, x->ev.impact, x->ev.finish,
+			     x->backswing_s, x->downswing_s, x->tempo_ratio, x->shoulder_turn_deg,
+			     x->hip_turn_deg, x->thigh_turn_deg, x->turn_ratio, x->x_factor_deg,
+			     x->x_factor_stretch_deg, x->hinge_address_deg, x->hinge_top_deg,
+			     x->hinge_impact_deg, x->release_t, x->release_hinge_deg, x->club_speed_mps};
+	const double vy[] = {y->ev.address, y->ev.takeaway, y->ev.top, y->ev.impact, y->ev.finish,
+			     y->backswing_s, y->downswing_s, y->tempo_ratio, y->shoulder_turn_deg,
+			     y->hip_turn_deg, y->thigh_turn_deg, y->turn_ratio, y->x_factor_deg,
+			     y->x_factor_stretch_deg, y->hinge_address_deg, y->hinge_top_deg,
+			     y->hinge_impact_deg, y->release_t, y->release_hinge_deg, y->club_speed_mps};
+	for (size_t v = 0; v < sizeof vx / sizeof vx[0]; v++)
+		ck_assert_msg(same(vx[v], vy[v]), "swing %d value %zu: %.9f vs %.9f", i + 1, v, vx[v], vy[v]);
+	ck_assert_int_eq(x->ev.impact_from_shock, y->ev.impact_from_shock);
+	ck_assert_int_eq(x->ev.impact_from, y->ev.impact_from);
+	ck_assert(same(x->ev.impact_confidence, y->ev.impact_confidence));
+	ck_assert_int_eq(x->ev.saturated, y->ev.saturated);
+	ck_assert_int_eq(x->n_peaks, y->n_peaks);
+	for (int k = 0; k < x->n_peaks; k++) {
+		ck_assert_int_eq(x->peaks[k].placement, y->peaks[k].placement);
+		ck_assert(same(x->peaks[k].speed_dps, y->peaks[k].speed_dps) && same(x->peaks[k].t, y->peaks[k].t));
+		ck_assert_int_eq(x->peaks[k].saturated, y->peaks[k].saturated);
+		if (k + 1 < x->n_peaks)
+			ck_assert(same(x->gain[k], y->gain[k]) && same(x->lag_s[k], y->lag_s[k]));
+	}
+	ck_assert_int_eq(x->sequence_ok, y->sequence_ok);
+	ck_assert_int_eq(x->club_speed_from_hand, y->club_speed_from_hand);
+	assert_same_translation(&x->thigh, &y->thigh, i);
+	assert_same_translation(&x->wrist, &y->wrist, i);
+	assert_same_translation(&x->shoulder, &y->shoulder, i);
+	ck_assert_int_eq(x->n_checks, y->n_checks);
+	for (int k = 0; k < x->n_checks; k++) {
+		ck_assert_str_eq(x->checks[k].id, y->checks[k].id);
+		ck_assert(same(x->checks[k].value, y->checks[k].value));
+		ck_assert_int_eq(x->checks[k].pass, y->checks[k].pass);
+		ck_assert(same(x->checks[k].target, y->checks[k].target) &&
+			  same(x->checks[k].tolerance, y->checks[k].tolerance));
+	}
 }
 
 /* Every number analyze prints, bit for bit. */
@@ -669,41 +714,8 @@ static void assert_same_analysis(const swl_analysis *a, const swl_analysis *b)
 	ck_assert_int_eq(a->saturated_samples, b->saturated_samples);
 	for (int r = 0; r < 8; r++)
 		ck_assert_int_eq(a->rejected_by[r], b->rejected_by[r]);
-	for (int i = 0; i < a->n_swings; i++) {
-		const swl_swing_metrics *x = &a->swings[i], *y = &b->swings[i];
-		const double vx[] = {x->ev.address, x->ev.takeaway, x->ev.top, x->ev.impact, x->ev.finish,
-				     x->backswing_s, x->downswing_s, x->tempo_ratio, x->shoulder_turn_deg,
-				     x->hip_turn_deg, x->thigh_turn_deg, x->turn_ratio, x->x_factor_deg,
-				     x->x_factor_stretch_deg, x->hinge_address_deg, x->hinge_top_deg,
-				     x->hinge_impact_deg, x->release_t, x->release_hinge_deg, x->club_speed_mps};
-		const double vy[] = {y->ev.address, y->ev.takeaway, y->ev.top, y->ev.impact, y->ev.finish,
-				     y->backswing_s, y->downswing_s, y->tempo_ratio, y->shoulder_turn_deg,
-				     y->hip_turn_deg, y->thigh_turn_deg, y->turn_ratio, y->x_factor_deg,
-				     y->x_factor_stretch_deg, y->hinge_address_deg, y->hinge_top_deg,
-				     y->hinge_impact_deg, y->release_t, y->release_hinge_deg, y->club_speed_mps};
-		for (size_t v = 0; v < sizeof vx / sizeof vx[0]; v++)
-			ck_assert_msg(same(vx[v], vy[v]), "swing %d value %zu: %.9f vs %.9f", i + 1, v, vx[v], vy[v]);
-		ck_assert_int_eq(x->ev.impact_from_shock, y->ev.impact_from_shock);
-		ck_assert_int_eq(x->n_peaks, y->n_peaks);
-		for (int k = 0; k < x->n_peaks; k++) {
-			ck_assert_int_eq(x->peaks[k].placement, y->peaks[k].placement);
-			ck_assert(same(x->peaks[k].speed_dps, y->peaks[k].speed_dps) && same(x->peaks[k].t, y->peaks[k].t));
-			ck_assert_int_eq(x->peaks[k].saturated, y->peaks[k].saturated);
-			if (k + 1 < x->n_peaks)
-				ck_assert(same(x->gain[k], y->gain[k]) && same(x->lag_s[k], y->lag_s[k]));
-		}
-		ck_assert_int_eq(x->sequence_ok, y->sequence_ok);
-		ck_assert_int_eq(x->club_speed_from_hand, y->club_speed_from_hand);
-		assert_same_translation(&x->thigh, &y->thigh, i);
-		assert_same_translation(&x->wrist, &y->wrist, i);
-		assert_same_translation(&x->shoulder, &y->shoulder, i);
-		ck_assert_int_eq(x->n_checks, y->n_checks);
-		for (int k = 0; k < x->n_checks; k++) {
-			ck_assert_str_eq(x->checks[k].id, y->checks[k].id);
-			ck_assert(same(x->checks[k].value, y->checks[k].value));
-			ck_assert_int_eq(x->checks[k].pass, y->checks[k].pass);
-		}
-	}
+	for (int i = 0; i < a->n_swings; i++)
+		assert_same_swing(&a->swings[i], &b->swings[i], i);
 	for (int m = 0; m < SWL_METRIC_COUNT; m++)
 		ck_assert(same(a->summary[m].mean, b->summary[m].mean) && same(a->summary[m].sd, b->summary[m].sd) &&
 			  same(a->summary[m].trend, b->summary[m].trend));
@@ -1122,7 +1134,7 @@ START_TEST(live_feed_callbacks_match_run)
 	ck_assert_int_eq(log.n_swings, whole->n_swings);
 	assert_same_analysis(a, whole);
 	for (int i = 0; i < whole->n_swings; i++)
-		ck_assert(memcmp(&log.m[i], &whole->swings[i], sizeof log.m[i]) == 0);
+		assert_same_swing(&log.m[i], &whole->swings[i], i);
 	/* Per swing: address, calibrated at once at its time, takeaway, top,
 	 * impact, finish, the swing event (a later address may come first
 	 * when the golfer addresses again); its metrics after its swing
