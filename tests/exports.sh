@@ -32,7 +32,10 @@ if grep -qx -e swl_linalg_solve -e CVodeCreate "$scratch/exported"; then
 else
 	ok "private helpers and SUNDIALS stay inside (swl_linalg_solve, CVodeCreate)"
 fi
+# The compiler and, in a sanitizer build (configure --enable-asan/ubsan),
+# its flags: a front end of an instrumented library links the runtime too.
 cc=${CC:-cc}
+san=${SAN_CFLAGS:-}
 cat >"$scratch/front.c" <<'C'
 #include "core/swingcore.h"
 #include <stdio.h>
@@ -43,7 +46,7 @@ int main(void)
 	return 0;
 }
 C
-if "$cc" -std=c11 -I"$top_srcdir" "$scratch/front.c" -o "$scratch/front" -L"$top_builddir/.libs" -lswingcore -lm \
+if "$cc" $san -std=c11 -I"$top_srcdir" "$scratch/front.c" -o "$scratch/front" -L"$top_builddir/.libs" -lswingcore -lm \
 	2>"$scratch/err" && out=$(LD_LIBRARY_PATH="$top_builddir/.libs" "$scratch/front") && [ "$out" = 0.500 ]; then
 	ok "a front end of core/swingcore.h links and runs against the shared library"
 else
@@ -58,7 +61,7 @@ int main(void)
 	return swl_linalg_solve(a, 1, piv, b, 1e-12);
 }
 C
-if "$cc" -std=c11 -I"$top_srcdir" "$scratch/private.c" -o "$scratch/private" -L"$top_builddir/.libs" -lswingcore -lm \
+if "$cc" $san -std=c11 -I"$top_srcdir" "$scratch/private.c" -o "$scratch/private" -L"$top_builddir/.libs" -lswingcore -lm \
 	2>"$scratch/err2"; then
 	fail "a program calling the private swl_linalg_solve linked"
 else
