@@ -192,13 +192,7 @@ static void make_parent(const char *path)
 	if (!slash || slash == dir)
 		return;
 	*slash = '\0';
-	for (char *p = dir + 1; *p; p++)
-		if (*p == '/') {
-			*p = '\0';
-			mkdir(dir, 0755);
-			*p = '/';
-		}
-	mkdir(dir, 0755);
+	xdg_make_dirs(dir);
 }
 
 static int pragma_int(history *h, const char *sql, int *v, char *err, size_t errlen)

@@ -2,8 +2,11 @@
 /* swinglab io: the XDG base directories (see xdg.h). */
 #include <config.h>
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include "io/xdg.h"
 
@@ -30,4 +33,21 @@ int xdg_data_home(char *buf, size_t len)
 int xdg_config_home(char *buf, size_t len)
 {
 	return xdg_home("XDG_CONFIG_HOME", ".config", buf, len);
+}
+
+int xdg_make_dirs(const char *dir)
+{
+	char buf[4096];
+	if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf) {
+		errno = ENAMETOOLONG;
+		return -1;
+	}
+	/* Each level in turn; one that exists already is no error. */
+	for (char *p = buf + 1; *p; p++)
+		if (*p == '/') {
+			*p = '\0';
+			mkdir(buf, 0755);
+			*p = '/';
+		}
+	return mkdir(buf, 0755) == 0 || errno == EEXIST ? 0 : -1;
 }

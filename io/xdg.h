@@ -7,7 +7,8 @@
  * functions so that a user who moves one moves the other the same way.
  *
  * Ownership: the caller owns buf. No allocation, no I/O beyond getenv();
- * nothing is created (callers make their own folder when they write).
+ * the lookups create nothing: a caller makes its folder when it writes,
+ * with xdg_make_dirs.
  */
 #ifndef SWL_IO_XDG_H
 #define SWL_IO_XDG_H
@@ -22,5 +23,10 @@ int xdg_data_home(char *buf, size_t len);
 
 /* The same for $XDG_CONFIG_HOME, else $HOME/.config. */
 int xdg_config_home(char *buf, size_t len);
+
+/* mkdir -p: make the folder dir and every missing folder above it (mode
+ * 0755). Returns 0 when dir exists as a folder afterwards, else -1 with
+ * errno set by the last mkdir(). Never blocks beyond the file system. */
+int xdg_make_dirs(const char *dir);
 
 #endif

@@ -63,14 +63,7 @@ static void session_path(char *out, size_t len)
 	if (xdg_data_home(data, sizeof data) == 0)
 		snprintf(dir, sizeof dir, "%s/swinglab", data);
 	if (dir[0]) {
-		/* Each level in turn, as mkdir -p. */
-		for (char *p = dir + 1; *p; p++)
-			if (*p == '/') {
-				*p = '\0';
-				mkdir(dir, 0755);
-				*p = '/';
-			}
-		mkdir(dir, 0755);
+		xdg_make_dirs(dir);
 		size_t l = strlen(dir);
 		snprintf(dir + l, sizeof dir - l, "/sessions");
 		if (mkdir(dir, 0755) != 0 && errno != EEXIST)

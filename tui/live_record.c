@@ -6,10 +6,10 @@
 
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 
 #include "io/liverec.h"
+#include "io/xdg.h"
 #include "tui/live_history.h"
 #include "tui/live_swing.h"
 
@@ -29,13 +29,7 @@ void live_record_open(app *a, struct live_view *s, double t0_unix)
 	}
 	char dir[900];
 	snprintf(dir, sizeof dir, "%s", a->opt.out_dir);
-	for (char *p = dir + 1; *p; p++)
-		if (*p == '/') {
-			*p = '\0';
-			mkdir(dir, 0755);
-			*p = '/';
-		}
-	mkdir(dir, 0755);
+	xdg_make_dirs(dir);
 	/* The demo's sessions are named apart: a golfer's history is made of
 	 * real ones. */
 	snprintf(s->file, sizeof s->file, "%s/%s-%s.swrec", dir, s->demo_rec ? "demo" : "live", stamp);

@@ -20,10 +20,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <time.h>
 
 #include "core/base/error.h"
+#include "io/xdg.h"
 #include "tui/keys.h"
 #include "tui/screen_simulate.h"
 
@@ -186,17 +186,7 @@ static int out_dir(const app *a, char *buf, size_t len)
 	if (!d || !*d)
 		return -1;
 	snprintf(buf, len, "%s", d);
-	/* mkdir -p */
-	for (char *p = buf + 1; *p; p++) {
-		if (*p != '/')
-			continue;
-		*p = '\0';
-		mkdir(buf, 0755);
-		*p = '/';
-	}
-	if (mkdir(buf, 0755) != 0 && errno != EEXIST)
-		return -1;
-	return 0;
+	return xdg_make_dirs(buf);
 }
 
 static void export_csv(app *a, struct sim_state *s)

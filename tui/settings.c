@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/swing/metrics.h"
@@ -219,13 +218,7 @@ int settings_save(const app_settings *s, const char *path, char *err, size_t err
 	char *slash = strrchr(dir, '/');
 	if (slash && slash != dir) {
 		*slash = '\0';
-		for (char *p = dir + 1; *p; p++)
-			if (*p == '/') {
-				*p = '\0';
-				mkdir(dir, 0755);
-				*p = '/';
-			}
-		mkdir(dir, 0755);
+		xdg_make_dirs(dir);
 	}
 	snprintf(tmp, sizeof tmp, "%s.tmp", path);
 	FILE *fp = fopen(tmp, "w");
